@@ -30,6 +30,42 @@ pub enum AverageOver {
     Grid,
 }
 
+impl AverageOver {
+    /// Both, in the order the page lists them.
+    pub const ALL: [AverageOver; 2] = [AverageOver::Wcw, AverageOver::Grid];
+
+    /// The name used in files, links, the command line and the page: `wcw` or `grid`.
+    pub fn name(self) -> &'static str {
+        match self {
+            AverageOver::Wcw => "wcw",
+            AverageOver::Grid => "grid",
+        }
+    }
+}
+
+impl std::fmt::Display for AverageOver {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for AverageOver {
+    type Err = crate::error::Error;
+
+    /// `wcw` or `grid`; anything else is an error that lists both.
+    fn from_str(s: &str) -> crate::error::Result<AverageOver> {
+        AverageOver::ALL
+            .into_iter()
+            .find(|a| a.name() == s)
+            .ok_or_else(|| {
+                crate::error::Error::Usage(format!(
+                    "unknown averaging set '{s}': use wcw (the wrench-closure poses, as in \
+                     Table 1) or grid (every pose of the grid)"
+                ))
+            })
+    }
+}
+
 /// The grid: a rectangle, its cell counts and the constant orientation phi.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Grid {
@@ -229,6 +265,50 @@ impl MapKind {
         MapKind::StiffnessMagnitude,
         MapKind::WrenchClosure,
     ];
+
+    /// The name used in files, links, the command line and the page (`dexterity`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            MapKind::Dexterity => "dexterity",
+            MapKind::StiffnessIndex => "stiffness_index",
+            MapKind::StiffnessMagnitude => "stiffness_magnitude",
+            MapKind::WrenchClosure => "wrench_closure",
+        }
+    }
+
+    /// The map's title in figures, in the paper's symbols (the page, which shows M normalised,
+    /// adds "/ max M").
+    pub fn title(self) -> &'static str {
+        match self {
+            MapKind::Dexterity => "Dexterity 1/κ(J)",
+            MapKind::StiffnessIndex => "Stiffness index 1/κ(K)",
+            MapKind::StiffnessMagnitude => "Stiffness magnitude M",
+            MapKind::WrenchClosure => "Wrench-closure workspace",
+        }
+    }
+}
+
+impl std::fmt::Display for MapKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for MapKind {
+    type Err = crate::error::Error;
+
+    /// One of the names of [`MapKind::name`].
+    fn from_str(s: &str) -> crate::error::Result<MapKind> {
+        MapKind::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| {
+                crate::error::Error::Usage(format!(
+                    "unknown map '{s}': use dexterity, stiffness_index, stiffness_magnitude \
+                     or wrench_closure"
+                ))
+            })
+    }
 }
 
 impl Maps {

@@ -36,16 +36,16 @@ const FOOT: u32 = 34;
 /// Title, colour scale (lo, hi), colour map and unit of each map as the figure draws it. The
 /// stiffness magnitude is shown in N/m from 0 to its largest value over the grid.
 pub fn map_frame_spec(kind: MapKind, maps: &Maps) -> MapFrame<'_> {
-    let (title, hi, cmap, unit) = match kind {
-        MapKind::Dexterity => ("Dexterity 1/κ(J)", 1.0, Colormap::Viridis, ""),
-        MapKind::StiffnessIndex => ("Stiffness index 1/κ(K)", 1.0, Colormap::Viridis, ""),
+    let (hi, cmap, unit) = match kind {
+        MapKind::Dexterity | MapKind::StiffnessIndex => (1.0, Colormap::Viridis, ""),
         MapKind::StiffnessMagnitude => {
             let hi = maps.max(MapKind::StiffnessMagnitude);
             let hi = if hi > 0.0 { hi } else { 1.0 };
-            ("Stiffness magnitude M", hi, Colormap::Viridis, "N/m")
+            (hi, Colormap::Viridis, "N/m")
         }
-        MapKind::WrenchClosure => ("Wrench-closure workspace", 1.0, Colormap::Wcw, ""),
+        MapKind::WrenchClosure => (1.0, Colormap::Wcw, ""),
     };
+    let title = kind.title();
     MapFrame {
         title,
         grid: &maps.grid,
