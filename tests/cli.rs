@@ -590,3 +590,221 @@ fn unwritable_output_is_status_1() {
         assert!(err.contains("cannot write the output") && err.matches('\n').count() == 1);
     }
 }
+
+// ---------------------------------------------------------------- help, clap's errors
+
+/// Every subcommand answers `--help` and `cdpr help CMD` with the same text (exit 0, on
+/// standard output, nothing on standard error), naming its own usage.
+#[test]
+fn every_subcommand_answers_help() {
+    for cmd in [
+        "eval",
+        "pose",
+        "presets",
+        "preset",
+        "table1",
+        "bench",
+        "link",
+        "unlink",
+        "explore",
+        "merge",
+        "bench-explore",
+    ] {
+        let (code, out, err) = cdpr(&[cmd, "--help"], b"");
+        assert_eq!((code, err.as_str()), (0, ""), "{cmd}");
+        assert!(out.contains(&format!("Usage: cdpr {cmd}")), "{cmd}: {out}");
+        let (code, via_help, _) = cdpr(&["help", cmd], b"");
+        assert_eq!(code, 0, "{cmd}");
+        assert_eq!(via_help, out, "{cmd}");
+        // -h is the short form
+        assert_eq!(cdpr(&[cmd, "-h"], b"").0, 0);
+    }
+    let (code, out, _) = cdpr(&["--help"], b"");
+    assert_eq!(code, 0);
+    assert!(out.contains("cdpr eval DESIGN.json") && out.contains("bench-explore"));
+    // `cdpr help` of something that is not a command is a usage error like any other
+    assert_bad(&["help", "frobnicate"], b"", "command");
+}
+
+/// clap's errors, reduced to the one line: the argument first, then what is wrong, then where
+/// the help is.
+#[test]
+fn argument_errors_are_one_line_with_the_argument_first() {
+    let p = preset_json("fig4a");
+    let pb = p.as_bytes();
+    for (args, want) in [
+        (
+            vec!["eval", "-", "--nx", "0"],
+            "cdpr: --nx: '0' is not a whole number from 1 to 2048: give the cells along x \
+             (see cdpr eval --help)\n",
+        ),
+        (
+            vec!["eval", "-", "--bogus"],
+            "cdpr: --bogus: unknown option for `cdpr eval` (see cdpr eval --help)\n",
+        ),
+        (
+            vec!["eval", "-", "--mpas"],
+            "cdpr: --mpas: unknown option for `cdpr eval`: did you mean --maps? \
+             (see cdpr eval --help)\n",
+        ),
+        (
+            vec!["eval"],
+            "cdpr: arguments: missing DESIGN.json (see cdpr eval --help)\n",
+        ),
+        (
+            vec!["pose", "-", "0.5", "0.5", "0.1", "7"],
+            "cdpr: arguments: unexpected '7' (see cdpr pose --help)\n",
+        ),
+    ] {
+        let (code, out, err) = cdpr(&args, pb);
+        assert_eq!((code, out.as_str()), (2, ""), "{args:?}");
+        assert_eq!(err, want, "{args:?}");
+    }
+    // an option given twice is refused, naming it
+    assert_bad(&["eval", "-", "--nx", "3", "--nx", "4"], pb, "--nx");
+}
+
+/// Negative numbers are values, not options: a pose left of the origin, and a lower bound.
+#[test]
+fn negative_numbers_stay_positional() {
+    let mut d = presets::fig4b();
+    d.workspace.x = [-1.0, 1.0];
+    let r = Robot::new(&d).unwrap();
+    let (code, out, err) = cdpr(&["pose", "-", "-0.5", "0.2"], d.to_json().as_bytes());
+    assert_eq!(code, 0, "{err}");
+    let v = json(&out);
+    assert_eq!(f(&v["pose"]["x"]), -0.5);
+    let want = r.analyse(-0.5, 0.2, 0.0).unwrap();
+    assert_eq!(f(&v["lengths"][0]), want.lengths[0]);
+    // (-0.5, 0.2) from anchor 1 at (0, 1): length sqrt(0.5^2 + 0.8^2) = sqrt(0.89)
+    assert!((f(&v["lengths"][0]) - 0.89f64.sqrt()).abs() < 1e-15);
+    let (code, _, err) = cdpr(
+        &[
+            "explore",
+            "-",
+            "--actuators",
+            "2",
+            "--nx",
+            "4",
+            "--ny",
+            "4",
+            "--min-gsi",
+            "-1",
+        ],
+        d.to_json().as_bytes(),
+    );
+    assert_eq!(code, 0, "{err}");
+}
+
+// ---------------------------------------------------------------- long explorer runs
+
+/// A design of `k` cables at distinct anchors round the unit square, all on one actuator.
+fn many_cables(k: usize) -> String {
+    let mut d = presets::fig4b();
+    let base = d.cables[0].clone();
+    d.cables = (0..k)
+        .map(|j| {
+            let t = j as f64 / k as f64 * std::f64::consts::TAU;
+            let mut c = base.clone();
+            c.base = [0.5 + t.cos(), 0.5 + t.sin()];
+            c
+        })
+        .collect();
+    d.transmission = vec![vec![1; k]];
+    d.to_json()
+}
+
+/// 20 cables and 8 actuators are S(20, 8) = 15,170,932,662,679 candidates: refused at once
+/// (the enumeration would never end, so the test finishing shows it did not start), naming
+/// the count, the cap and the ways out.
+#[test]
+fn explore_refuses_a_run_above_the_cap_at_once() {
+    let design = many_cables(20);
+    assert!(Design::from_json(&design).is_ok());
+    let (code, out, err) = cdpr(&["explore", "-", "--actuators", "8"], design.as_bytes());
+    assert_eq!((code, out.as_str()), (2, ""));
+    assert_eq!(err.lines().count(), 1, "{err}");
+    for want in [
+        "--max-candidates",
+        "15170932662679 candidates",
+        "the cap of 10000000",
+        "--shard",
+        "--distinct",
+        // ceil(15170932662679 / 10^7) shards of at most the cap
+        "N = 1517094 or more",
+    ] {
+        assert!(err.contains(want), "'{want}' not in {err}");
+    }
+    // the count alone is still given
+    let (code, out, _) = cdpr(
+        &["explore", "-", "--actuators", "8", "--count"],
+        design.as_bytes(),
+    );
+    assert_eq!(code, 0);
+    assert_eq!(json(&out)["candidates"], 15_170_932_662_679u64);
+    // fig3a, 8 cables and 4 actuators: 1701 candidates; a cap of 1000 refuses the run, and
+    // the half that shard 1/2 holds (indices 0 to floor(1701 / 2) - 1: 850) passes it
+    let fig3a = preset_json("fig3a");
+    let small = ["explore", "-", "--actuators", "4", "--nx", "4", "--ny", "4"];
+    let (code, _, err) = cdpr(
+        &[&small[..], &["--max-candidates", "1000"]].concat(),
+        fig3a.as_bytes(),
+    );
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("1701 candidates") && err.contains("N = 2 or more"),
+        "{err}"
+    );
+    let (code, out, err) = cdpr(
+        &[
+            &small[..],
+            &["--max-candidates", "1000", "--shard", "1/2", "--top", "0"],
+        ]
+        .concat(),
+        fig3a.as_bytes(),
+    );
+    assert_eq!((code, err.as_str()), (0, ""));
+    assert_eq!(json(&out).as_array().unwrap().len(), 850);
+    assert_bad(
+        &[&small[..], &["--max-candidates", "0"]].concat(),
+        fig3a.as_bytes(),
+        "--max-candidates",
+    );
+}
+
+/// A small run is quiet on standard error; with `--progress` it prints the count and the
+/// estimate first and the time taken last, and its answer is the same.
+#[test]
+fn explore_prints_count_and_estimate() {
+    let fig3a = preset_json("fig3a");
+    let small = [
+        "explore",
+        "-",
+        "--actuators",
+        "3",
+        "--nx",
+        "6",
+        "--ny",
+        "6",
+        "--top",
+        "0",
+    ];
+    let (code, quiet, err) = cdpr(&small, fig3a.as_bytes());
+    assert_eq!((code, err.as_str()), (0, ""));
+    let (code, loud, err) = cdpr(&[&small[..], &["--progress"]].concat(), fig3a.as_bytes());
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(loud, quiet);
+    let lines: Vec<&str> = err.lines().collect();
+    // S(8, 3) = 966 candidates
+    assert!(
+        lines[0].starts_with("explore: 966 candidates, about ") && lines[0].contains(" s on "),
+        "{err}"
+    );
+    assert!(
+        lines[lines.len() - 1].starts_with("explore: 966 candidates in "),
+        "{err}"
+    );
+    // a few lines at most: the estimate, three quarters, the end
+    assert!(lines.len() <= 5, "{err}");
+    assert_eq!(json(&loud).as_array().unwrap().len(), 966);
+}

@@ -4,7 +4,8 @@
 //! `--kernel portable|avx2|avx512` picks the build of the point-platform kernel (default:
 //! the widest this CPU runs).
 
-use super::{Flags, Io, Outcome, printable, usage, write_json};
+use super::args::BenchArgs;
+use super::{Io, Outcome, printable, usage, write_json};
 use crate::grid::{self, Grid};
 use crate::presets;
 use crate::robot::Robot;
@@ -21,17 +22,12 @@ struct Figure {
     worst_poses_per_second: f64,
 }
 
-pub fn run(args: &[String], io: &mut Io<'_>) -> Outcome {
-    let f = Flags::parse(
-        "bench",
-        args,
-        &["--n", "--preset", "--repeat", "--kernel"],
-        &["--json"],
-    )?;
-    let kernel = f
-        .value("--kernel")
-        .unwrap_or(grid::point_kernel())
-        .to_string();
+/// `cdpr bench`.
+pub fn run(args: &BenchArgs, io: &mut Io<'_>) -> Outcome {
+    let kernel = args
+        .kernel
+        .clone()
+        .unwrap_or_else(|| grid::point_kernel().to_string());
     if !grid::kernel_available(&kernel) {
         return Err(usage(format!(
             "--kernel: '{}' is not a kernel build this CPU runs: use portable, avx2 or avx512 \
@@ -40,29 +36,12 @@ pub fn run(args: &[String], io: &mut Io<'_>) -> Outcome {
             grid::point_kernel()
         )));
     }
-    f.expect_positional(0..=0, "no arguments besides the options")?;
-    let n = f
-        .count("--n", 1, 2048, "the grid side (cells along x and y)")?
-        .unwrap_or(512);
-    let runs = f
-        .count("--repeat", 1, 100, "how many timed runs per preset")?
-        .unwrap_or(10);
-    let all = presets::all();
-    let chosen: Vec<_> = match f.value("--preset") {
-        None => all.iter().collect(),
-        Some(id) => {
-            let p: Vec<_> = all.iter().filter(|p| p.id == id).collect();
-            if p.is_empty() {
-                return Err(usage(format!(
-                    "--preset: there is no preset '{}': use one of {}",
-                    printable(id),
-                    super::presets::ids()
-                )));
-            }
-            p
-        }
-    };
-    let json = f.has("--json");
+    let (n, runs) = (args.n, args.repeat);
+    let chosen: Vec<_> = presets::all()
+        .into_iter()
+        .filter(|p| args.preset.as_deref().is_none_or(|id| p.id == id))
+        .collect();
+    let json = args.json;
     if !json {
         writeln!(
             io.stdout,

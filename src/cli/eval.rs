@@ -1,8 +1,9 @@
 //! `cdpr eval DESIGN.json [--nx N --ny N] [--maps] [--over wcw|grid]`: the global indices over
 //! the workspace grid and, with `--maps`, the four maps.
 
-use super::{Flags, Io, Outcome, read_design, usage, write_json};
-use crate::design::{Platform, limits};
+use super::args::EvalArgs;
+use super::{Io, Outcome, read_design, with_grid_flags, write_json};
+use crate::design::Platform;
 use crate::grid::{self, AverageOver, Grid, Maps};
 use crate::robot::Robot;
 use serde::Serialize;
@@ -66,37 +67,17 @@ fn optional(v: &[f32]) -> Vec<Option<f32>> {
     v.iter().map(|&x| (!x.is_nan()).then_some(x)).collect()
 }
 
-pub fn run(args: &[String], io: &mut Io<'_>) -> Outcome {
-    let f = Flags::parse("eval", args, &["--nx", "--ny", "--over"], &["--maps"])?;
-    f.expect_positional(1..=1, "one DESIGN.json (or - for standard input)")?;
-    let over = match f.value("--over") {
-        None | Some("wcw") => AverageOver::Wcw,
-        Some("grid") => AverageOver::Grid,
-        Some(other) => {
-            return Err(usage(format!(
-                "--over: '{}' is not a set of poses: use wcw (the wrench-closure poses) or grid",
-                super::printable(other)
-            )));
-        }
-    };
-    let what = "the cells along that axis";
-    let nx = f.count("--nx", 1, limits::MAX_GRID_SIDE, what)?;
-    let ny = f.count("--ny", 1, limits::MAX_GRID_SIDE, what)?;
-    let mut design = read_design(&f.positional[0], io.stdin)?;
+/// `cdpr eval`.
+pub fn run(a: &EvalArgs, io: &mut Io<'_>) -> Outcome {
+    let over = a.over;
+    let mut design = read_design(&a.design, io.stdin)?;
     let w = &mut design.workspace;
-    let (nx, ny) = (nx.unwrap_or(w.nx), ny.unwrap_or(w.ny));
-    if nx * ny > limits::MAX_GRID_POSES {
-        return Err(usage(format!(
-            "--nx/--ny: {nx} x {ny} = {} poses is more than the cap of {}: lower --nx or --ny",
-            nx * ny,
-            limits::MAX_GRID_POSES
-        )));
-    }
-    w.nx = nx;
-    w.ny = ny;
-    let robot = Robot::new(&design)?;
+    w.nx = a.nx.unwrap_or(w.nx);
+    w.ny = a.ny.unwrap_or(w.ny);
+    let from_flags = a.nx.is_some() || a.ny.is_some();
+    let robot = Robot::new(&design).map_err(|e| with_grid_flags(e, from_flags))?;
     let g = Grid::of(&robot);
-    let (maps, acc) = if f.has("--maps") {
+    let (maps, acc) = if a.maps {
         let (m, a) = grid::evaluate(&robot, &g);
         (Some(m), a)
     } else {

@@ -5,12 +5,13 @@
 //! The selection options (`--rank`, `--top`, `--min-*`, `--pareto`, `--csv`) are shared with
 //! `cdpr merge`.
 
-use super::{Failure, Flags, Io, Outcome, printable, read_design, usage, write_json};
-use crate::explore::{self, Candidate, Explorer, Filter, Index, Options, Rank};
-use crate::grid::AverageOver;
+use super::args::{BenchExploreArgs, ExploreArgs, SelectionArgs};
+use super::{Failure, Io, Outcome, progress, read_design, usage, with_grid_flags, write_json};
+use crate::explore::{self, Candidate, Enumeration, Explorer, Filter, Index, Options, Rank};
 use crate::presets;
 use serde::Serialize;
 use std::io::Write;
+use std::ops::Range;
 use std::time::Instant;
 
 /// Options that choose and order the candidates written.
@@ -22,66 +23,20 @@ pub(super) struct Selection {
     pub csv: bool,
 }
 
-/// The valued options of [`Selection`].
-pub(super) const SELECTION_VALUED: [&str; 7] = [
-    "--rank",
-    "--top",
-    "--min-gdi",
-    "--min-gsi",
-    "--min-gsm",
-    "--min-wcw",
-    "--pareto",
-];
-
-pub(super) fn selection(f: &Flags) -> Result<Selection, Failure> {
-    let rank = match f.value("--rank") {
-        Some(r) => Rank::parse(r)?,
-        None => Rank::default(),
-    };
-    let mut filter = Filter::default();
-    for (q, name) in ["--min-gdi", "--min-gsi", "--min-gsm", "--min-wcw"]
-        .into_iter()
-        .enumerate()
-    {
-        if let Some(v) = f.value(name) {
-            filter.min[q] = Some(super::number(name, v, "a lower bound, e.g. 0.9")?);
+impl Selection {
+    /// The selection the options ask for.
+    pub fn of(a: &SelectionArgs) -> Selection {
+        Selection {
+            rank: a.rank.unwrap_or_default(),
+            filter: Filter {
+                min: [a.min_gdi, a.min_gsi, a.min_gsm, a.min_wcw],
+            },
+            top: (a.top > 0).then_some(a.top),
+            pareto: a.pareto,
+            csv: a.csv,
         }
     }
-    let top = match f.count(
-        "--top",
-        0,
-        usize::MAX,
-        "how many candidates to keep (0: all)",
-    )? {
-        None => Some(20),
-        Some(0) => None,
-        Some(n) => Some(n),
-    };
-    let pareto = match f.value("--pareto") {
-        None => None,
-        Some(v) => {
-            let parts: Vec<Option<Index>> = v.split(',').map(Index::parse).collect();
-            match parts.as_slice() {
-                [Some(a), Some(b)] if a != b => Some((*a, *b)),
-                _ => {
-                    return Err(usage(format!(
-                        "--pareto: '{}' is not two different indices: write e.g. --pareto gdi,gsi",
-                        printable(v)
-                    )));
-                }
-            }
-        }
-    };
-    Ok(Selection {
-        rank,
-        filter,
-        top,
-        pareto,
-        csv: f.has("--csv"),
-    })
-}
 
-impl Selection {
     /// Keeps the Pareto front if asked, then filters, ranks and cuts to `top`.
     pub fn apply(&self, mut all: Vec<Candidate>) -> Vec<Candidate> {
         all.retain(|c| self.filter.accepts(&c.global));
@@ -131,37 +86,6 @@ pub(super) fn write_candidates(out: &mut dyn Write, list: &[Candidate], csv: boo
     Ok(())
 }
 
-/// Parses `--shard I/N` (I from 1 to N).
-fn shard(v: &str) -> Result<(u64, u64), Failure> {
-    let bad = || {
-        usage(format!(
-            "--shard: '{}' is not I/N with 1 <= I <= N: write e.g. --shard 3/8 for the third of \
-             eight slices",
-            printable(v)
-        ))
-    };
-    let (i, n) = v.split_once('/').ok_or_else(bad)?;
-    let (i, n): (u64, u64) = (
-        i.trim().parse().map_err(|_| bad())?,
-        n.trim().parse().map_err(|_| bad())?,
-    );
-    if i == 0 || n == 0 || i > n {
-        return Err(bad());
-    }
-    Ok((i - 1, n))
-}
-
-fn over(f: &Flags) -> Result<AverageOver, Failure> {
-    match f.value("--over") {
-        None | Some("wcw") => Ok(AverageOver::Wcw),
-        Some("grid") => Ok(AverageOver::Grid),
-        Some(v) => Err(usage(format!(
-            "--over: '{}' is not wcw or grid: give the poses GDI/GSI/GSM average over",
-            printable(v)
-        ))),
-    }
-}
-
 #[cfg(not(target_arch = "wasm32"))]
 fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool, Failure> {
     let mut b = rayon::ThreadPoolBuilder::new();
@@ -181,74 +105,63 @@ struct CountOut {
 }
 
 /// `cdpr explore`.
-pub fn run(args: &[String], io: &mut Io<'_>) -> Outcome {
-    let mut valued = vec![
-        "--actuators",
-        "--nx",
-        "--ny",
-        "--shard",
-        "--over",
-        "--threads",
-    ];
-    valued.extend(SELECTION_VALUED);
-    let f = Flags::parse(
-        "explore",
-        args,
-        &valued,
-        &["--csv", "--allow-unused", "--count", "--distinct"],
-    )?;
-    f.expect_positional(
-        1..=1,
-        "DESIGN.json (a design file, or - for standard input)",
-    )?;
-    let sel = selection(&f)?;
-    let m = f
-        .count(
-            "--actuators",
-            1,
-            crate::design::limits::MAX_ACTUATORS,
-            "the number of actuators m",
-        )?
-        .ok_or_else(|| {
-            usage("--actuators: missing: give the number of actuators, e.g. --actuators 4")
-        })?;
-    let side = crate::design::limits::MAX_GRID_SIDE;
+pub fn run(a: &ExploreArgs, io: &mut Io<'_>) -> Outcome {
+    let sel = Selection::of(&a.selection);
     let opts = Options {
-        actuators: m,
-        allow_unused: f.has("--allow-unused"),
-        nx: f.count("--nx", 1, side, "the grid cells along x")?,
-        ny: f.count("--ny", 1, side, "the grid cells along y")?,
-        over: over(&f)?,
+        actuators: a.actuators,
+        allow_unused: a.allow_unused,
+        nx: a.nx,
+        ny: a.ny,
+        over: a.over,
     };
-    let threads = f.count("--threads", 1, 1024, "how many threads to use")?;
-    let design = read_design(&f.positional[0], io.stdin)?;
-    if f.has("--count") {
-        let e = explore::Enumeration::new(design.cable_count(), m, opts.allow_unused)?;
-        return write_json(
-            io.stdout,
-            &CountOut {
-                cables: e.cables(),
-                actuators: e.actuators(),
-                allow_unused: e.allow_unused(),
-                candidates: e.count(),
-            },
-            false,
-        );
+    let design = read_design(&a.design, io.stdin)?;
+    let e = Enumeration::new(design.cable_count(), a.actuators, a.allow_unused)?;
+    if a.count {
+        let out = CountOut {
+            cables: e.cables(),
+            actuators: e.actuators(),
+            allow_unused: e.allow_unused(),
+            candidates: e.count(),
+        };
+        return write_json(io.stdout, &out, false);
     }
-    let explorer = Explorer::new(&design, &opts)?;
-    let range = match f.value("--shard") {
-        Some(v) => {
-            let (i, n) = shard(v)?;
-            explorer.enumeration().shard(i, n)
-        }
-        None => 0..explorer.count(),
+    let range = match a.shard {
+        Some((i, n)) => e.shard(i, n),
+        None => 0..e.count(),
     };
-    let p = pool(threads)?;
-    let mut all = p.install(|| explorer.evaluate_range_parallel(range));
-    if f.has("--distinct") {
+    refuse_above_cap(&e, &range, a)?;
+    let from_flags = a.nx.is_some() || a.ny.is_some();
+    let explorer = Explorer::new(&design, &opts).map_err(|e| with_grid_flags(e, from_flags))?;
+    let p = pool(a.threads)?;
+    let mut all = progress::evaluate(&explorer, range, &p, a.progress, io)?;
+    if a.distinct {
         all = explore::distinct(all, explorer.cable_legs());
     }
     write_candidates(io.stdout, &sel.apply(all), sel.csv)
+}
+
+/// Refuses at once a run of more candidates than `--max-candidates`.
+fn refuse_above_cap(e: &Enumeration, range: &Range<u64>, a: &ExploreArgs) -> Outcome {
+    let n = range.end - range.start;
+    let cap = a.max_candidates as u64;
+    if n <= cap {
+        return Ok(());
+    }
+    let what = match a.shard {
+        Some((i, k)) => format!("shard {}/{k} holds {n} candidates", i + 1),
+        None => format!(
+            "{} cables and {} actuators give {n} candidates",
+            e.cables(),
+            e.actuators()
+        ),
+    };
+    let parts = n.div_ceil(cap);
+    Err(usage(format!(
+        "--max-candidates: {what}, more than the cap of {cap} a run: split the run with \
+         --shard I/N (N = {parts} or more; merge the parts with `cdpr merge`, whose --distinct \
+         DESIGN.json keeps one of each physically distinct design), use fewer cables or \
+         actuators, or raise --max-candidates"
+    )))
 }
 
 #[derive(Serialize)]
@@ -268,25 +181,11 @@ struct BenchOut {
 
 /// `cdpr bench-explore [--n 64] [--actuators 4] [--repeat 3] [--json]`: the explorer on
 /// fig3a's cables, one thread and then every core; best of `--repeat` runs.
-pub fn run_bench(args: &[String], io: &mut Io<'_>) -> Outcome {
-    let f = Flags::parse(
-        "bench-explore",
-        args,
-        &["--n", "--actuators", "--repeat", "--threads"],
-        &["--json"],
-    )?;
-    f.expect_positional(0..=0, "no arguments besides the options")?;
-    let n = f.count("--n", 1, 512, "the grid side")?.unwrap_or(64);
-    let m = f
-        .count("--actuators", 1, 8, "the number of actuators")?
-        .unwrap_or(4);
-    let runs = f
-        .count("--repeat", 1, 100, "how many timed runs")?
-        .unwrap_or(3);
-    let all_threads = match f.count("--threads", 1, 1024, "the threads of the parallel run")? {
-        Some(t) => t,
-        None => std::thread::available_parallelism().map_or(1, |t| t.get()),
-    };
+pub fn run_bench(a: &BenchExploreArgs, io: &mut Io<'_>) -> Outcome {
+    let (n, m, runs) = (a.n, a.actuators, a.repeat);
+    let all_threads = a
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |t| t.get()));
     let mut design = presets::fig3a();
     design.workspace.nx = n;
     design.workspace.ny = n;
@@ -326,7 +225,7 @@ pub fn run_bench(args: &[String], io: &mut Io<'_>) -> Outcome {
             candidate_poses_per_second: (count as f64 * (n * n) as f64) / eval.max(1e-12),
         });
     }
-    if f.has("--json") {
+    if a.json {
         return write_json(io.stdout, &figures, false);
     }
     for b in &figures {

@@ -2,19 +2,15 @@
 //! encoder as the page's Copy link button); `cdpr unlink LINK [--state]` reads a link (its
 //! fragment, with or without `#`, or a whole URL) back into a design file.
 
-use super::{Flags, Io, Outcome, printable, read_design, usage, write_json};
+use super::args::{LinkArgs, UnlinkArgs};
+use super::{Io, Outcome, printable, read_design, usage, write_json};
 use crate::link::{self, LinkState};
 
 /// `cdpr link DESIGN.json [--url BASE]`.
-pub fn run_link(args: &[String], io: &mut Io<'_>) -> Outcome {
-    let f = Flags::parse("link", args, &["--url"], &[])?;
-    f.expect_positional(
-        1..=1,
-        "DESIGN.json (a design file, or - for standard input)",
-    )?;
-    let design = read_design(&f.positional[0], io.stdin)?;
+pub fn run_link(args: &LinkArgs, io: &mut Io<'_>) -> Outcome {
+    let design = read_design(&args.design, io.stdin)?;
     let fragment = link::encode(&LinkState::of(design));
-    let base = f.value("--url").unwrap_or("");
+    let base = args.url.as_deref().unwrap_or("");
     if base.contains('#') {
         return Err(usage(format!(
             "--url: '{}' already has a fragment (#...): give the page's address without it",
@@ -26,11 +22,9 @@ pub fn run_link(args: &[String], io: &mut Io<'_>) -> Outcome {
 }
 
 /// `cdpr unlink LINK [--state]`.
-pub fn run_unlink(args: &[String], io: &mut Io<'_>) -> Outcome {
-    let f = Flags::parse("unlink", args, &[], &["--state"])?;
-    f.expect_positional(1..=1, "LINK (the #v1.... fragment or the whole address)")?;
-    let state = link::decode(&f.positional[0])?;
-    if f.has("--state") {
+pub fn run_unlink(args: &UnlinkArgs, io: &mut Io<'_>) -> Outcome {
+    let state = link::decode(&args.link)?;
+    if args.state {
         write_json(io.stdout, &state, false)
     } else {
         write_json(io.stdout, &state.design, false)

@@ -9,8 +9,9 @@
 //! `--distinct DESIGN.json` keeps one candidate of each physically distinct design (cables of
 //! the design with the same anchors are interchangeable), as `cdpr explore --distinct` does.
 
-use super::explore::{SELECTION_VALUED, selection, write_candidates};
-use super::{Failure, Flags, Io, Outcome, one_line, printable, usage};
+use super::args::MergeArgs;
+use super::explore::{Selection, write_candidates};
+use super::{Failure, Io, Outcome, Source, one_line, printable, read_capped, usage};
 use crate::explore::{self, Candidate, Filter};
 use std::io::Read;
 
@@ -18,37 +19,15 @@ use std::io::Read;
 pub const MAX_PART: u64 = 1 << 30;
 
 fn read_part(path: &str, stdin: &mut dyn Read) -> Result<Vec<Candidate>, Failure> {
-    let shown = printable(path);
-    let mut bytes = Vec::new();
-    let read = if path == "-" {
-        stdin.take(MAX_PART + 1).read_to_end(&mut bytes)
-    } else {
-        match std::fs::File::open(path) {
-            Ok(f) => f.take(MAX_PART + 1).read_to_end(&mut bytes),
-            Err(e) => {
-                return Err(usage(format!(
-                    "PART.json: cannot open '{shown}' ({}): give the output of a `cdpr explore` \
-                     run",
-                    one_line(&e.to_string())
-                )));
-            }
-        }
+    let source = Source {
+        name: "PART.json",
+        cap: MAX_PART,
+        remedy: "give the output of a `cdpr explore` run",
     };
-    if let Err(e) = read {
-        return Err(usage(format!(
-            "PART.json: cannot read '{shown}' ({})",
-            one_line(&e.to_string())
-        )));
-    }
-    if bytes.len() as u64 > MAX_PART {
-        return Err(usage(format!(
-            "PART.json: '{shown}' is larger than {} MiB",
-            MAX_PART >> 20
-        )));
-    }
+    let (bytes, shown) = read_capped(path, stdin, &source)?;
     let list: Vec<Candidate> = serde_json::from_slice(&bytes).map_err(|e| {
         usage(format!(
-            "PART.json: '{shown}' is not the JSON output of `cdpr explore` ({}); run explore \
+            "PART.json: {shown} is not the JSON output of `cdpr explore` ({}); run explore \
              without --csv",
             one_line(&e.to_string())
         ))
@@ -62,7 +41,7 @@ fn read_part(path: &str, stdin: &mut dyn Read) -> Result<Vec<Candidate>, Failure
             && (0.0..=1.0).contains(&c.global.wcw);
         if !ok {
             return Err(usage(format!(
-                "PART.json: candidate {} in '{shown}' is not a 0/1 transmission with a WCW ratio \
+                "PART.json: candidate {} in {shown} is not a 0/1 transmission with a WCW ratio \
                  in [0, 1]: give the unedited output of `cdpr explore`",
                 c.index
             )));
@@ -72,28 +51,20 @@ fn read_part(path: &str, stdin: &mut dyn Read) -> Result<Vec<Candidate>, Failure
 }
 
 /// `cdpr merge`.
-pub fn run(args: &[String], io: &mut Io<'_>) -> Outcome {
-    let mut valued = SELECTION_VALUED.to_vec();
-    valued.push("--distinct");
-    let f = Flags::parse("merge", args, &valued, &["--csv"])?;
-    if f.positional.is_empty() {
-        return Err(usage(
-            "arguments: missing PART.json: give the outputs of `cdpr explore --shard I/N` runs",
-        ));
-    }
-    if f.positional.iter().filter(|p| *p == "-").count() > 1 {
+pub fn run(args: &MergeArgs, io: &mut Io<'_>) -> Outcome {
+    if args.parts.iter().filter(|p| *p == "-").count() > 1 {
         return Err(usage(
             "arguments: - (standard input) given twice: give it at most once",
         ));
     }
-    let sel = selection(&f)?;
-    let mut parts = Vec::with_capacity(f.positional.len());
-    for p in &f.positional {
+    let sel = Selection::of(&args.selection);
+    let mut parts = Vec::with_capacity(args.parts.len());
+    for p in &args.parts {
         parts.push(read_part(p, io.stdin)?);
     }
     // everything of every part, deduplicated and checked; then the same selection as explore
     let mut all = explore::merge(parts, &sel.rank, &Filter::default(), None)?;
-    if let Some(path) = f.value("--distinct") {
+    if let Some(path) = &args.distinct {
         let design = super::read_design(path, io.stdin)?;
         let legs = explore::legs_of(&design);
         if let Some(c) = all.iter().find(|c| c.transmission[0].len() != legs.len()) {

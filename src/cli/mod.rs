@@ -7,15 +7,19 @@
 //!   that names the field or argument and says what to change.
 //! - 1: the output could not be written.
 //!
-//! Each subcommand lives in its own file with `pub fn run(args: &[String], io: &mut Io<'_>) ->
-//! Outcome`; [`run`] only dispatches. Helpers shared by subcommands: [`Flags`] (hand-written
-//! option parsing: `--name value`, `--name=value`, switches; `-` and negative numbers are
-//! positional), [`read_design`] (a path or `-` for standard input), [`write_json`].
+//! The arguments are declared and parsed with `clap` (`args`): every subcommand answers
+//! `--help`, and `cdpr help CMD` prints the same. Each subcommand lives in its own file with
+//! `pub fn run(args: &XArgs, io: &mut Io<'_>) -> Outcome`; [`run`] parses and dispatches.
+//! Helpers shared by subcommands: [`read_capped`] (a path or `-` for standard input, capped),
+//! [`read_design`], [`write_json`].
 
 use crate::design::Design;
 use crate::error::Error;
+use args::Command;
+use clap::error::ErrorKind;
 use std::io::{Read, Write};
 
+pub mod args;
 mod bench;
 mod eval;
 mod explore;
@@ -23,6 +27,7 @@ mod link;
 mod merge;
 mod pose;
 mod presets;
+mod progress;
 mod table1;
 
 /// The three streams of a command.
@@ -31,8 +36,10 @@ pub struct Io<'a> {
     pub stdin: &'a mut dyn Read,
     /// Standard output: the answer.
     pub stdout: &'a mut dyn Write,
-    /// Standard error: one line when the input is bad.
+    /// Standard error: one line when the input is bad; notes of long runs.
     pub stderr: &'a mut dyn Write,
+    /// Whether the process's standard error is a terminal (a progress bar may be drawn).
+    pub stderr_is_terminal: bool,
 }
 
 /// Why a subcommand stopped early.
@@ -65,47 +72,6 @@ pub fn usage(message: impl Into<String>) -> Failure {
     Failure::Input(Error::Usage(message.into()))
 }
 
-const USAGE: &str = "\
-cdpr: kinetostatic analysis of planar cable-driven parallel robots with a transmission matrix
-
-usage:
-  cdpr eval DESIGN.json [--nx N --ny N] [--maps] [--over wcw|grid]
-      global indices GDI, GSI, GSM, WCW over the workspace grid (JSON); --maps adds the
-      four maps (row-major, x fastest, from y_min; null where undefined); --over chooses the
-      poses GDI/GSI/GSM average over: wrench-closure poses (default, W of eq. 12) or the grid
-  cdpr pose DESIGN.json X Y [PHI]
-      every matrix and index at one pose (JSON); PHI (radians) only for a rigid platform,
-      default the workspace's phi
-  cdpr presets [--json]          list the built-in designs
-  cdpr preset NAME               print a built-in design as a design file
-  cdpr table1 [--json]           the paper's Table 1 beside ours, with the differences
-  cdpr bench [--n 512] [--preset ID] [--repeat 10] [--kernel K] [--json]
-      poses per second evaluating all four maps on an n x n grid, single-threaded;
-      K: portable, avx2 or avx512 (default: the widest this CPU runs)
-  cdpr link DESIGN.json [--url BASE]
-      the share-link fragment (#v1....) that opens the design on the page
-  cdpr unlink LINK [--state]     a link (fragment or whole address) back to a design file;
-      --state also gives the view (maps, compare partner, pose, embed flags)
-  cdpr explore DESIGN.json --actuators M [--rank R] [--top N] [--nx N --ny N]
-      [--min-gdi X] [--min-gsi X] [--min-gsm X] [--min-wcw X] [--pareto A,B] [--csv]
-      [--shard I/N] [--allow-unused] [--distinct] [--over wcw|grid] [--threads N] [--count]
-      every transmission matrix for the design's cables and M actuators (each cable on one
-      actuator, each actuator on at least one cable, once up to relabelling), ranked best
-      first (JSON, one candidate per line; --top 20 by default, 0 for all); R is gdi, gsi,
-      gsm, wcw or weights such as gdi=1,wcw=0.5; --shard evaluates the I-th of N slices
-      (I from 1); --distinct keeps one of each physically distinct design (cables with the
-      same anchors are interchangeable); --count only prints how many candidates there are
-  cdpr merge PART.json... [--rank R] [--top N] [--min-* X] [--pareto A,B] [--csv]
-      [--distinct DESIGN.json]
-      merges the outputs of explore --shard runs into one ranked list
-  cdpr bench-explore [--n 64] [--actuators 4] [--repeat 3] [--json]
-      seconds to evaluate every candidate for fig3a's 8 cables, 1 thread and all cores
-  cdpr help                      this text
-
-DESIGN.json may be - to read the design from standard input.
-exit status: 0 done, 2 bad input (one line on standard error naming the field), 1 output failed
-";
-
 /// Runs the `cdpr` command with `args` (without the program name); returns the exit status.
 pub fn run(
     args: &[String],
@@ -113,41 +79,80 @@ pub fn run(
     stdout: &mut dyn Write,
     stderr: &mut dyn Write,
 ) -> i32 {
+    run_with(args, stdin, stdout, stderr, false)
+}
+
+/// As [`run`]; `stderr_is_terminal` lets long runs draw a progress bar on the process's
+/// standard error instead of writing a few plain lines to `stderr`.
+pub fn run_with(
+    args: &[String],
+    stdin: &mut dyn Read,
+    stdout: &mut dyn Write,
+    stderr: &mut dyn Write,
+    stderr_is_terminal: bool,
+) -> i32 {
     let mut io = Io {
         stdin,
         stdout,
         stderr,
+        stderr_is_terminal,
     };
-    let Some(cmd) = args.first() else {
-        return report(
-            io.stderr,
-            Err(usage(
-                "command: none given: use one of eval, pose, presets, preset, table1, bench, \
-                 link, unlink, explore, merge, bench-explore, help",
-            )),
-        );
-    };
-    let rest = &args[1..];
-    let outcome = match cmd.as_str() {
-        "eval" => eval::run(rest, &mut io),
-        "pose" => pose::run(rest, &mut io),
-        "presets" => presets::run_list(rest, &mut io),
-        "preset" => presets::run_one(rest, &mut io),
-        "table1" => table1::run(rest, &mut io),
-        "bench" => bench::run(rest, &mut io),
-        "help" | "--help" | "-h" => io.stdout.write_all(USAGE.as_bytes()).map_err(Failure::from),
-        "link" => link::run_link(rest, &mut io),
-        "unlink" => link::run_unlink(rest, &mut io),
-        "explore" => explore::run(rest, &mut io),
-        "merge" => merge::run(rest, &mut io),
-        "bench-explore" => explore::run_bench(rest, &mut io),
-        other => Err(usage(format!(
-            "command: unknown command '{}': use one of eval, pose, presets, preset, table1, \
-             bench, link, unlink, explore, merge, bench-explore, help",
-            printable(other)
-        ))),
+    let outcome = match parse(args) {
+        Ok(Parsed::Run(cli)) => dispatch(cli.command, &mut io),
+        Ok(Parsed::Help(text)) => io.stdout.write_all(text.as_bytes()).map_err(Failure::from),
+        Err(line) => Err(usage(line)),
     };
     report(io.stderr, outcome)
+}
+
+/// What the arguments ask for.
+enum Parsed {
+    /// A subcommand to run.
+    Run(Box<args::Cli>),
+    /// `help`, `--help`: the text to print.
+    Help(String),
+}
+
+/// Parses the arguments with `clap`; a usage error is one line.
+fn parse(args: &[String]) -> std::result::Result<Parsed, String> {
+    use clap::Parser;
+    if args.is_empty() {
+        return Err(format!(
+            "command: none given: use one of {} (see cdpr help)",
+            args::command_names()
+        ));
+    }
+    let argv = std::iter::once("cdpr".to_string()).chain(args.iter().cloned());
+    match args::Cli::try_parse_from(argv) {
+        Ok(cli) => Ok(Parsed::Run(Box::new(cli))),
+        Err(e) if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) => {
+            Ok(Parsed::Help(e.render().to_string()))
+        }
+        Err(e) => {
+            use clap::CommandFactory;
+            let typed = args[0].as_str();
+            let known = args::Cli::command()
+                .get_subcommands()
+                .any(|c| c.get_name() == typed);
+            Err(args::error_line(&e, known.then_some(typed)))
+        }
+    }
+}
+
+fn dispatch(command: Command, io: &mut Io<'_>) -> Outcome {
+    match command {
+        Command::Eval(a) => eval::run(&a, io),
+        Command::Pose(a) => pose::run(&a, io),
+        Command::Presets(a) => presets::run_list(&a, io),
+        Command::Preset(a) => presets::run_one(&a, io),
+        Command::Table1(a) => table1::run(&a, io),
+        Command::Bench(a) => bench::run(&a, io),
+        Command::Link(a) => link::run_link(&a, io),
+        Command::Unlink(a) => link::run_unlink(&a, io),
+        Command::Explore(a) => explore::run(&a, io),
+        Command::Merge(a) => merge::run(&a, io),
+        Command::BenchExplore(a) => explore::run_bench(&a, io),
+    }
 }
 
 /// Maps an outcome to the exit status, writing the one line for bad input.
@@ -188,137 +193,41 @@ pub fn printable(s: &str) -> String {
     }
 }
 
-/// Parsed options of one subcommand.
-#[derive(Debug, Default)]
-pub struct Flags {
-    /// Arguments that are not options, in order.
-    pub positional: Vec<String>,
-    values: Vec<(&'static str, String)>,
-    switches: Vec<&'static str>,
-}
-
-impl Flags {
-    /// Parses `args` for `command`: `valued` options take a value (`--n 5` or `--n=5`),
-    /// `switches` take none. Anything else starting with `--` is an error naming it.
-    pub fn parse(
-        command: &str,
-        args: &[String],
-        valued: &[&'static str],
-        switches: &[&'static str],
-    ) -> std::result::Result<Flags, Failure> {
-        let mut f = Flags::default();
-        let mut it = args.iter();
-        while let Some(a) = it.next() {
-            if !a.starts_with("--") {
-                f.positional.push(a.clone());
-                continue;
-            }
-            let (name, inline) = match a.split_once('=') {
-                Some((n, v)) => (n, Some(v.to_string())),
-                None => (a.as_str(), None),
-            };
-            if let Some(&v) = valued.iter().find(|&&v| v == name) {
-                let value = match inline {
-                    Some(x) => x,
-                    None => it
-                        .next()
-                        .cloned()
-                        .ok_or_else(|| usage(format!("{v}: needs a value: write {v} VALUE")))?,
-                };
-                f.values.retain(|(n, _)| *n != v);
-                f.values.push((v, value));
-            } else if let Some(&s) = switches.iter().find(|&&s| s == name) {
-                if inline.is_some() {
-                    return Err(usage(format!("{s}: takes no value: write just {s}")));
-                }
-                f.switches.push(s);
-            } else {
-                let known: Vec<&str> = valued.iter().chain(switches).copied().collect();
-                return Err(usage(format!(
-                    "{}: unknown option for `cdpr {command}`: {}",
-                    printable(name),
-                    if known.is_empty() {
-                        "it takes none".to_string()
-                    } else {
-                        format!("use {}", known.join(", "))
-                    }
-                )));
-            }
-        }
-        Ok(f)
-    }
-
-    /// The value of a valued option, if given.
-    pub fn value(&self, name: &str) -> Option<&str> {
-        self.values
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map(|(_, v)| v.as_str())
-    }
-
-    /// Whether a switch was given.
-    pub fn has(&self, name: &str) -> bool {
-        self.switches.contains(&name)
-    }
-
-    /// A whole-number option in `lo..=hi`, or `default` when absent.
-    pub fn count(
-        &self,
-        name: &str,
-        lo: usize,
-        hi: usize,
-        what: &str,
-    ) -> std::result::Result<Option<usize>, Failure> {
-        let Some(v) = self.value(name) else {
-            return Ok(None);
-        };
-        match v.trim().parse::<usize>() {
-            Ok(n) if (lo..=hi).contains(&n) => Ok(Some(n)),
-            _ => Err(usage(format!(
-                "{name}: '{}' is not a whole number from {lo} to {hi}: give {what}",
-                printable(v)
-            ))),
-        }
-    }
-
-    /// Exactly `n` positional arguments, else an error naming what is expected.
-    pub fn expect_positional(&self, n: std::ops::RangeInclusive<usize>, expected: &str) -> Outcome {
-        let k = self.positional.len();
-        if n.contains(&k) {
-            Ok(())
-        } else if k < *n.start() {
-            Err(usage(format!("arguments: missing {expected}")))
-        } else {
-            Err(usage(format!(
-                "arguments: unexpected '{}': expected {expected}",
-                printable(&self.positional[*n.end()])
-            )))
-        }
-    }
-}
-
 /// Largest design file read, bytes.
 pub const MAX_INPUT: u64 = 16 << 20;
 
-/// Reads and validates a design from `path`, or from standard input when `path` is `-`.
-pub fn read_design(path: &str, stdin: &mut dyn Read) -> std::result::Result<Design, Failure> {
+/// What a file argument is, for [`read_capped`]'s messages.
+pub struct Source<'a> {
+    /// The argument's name, e.g. `DESIGN.json`.
+    pub name: &'a str,
+    /// Largest size read, bytes.
+    pub cap: u64,
+    /// What to give instead, e.g. "give the path of a design file".
+    pub remedy: &'a str,
+}
+
+/// The bytes of `path`, or of standard input when `path` is `-`, at most `source.cap` of them;
+/// with what the file is called in messages ("standard input" or the quoted path).
+pub fn read_capped(
+    path: &str,
+    stdin: &mut dyn Read,
+    source: &Source<'_>,
+) -> std::result::Result<(Vec<u8>, String), Failure> {
+    let Source { name, cap, remedy } = *source;
     let mut bytes = Vec::new();
     let (what, read) = if path == "-" {
-        (
-            "standard input".to_string(),
-            stdin.take(MAX_INPUT + 1).read_to_end(&mut bytes),
-        )
+        let r = stdin.take(cap + 1).read_to_end(&mut bytes);
+        ("standard input".to_string(), r)
     } else {
-        let shown = printable(path);
+        let shown = format!("'{}'", printable(path));
         match std::fs::File::open(path) {
-            Ok(f) => (
-                format!("'{shown}'"),
-                f.take(MAX_INPUT + 1).read_to_end(&mut bytes),
-            ),
+            Ok(f) => {
+                let r = f.take(cap + 1).read_to_end(&mut bytes);
+                (shown, r)
+            }
             Err(e) => {
                 return Err(usage(format!(
-                    "DESIGN.json: cannot open '{shown}' ({}): give the path of a design file, \
-                     or - to read standard input",
+                    "{name}: cannot open {shown} ({}): {remedy}",
                     one_line(&e.to_string())
                 )));
             }
@@ -326,16 +235,27 @@ pub fn read_design(path: &str, stdin: &mut dyn Read) -> std::result::Result<Desi
     };
     if let Err(e) = read {
         return Err(usage(format!(
-            "DESIGN.json: cannot read {what} ({}): give a readable design file",
+            "{name}: cannot read {what} ({}): {remedy}",
             one_line(&e.to_string())
         )));
     }
-    if bytes.len() as u64 > MAX_INPUT {
+    if bytes.len() as u64 > cap {
         return Err(usage(format!(
-            "DESIGN.json: {what} is larger than {} MiB: a design file is a few kilobytes",
-            MAX_INPUT >> 20
+            "{name}: {what} is larger than {} MiB: {remedy}",
+            cap >> 20
         )));
     }
+    Ok((bytes, what))
+}
+
+/// Reads and validates a design from `path`, or from standard input when `path` is `-`.
+pub fn read_design(path: &str, stdin: &mut dyn Read) -> std::result::Result<Design, Failure> {
+    let source = Source {
+        name: "DESIGN.json",
+        cap: MAX_INPUT,
+        remedy: "give a design file of a few kilobytes (its path, or - to read standard input)",
+    };
+    let (bytes, what) = read_capped(path, stdin, &source)?;
     let text = String::from_utf8(bytes).map_err(|_| {
         usage(format!(
             "DESIGN.json: {what} is not UTF-8 text: save the design file as UTF-8 JSON"
@@ -347,8 +267,33 @@ pub fn read_design(path: &str, stdin: &mut dyn Read) -> std::result::Result<Desi
              \"transmission\": [...], \"workspace\": {...}} (see `cdpr preset fig3a`)",
         ));
     }
-    let design = Design::from_json(&text).map_err(Failure::Input)?;
-    Ok(design)
+    Design::from_json(&text).map_err(Failure::Input)
+}
+
+/// A core error in the command line's words: a grid too large for a cap names `--nx`/`--ny`
+/// when the error's field is `workspace.nx` or `workspace.ny` and the grid came from them.
+pub fn with_grid_flags(e: Error, from_flags: bool) -> Failure {
+    match e.field_name() {
+        Some(f @ ("workspace.nx" | "workspace.ny")) if from_flags => {
+            let field = f.to_string();
+            Failure::Input(Error::field(
+                field,
+                format!(
+                    "{} (on the command line: lower --nx or --ny)",
+                    message_of(&e)
+                ),
+            ))
+        }
+        _ => Failure::Input(e),
+    }
+}
+
+/// The message of an error without its field.
+fn message_of(e: &Error) -> String {
+    match e {
+        Error::Field { message, .. } => message.clone(),
+        other => other.to_string(),
+    }
 }
 
 /// Writes `value` as JSON (pretty unless `compact`) and a newline.
@@ -368,13 +313,32 @@ pub fn write_json<T: serde::Serialize + ?Sized>(
     Ok(())
 }
 
-/// Parses a pose coordinate typed on the command line.
-pub fn number(name: &str, s: &str, what: &str) -> std::result::Result<f64, Failure> {
-    match s.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && v.abs() <= crate::design::limits::MAX_COORDINATE => Ok(v),
-        _ => Err(usage(format!(
-            "{name}: '{}' is not a usable number: give {what}",
-            printable(s)
-        ))),
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_grid_cap_gets_the_flags_wording_only_from_the_flags() {
+        let e = Error::field(
+            "workspace.nx",
+            "4096 x 4096 poses is more than the cap: lower nx",
+        );
+        let Failure::Input(with) = with_grid_flags(e.clone(), true) else {
+            panic!("not an input error");
+        };
+        assert_eq!(with.field_name(), Some("workspace.nx"));
+        assert!(
+            with.to_string()
+                .ends_with("(on the command line: lower --nx or --ny)")
+        );
+        let Failure::Input(without) = with_grid_flags(e.clone(), false) else {
+            panic!("not an input error");
+        };
+        assert_eq!(without, e);
+        let other = Error::field("cables[0].base", "x");
+        let Failure::Input(o) = with_grid_flags(other.clone(), true) else {
+            panic!("not an input error");
+        };
+        assert_eq!(o, other);
     }
 }

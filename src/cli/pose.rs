@@ -1,6 +1,7 @@
 //! `cdpr pose DESIGN.json X Y [PHI]`: every matrix and index at one pose.
 
-use super::{Flags, Io, Outcome, number, read_design, usage, write_json};
+use super::args::PoseArgs;
+use super::{Io, Outcome, read_design, usage, write_json};
 use crate::design::Platform;
 use crate::robot::Robot;
 use nalgebra::DMatrix;
@@ -40,20 +41,10 @@ fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
     m.row_iter().map(|r| r.iter().copied().collect()).collect()
 }
 
-pub fn run(args: &[String], io: &mut Io<'_>) -> Outcome {
-    let f = Flags::parse("pose", args, &[], &[])?;
-    f.expect_positional(
-        3..=4,
-        "DESIGN.json (or -), X and Y in metres, and PHI for a rigid platform",
-    )?;
-    let p = &f.positional;
-    let x = number("X", &p[1], "the platform's x in metres")?;
-    let y = number("Y", &p[2], "the platform's y in metres")?;
-    let phi = p
-        .get(3)
-        .map(|s| number("PHI", s, "the platform's orientation in radians"))
-        .transpose()?;
-    let design = read_design(&p[0], io.stdin)?;
+/// `cdpr pose`.
+pub fn run(args: &PoseArgs, io: &mut Io<'_>) -> Outcome {
+    let (x, y, phi) = (args.x, args.y, args.phi);
+    let design = read_design(&args.design, io.stdin)?;
     let phi = match (design.platform, phi) {
         (Platform::Point, Some(_)) => {
             return Err(usage(

@@ -1,7 +1,8 @@
 //! `cdpr presets [--json]` lists the built-in designs; `cdpr preset NAME` prints one as a
 //! design file.
 
-use super::{Flags, Io, Outcome, printable, usage, write_json};
+use super::args::{JsonArg, PresetArgs};
+use super::{Io, Outcome, printable, usage, write_json};
 use crate::presets;
 use serde::Serialize;
 
@@ -14,11 +15,10 @@ struct Entry<'a> {
     actuators: usize,
 }
 
-pub fn run_list(args: &[String], io: &mut Io<'_>) -> Outcome {
-    let f = Flags::parse("presets", args, &[], &["--json"])?;
-    f.expect_positional(0..=0, "no arguments")?;
+/// `cdpr presets`.
+pub fn run_list(args: &JsonArg, io: &mut Io<'_>) -> Outcome {
     let all = presets::all();
-    if f.has("--json") {
+    if args.json {
         let list: Vec<Entry> = all
             .iter()
             .map(|p| Entry {
@@ -57,10 +57,9 @@ pub fn ids() -> String {
         .join(", ")
 }
 
-pub fn run_one(args: &[String], io: &mut Io<'_>) -> Outcome {
-    let f = Flags::parse("preset", args, &[], &[])?;
-    f.expect_positional(1..=1, "one preset NAME (see `cdpr presets`)")?;
-    let name = &f.positional[0];
+/// `cdpr preset` (the name was checked by the argument parser).
+pub fn run_one(args: &PresetArgs, io: &mut Io<'_>) -> Outcome {
+    let name = &args.name;
     let Some(d) = presets::get(name) else {
         return Err(usage(format!(
             "NAME: there is no preset '{}': use one of {}",

@@ -3,7 +3,8 @@
 //! Ours: each preset on its 101 x 101 grid of cell centres over [0, 1] x [0, 1] m, E S = 1 N,
 //! GDI/GSI/GSM averaged over the wrench-closure poses (the default of `cdpr eval`).
 
-use super::{Flags, Io, Outcome, write_json};
+use super::args::JsonArg;
+use super::{Io, Outcome, write_json};
 use crate::grid::{self, AverageOver, Grid};
 use crate::presets::{self, TABLE1};
 use crate::robot::Robot;
@@ -52,9 +53,8 @@ pub fn ours(id: &str) -> [Option<f64>; 4] {
     [g.gdi, g.gsi, g.gsm, Some(g.wcw)]
 }
 
-pub fn run(args: &[String], io: &mut Io<'_>) -> Outcome {
-    let f = Flags::parse("table1", args, &[], &["--json"])?;
-    f.expect_positional(0..=0, "no arguments")?;
+/// `cdpr table1`.
+pub fn run(args: &JsonArg, io: &mut Io<'_>) -> Outcome {
     let rows: Vec<Row> = TABLE1
         .iter()
         .map(|t| {
@@ -70,7 +70,7 @@ pub fn run(args: &[String], io: &mut Io<'_>) -> Outcome {
             }
         })
         .collect();
-    if f.has("--json") {
+    if args.json {
         return write_json(io.stdout, &rows, false);
     }
     let out = &mut *io.stdout;
