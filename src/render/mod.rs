@@ -161,9 +161,9 @@ pub(crate) fn format_tick(v: f64, decimals: usize) -> String {
     }
 }
 
-/// Draws a polyline (pixel coordinates) as dashes of `on` px separated by `off` px, the dash
-/// phase carried across vertices so that a contour made of many short segments still reads as
-/// one evenly dashed line.
+/// Draws a polyline (pixel coordinates) as dashes of `on` px separated by `off` px with
+/// plotters' [`DashedPathElement`], which carries the dash phase across vertices, so that a
+/// contour made of many short segments still reads as one evenly dashed line.
 pub(crate) fn dashed_polyline<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     points: &[(f64, f64)],
@@ -171,44 +171,16 @@ pub(crate) fn dashed_polyline<DB: DrawingBackend>(
     off: f64,
     style: ShapeStyle,
 ) -> DrawResult<DB> {
-    let period = on + off;
-    let mut phase = 0.0f64; // distance travelled within the current period
-    let mut dash: Vec<(i32, i32)> = Vec::new();
-    let px = |p: (f64, f64)| (p.0.round() as i32, p.1.round() as i32);
-    for w in points.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let len = (b.0 - a.0).hypot(b.1 - a.1);
-        if len == 0.0 {
-            continue;
-        }
-        let at = |s: f64| (a.0 + (b.0 - a.0) * s / len, a.1 + (b.1 - a.1) * s / len);
-        let mut s = 0.0;
-        while s < len {
-            if phase < on {
-                if dash.is_empty() {
-                    dash.push(px(at(s)));
-                }
-                let step = (on - phase).min(len - s);
-                s += step;
-                phase += step;
-                dash.push(px(at(s)));
-                if phase >= on {
-                    root.draw(&PathElement::new(std::mem::take(&mut dash), style))?;
-                }
-            } else {
-                let step = (period - phase).min(len - s);
-                s += step;
-                phase += step;
-                if phase >= period {
-                    phase = 0.0;
-                }
-            }
-        }
-    }
-    if dash.len() > 1 {
-        root.draw(&PathElement::new(dash, style))?;
-    }
-    Ok(())
+    let px: Vec<(i32, i32)> = points
+        .iter()
+        .map(|p| (p.0.round() as i32, p.1.round() as i32))
+        .collect();
+    root.draw(&plotters::element::DashedPathElement::new(
+        px,
+        on.round().max(1.0),
+        off.round().max(1.0),
+        style,
+    ))
 }
 
 /// An RGB image (3 bytes a pixel) drawn with the backend's `blit_bitmap`.

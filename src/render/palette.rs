@@ -3,7 +3,9 @@
 //! The first eight follow the Okabe-Ito colour-blind-safe set (without its black and yellow,
 //! which do not read as cable colours on white), darkened where needed to stay visible as a
 //! 2 px line; four more hues make twelve distinct colours. Beyond twelve the hues go on
-//! round the colour wheel by the golden angle.
+//! round the colour wheel by the golden angle (plotters' `HSLColor` converts them).
+
+use plotters::style::Color;
 
 /// The twelve base colours, in actuator order.
 const BASE: [(u8, u8, u8); 12] = [
@@ -28,30 +30,14 @@ pub fn actuator_rgb(i: usize) -> (u8, u8, u8) {
     }
     // Golden-angle hues at a fixed mid lightness and saturation.
     let h = ((i - BASE.len()) as f64 * 137.507_764 + 20.0) % 360.0;
-    hsl_to_rgb(h, 0.65, 0.42)
+    let c = plotters::style::HSLColor(h / 360.0, 0.65, 0.42).to_backend_color();
+    c.rgb
 }
 
 /// The colour of actuator `i` as CSS `#rrggbb`.
 pub fn actuator_css(i: usize) -> String {
     let (r, g, b) = actuator_rgb(i);
     format!("#{r:02x}{g:02x}{b:02x}")
-}
-
-fn hsl_to_rgb(h: f64, s: f64, l: f64) -> (u8, u8, u8) {
-    let c = (1.0 - (2.0 * l - 1.0).abs()) * s;
-    let hp = h / 60.0;
-    let x = c * (1.0 - (hp % 2.0 - 1.0).abs());
-    let (r, g, b) = match hp as u32 {
-        0 => (c, x, 0.0),
-        1 => (x, c, 0.0),
-        2 => (0.0, c, x),
-        3 => (0.0, x, c),
-        4 => (x, 0.0, c),
-        _ => (c, 0.0, x),
-    };
-    let m = l - c / 2.0;
-    let q = |v: f64| ((v + m) * 255.0).round().clamp(0.0, 255.0) as u8;
-    (q(r), q(g), q(b))
 }
 
 #[cfg(test)]
@@ -66,9 +52,13 @@ mod tests {
     }
 
     #[test]
-    fn hsl_primaries() {
-        assert_eq!(hsl_to_rgb(0.0, 1.0, 0.5), (255, 0, 0));
-        assert_eq!(hsl_to_rgb(120.0, 1.0, 0.5), (0, 255, 0));
-        assert_eq!(hsl_to_rgb(240.0, 1.0, 0.5), (0, 0, 255));
+    fn beyond_twelve_the_hues_go_round_the_wheel() {
+        // Actuator 12 has hue 20 degrees at S = 0.65, L = 0.42: C = (1 - |2L - 1|) S = 0.546,
+        // so R = L + C / 2 = 0.693, B = L - C / 2 = 0.147 and G = B + C (20 / 60) = 0.329,
+        // i.e. (177, 84, 37) after rounding.
+        assert_eq!(actuator_rgb(12), (177, 84, 37));
+        // 137.5 degrees further on, actuator 13 is a green-blue with G the largest channel.
+        let (r, g, b) = actuator_rgb(13);
+        assert!(g > r && g > b, "{:?}", (r, g, b));
     }
 }
