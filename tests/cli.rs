@@ -249,7 +249,10 @@ fn presets_preset_table1_bench_help() {
     assert!(out.contains("cdpr eval DESIGN.json"));
 }
 
-/// Bad input of every kind: status 2, one line, naming the field or argument.
+/// A change made to a design file's JSON.
+type Edit = fn(&mut Value);
+
+/// A bad design file of every kind: status 2, one line, naming the field.
 #[test]
 fn bad_input_exits_2_with_one_line_naming_the_field() {
     let p = preset_json("fig4a");
@@ -269,111 +272,57 @@ fn bad_input_exits_2_with_one_line_naming_the_field() {
         assert_ne!(text, p);
         assert_bad(&eval, text.as_bytes(), "cables[0].base[0]");
     }
-    assert_bad(
-        &eval,
-        edit(&|v| v["colour"] = "red".into()).as_bytes(),
-        "colour",
-    );
-    assert_bad(
-        &eval,
-        edit(&|v| v["workspace"]["nz"] = 3.into()).as_bytes(),
-        "workspace.nz",
-    );
-    assert_bad(
-        &eval,
-        edit(&|v| v["cables"][1]["tension"] = 3.into()).as_bytes(),
-        "cables[1].tension",
-    );
-    assert_bad(
-        &eval,
-        edit(&|v| v["transmission"][0] = Value::Array(vec![])).as_bytes(),
-        "transmission[0]",
-    );
-    assert_bad(
-        &eval,
-        edit(&|v| v["transmission"][1] = serde_json::json!([0, 0, 0])).as_bytes(),
-        "transmission[1]",
-    );
-    assert_bad(
-        &eval,
-        edit(&|v| v["transmission"][2][2] = 7.into()).as_bytes(),
-        "transmission[2][2]",
-    );
-    assert_bad(
-        &eval,
-        edit(&|v| v["transmission"] = Value::Array(vec![])).as_bytes(),
-        "transmission",
-    );
-    assert_bad(
-        &eval,
-        edit(&|v| v["workspace"]["nx"] = 100000.into()).as_bytes(),
-        "workspace.nx",
-    );
-    assert_bad(
-        &eval,
-        edit(&|v| v["workspace"]["ny"] = 0.into()).as_bytes(),
-        "workspace.ny",
-    );
-    assert_bad(
-        &eval,
-        edit(&|v| v["workspace"]["nx"] = (-3).into()).as_bytes(),
-        "workspace.nx",
-    );
-    assert_bad(
-        &eval,
-        edit(&|v| v["workspace"]["nx"] = 2.5.into()).as_bytes(),
-        "workspace.nx",
-    );
-    assert_bad(
-        &eval,
-        edit(&|v| v["workspace"]["x"] = serde_json::json!([1, 0])).as_bytes(),
-        "workspace.x",
-    );
-    assert_bad(
-        &eval,
-        edit(&|v| v["workspace"]["y"] = serde_json::json!([0, 1e300])).as_bytes(),
-        "workspace.y[1]",
-    );
-    assert_bad(
-        &eval,
-        edit(&|v| v["axial_stiffness"] = (-1).into()).as_bytes(),
-        "axial_stiffness",
-    );
-    assert_bad(
-        &eval,
-        edit(&|v| v["axial_stiffness"] = "x".into()).as_bytes(),
-        "axial_stiffness",
-    );
-    assert_bad(
-        &eval,
-        edit(&|v| v["axial_stiffness"] = serde_json::json!([1, 2])).as_bytes(),
-        "axial_stiffness",
-    );
-    assert_bad(
-        &eval,
-        edit(&|v| v["platform"] = "triangle".into()).as_bytes(),
-        "platform",
-    );
-    assert_bad(
-        &eval,
-        edit(&|v| v["cables"][2]["base"] = serde_json::json!([1])).as_bytes(),
-        "cables[2].base",
-    );
-    assert_bad(
-        &eval,
-        edit(&|v| v["cables"][0]["platform"] = serde_json::json!([0.1, 0])).as_bytes(),
-        "cables[0].platform",
-    );
-    assert_bad(
-        &eval,
-        edit(&|v| v["cables"] = Value::Array(vec![])).as_bytes(),
-        "cables",
-    );
-    assert_bad(
-        &eval,
-        edit(&|v| v["name"] = "x".repeat(500).into()).as_bytes(),
-        "name",
-    );
+    // one field edited: the message names it
+    let edits: [(Edit, &str); 21] = [
+        (|v| v["colour"] = "red".into(), "colour"),
+        (|v| v["workspace"]["nz"] = 3.into(), "workspace.nz"),
+        (
+            |v| v["cables"][1]["tension"] = 3.into(),
+            "cables[1].tension",
+        ),
+        (
+            |v| v["transmission"][0] = Value::Array(vec![]),
+            "transmission[0]",
+        ),
+        (
+            |v| v["transmission"][1] = serde_json::json!([0, 0, 0]),
+            "transmission[1]",
+        ),
+        (|v| v["transmission"][2][2] = 7.into(), "transmission[2][2]"),
+        (|v| v["transmission"] = Value::Array(vec![]), "transmission"),
+        (|v| v["workspace"]["nx"] = 100000.into(), "workspace.nx"),
+        (|v| v["workspace"]["ny"] = 0.into(), "workspace.ny"),
+        (|v| v["workspace"]["nx"] = (-3).into(), "workspace.nx"),
+        (|v| v["workspace"]["nx"] = 2.5.into(), "workspace.nx"),
+        (
+            |v| v["workspace"]["x"] = serde_json::json!([1, 0]),
+            "workspace.x",
+        ),
+        (
+            |v| v["workspace"]["y"] = serde_json::json!([0, 1e300]),
+            "workspace.y[1]",
+        ),
+        (|v| v["axial_stiffness"] = (-1).into(), "axial_stiffness"),
+        (|v| v["axial_stiffness"] = "x".into(), "axial_stiffness"),
+        (
+            |v| v["axial_stiffness"] = serde_json::json!([1, 2]),
+            "axial_stiffness",
+        ),
+        (|v| v["platform"] = "triangle".into(), "platform"),
+        (
+            |v| v["cables"][2]["base"] = serde_json::json!([1]),
+            "cables[2].base",
+        ),
+        (
+            |v| v["cables"][0]["platform"] = serde_json::json!([0.1, 0]),
+            "cables[0].platform",
+        ),
+        (|v| v["cables"] = Value::Array(vec![]), "cables"),
+        (|v| v["name"] = "x".repeat(500).into(), "name"),
+    ];
+    for (change, field) in edits {
+        assert_bad(&eval, edit(&change).as_bytes(), field);
+    }
     assert_bad(
         &eval,
         edit(&|v| {
@@ -392,7 +341,12 @@ fn bad_input_exits_2_with_one_line_naming_the_field() {
     assert_bad(&eval, format!("{p} {{}}").as_bytes(), "design file");
     assert_bad(&eval, b"\xff\xfe{}", "DESIGN.json");
     assert_bad(&["eval", "/no/such/design.json"], b"", "DESIGN.json");
-    // arguments
+}
+
+/// Bad arguments: status 2, one line, naming the argument.
+#[test]
+fn bad_arguments_exit_2_with_one_line_naming_the_argument() {
+    let p = preset_json("fig4a");
     let pb = p.as_bytes();
     assert_bad(&["eval", "-", "--nx", "0"], pb, "--nx");
     assert_bad(&["eval", "-", "--nx", "ten"], pb, "--nx");

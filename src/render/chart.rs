@@ -8,14 +8,14 @@
 //! [`MapLayout::to_pose`]`(px + 0.5, py + 0.5)`.
 
 use super::colormap::Colormap;
+use super::contour::chain_segments;
 use super::{
-    DrawResult, GREY, INK, RgbImage, Shift, Tick, bold_style, dashed_polyline, format_tick,
-    nice_ticks, text_style, x_tick, y_tick,
+    Axis, DrawResult, GREY, INK, RgbImage, Shift, Tick, bold_style, dashed_polyline, format_tick,
+    nice_ticks, plane_map, stroke, text_style, tick,
 };
 use crate::grid::Grid;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
-use std::collections::HashMap;
 
 /// A rectangle in pixels: left, top, width, height.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -38,6 +38,13 @@ impl Rect {
     /// One past the bottom edge.
     pub fn bottom(&self) -> i32 {
         self.y + self.h
+    }
+    /// Its columns (left to right edge) and rows (top to bottom edge), as [x, y] intervals.
+    pub(crate) fn spans(&self) -> [[f64; 2]; 2] {
+        [
+            [self.x as f64, self.right() as f64],
+            [self.y as f64, self.bottom() as f64],
+        ]
     }
     /// Whether (px, py) lies inside.
     pub fn contains(&self, px: f64, py: f64) -> bool {
@@ -79,6 +86,11 @@ pub struct MapFrame<'a> {
     pub cmap: Colormap,
     /// Unit or symbol shown above the colour bar ("" for none).
     pub unit: &'a str,
+}
+
+/// The grid from its left to its right edge and from its top (y_max) to its bottom.
+fn grid_spans(grid: &Grid) -> [[f64; 2]; 2] {
+    [grid.x, [grid.y[1], grid.y[0]]]
 }
 
 /// Margins around the plot at scale 1, CSS px: left (y ticks and label), right (colour bar
@@ -169,22 +181,12 @@ impl MapLayout {
         if !self.plot.contains(px, py) {
             return None;
         }
-        let p = &self.plot;
-        let fx = (px - p.x as f64) / p.w as f64;
-        let fy = (py - p.y as f64) / p.h as f64;
-        Some((
-            grid.x[0] + fx * (grid.x[1] - grid.x[0]),
-            grid.y[1] - fy * (grid.y[1] - grid.y[0]),
-        ))
+        Some(plane_map((px, py), self.plot.spans(), grid_spans(grid)))
     }
 
     /// The pixel of pose (x, y) in metres (the plot's left edge is x_min, its top edge y_max).
     pub fn to_px(&self, x: f64, y: f64, grid: &Grid) -> (f64, f64) {
-        let p = &self.plot;
-        (
-            p.x as f64 + (x - grid.x[0]) / (grid.x[1] - grid.x[0]) * p.w as f64,
-            p.y as f64 + (grid.y[1] - y) / (grid.y[1] - grid.y[0]) * p.h as f64,
-        )
+        plane_map((x, y), grid_spans(grid), self.plot.spans())
     }
 
     fn font(&self, base: f64) -> f64 {
@@ -204,11 +206,7 @@ pub fn draw_map_frame<DB: DrawingBackend>(
     let s = layout.scale;
     let p = layout.plot;
     let g = frame.grid;
-    let thin = ShapeStyle {
-        color: INK.to_rgba(),
-        filled: false,
-        stroke_width: (s.round() as u32).max(1),
-    };
+    let thin = stroke(INK, 1.0, s);
     // Title, centred over the plot.
     root.draw(&Text::new(
         frame.title.to_string(),
@@ -220,7 +218,7 @@ pub fn draw_map_frame<DB: DrawingBackend>(
         [(p.x - 1, p.y - 1), (p.right(), p.bottom())],
         thin,
     ))?;
-    let tick = Tick {
+    let marks = Tick {
         len: (4.0 * s).round() as i32,
         gap: (3.0 * s).round() as i32,
         font: layout.font(11.0),
@@ -232,7 +230,7 @@ pub fn draw_map_frame<DB: DrawingBackend>(
     for v in xt {
         let (px, _) = layout.to_px(v, g.y[0], g);
         let px = px.round().clamp(p.x as f64 - 1.0, p.right() as f64) as i32;
-        x_tick(root, &tick, px, p.bottom(), format_tick(v, xd))?;
+        tick(root, &marks, Axis::X, px, p.bottom(), format_tick(v, xd))?;
     }
     root.draw(&Text::new(
         "x (m)".to_string(),
@@ -245,7 +243,7 @@ pub fn draw_map_frame<DB: DrawingBackend>(
     for v in yt {
         let (_, py) = layout.to_px(g.x[0], v, g);
         let py = py.round().clamp(p.y as f64 - 1.0, p.bottom() as f64) as i32;
-        y_tick(root, &tick, py, p.x, format_tick(v, yd))?;
+        tick(root, &marks, Axis::Y, py, p.x, format_tick(v, yd))?;
     }
     root.draw(&Text::new(
         "y (m)".to_string(),
@@ -263,11 +261,7 @@ fn draw_colour_bar<DB: DrawingBackend>(
 ) -> DrawResult<DB> {
     let s = layout.scale;
     let b = layout.bar;
-    let thin = ShapeStyle {
-        color: INK.to_rgba(),
-        filled: false,
-        stroke_width: (s.round() as u32).max(1),
-    };
+    let thin = stroke(INK, 1.0, s);
     // One row of pixels a colour: the top row is the map's end (t = 1), the bottom its start.
     let rows = b.h.max(1);
     let mut r = 0;
@@ -398,50 +392,6 @@ pub fn draw_heatmap<DB: DrawingBackend>(
         size: (p.w as u32, p.h as u32),
         rgb: &scaled,
     })
-}
-
-/// Chains segments that share end points into polylines (end points compared exactly, as
-/// [`super::contour::wcw_boundary`] computes a shared point the same way for both segments).
-pub fn chain_segments(segments: &[[[f64; 2]; 2]]) -> Vec<Vec<[f64; 2]>> {
-    let key = |p: [f64; 2]| (p[0].to_bits(), p[1].to_bits());
-    let mut at: HashMap<(u64, u64), Vec<usize>> = HashMap::with_capacity(segments.len() * 2);
-    for (i, s) in segments.iter().enumerate() {
-        at.entry(key(s[0])).or_default().push(i);
-        at.entry(key(s[1])).or_default().push(i);
-    }
-    let mut used = vec![false; segments.len()];
-    let mut lines = Vec::new();
-    for start in 0..segments.len() {
-        if used[start] {
-            continue;
-        }
-        used[start] = true;
-        let mut line = vec![segments[start][0], segments[start][1]];
-        // Extend forward from the last point, then backward from the first.
-        for backward in [false, true] {
-            loop {
-                let end = if backward {
-                    line[0]
-                } else {
-                    line[line.len() - 1]
-                };
-                let next = at
-                    .get(&key(end))
-                    .and_then(|v| v.iter().copied().find(|&i| !used[i]));
-                let Some(i) = next else { break };
-                used[i] = true;
-                let s = segments[i];
-                let other = if key(s[0]) == key(end) { s[1] } else { s[0] };
-                if backward {
-                    line.insert(0, other);
-                } else {
-                    line.push(other);
-                }
-            }
-        }
-        lines.push(line);
-    }
-    lines
 }
 
 /// Draws the WCW boundary dashed over the plot (black dashes on a white line, visible on

@@ -1,6 +1,6 @@
 //! The boundary of the wrench-closure workspace by marching squares on the cell centres at
 //! level 1/2: [`wcw_boundary`] (segments in metres) and [`wcw_polylines`] (the same segments
-//! chained into closed polylines, for dashing).
+//! chained into closed polylines by [`chain_segments`], which the map overlay also uses).
 //!
 //! The map is padded with one ring of "outside" cells, so the boundary of a WCW that reaches
 //! the edge of the workspace runs along that edge and every curve closes. For a 0/1 map the
@@ -10,6 +10,7 @@
 //! Both functions are O(cells).
 
 use crate::grid::Grid;
+use std::collections::HashMap;
 
 /// An edge between two neighbouring (padded) centres: `(kind, i, j)` with kind 0 for the edge
 /// from centre (i, j) to (i + 1, j) and 1 for (i, j) to (i, j + 1); indices start at -1.
@@ -81,51 +82,47 @@ pub fn wcw_boundary(wrench_closure: &[u8], grid: &Grid) -> Vec<[[f64; 2]; 2]> {
 
 /// The WCW boundary chained into polylines (metres); each closed curve ends on its first point.
 pub fn wcw_polylines(wrench_closure: &[u8], grid: &Grid) -> Vec<Vec<[f64; 2]>> {
-    let (nx, ny) = (grid.nx as i64, grid.ny as i64);
-    // Dense ids for the padded edges: kind * (nx + 2) * (ny + 2) + (j + 1) * (nx + 2) + (i + 1).
-    let w = nx + 2;
-    let plane = w * (ny + 2);
-    let id = |e: Edge| (e.0 as i64 * plane + (e.2 + 1) * w + (e.1 + 1)) as usize;
-    let mut segs: Vec<(Edge, Edge)> = Vec::new();
-    march(wrench_closure, grid.nx, grid.ny, |a, b| segs.push((a, b)));
-    if segs.is_empty() {
-        return Vec::new();
+    chain_segments(&wcw_boundary(wrench_closure, grid))
+}
+
+/// Chains segments that share end points into polylines (end points compared exactly, as
+/// [`wcw_boundary`] computes a shared point the same way for both segments).
+pub fn chain_segments(segments: &[[[f64; 2]; 2]]) -> Vec<Vec<[f64; 2]>> {
+    let key = |p: [f64; 2]| (p[0].to_bits(), p[1].to_bits());
+    let mut at: HashMap<(u64, u64), Vec<usize>> = HashMap::with_capacity(segments.len() * 2);
+    for (i, s) in segments.iter().enumerate() {
+        at.entry(key(s[0])).or_default().push(i);
+        at.entry(key(s[1])).or_default().push(i);
     }
-    // Every edge point is shared by exactly two segments (the curves are closed).
-    const NONE: u32 = u32::MAX;
-    let mut at = vec![[NONE; 2]; 2 * plane as usize];
-    for (s, &(a, b)) in segs.iter().enumerate() {
-        for e in [a, b] {
-            let slot = &mut at[id(e)];
-            if slot[0] == NONE {
-                slot[0] = s as u32;
-            } else {
-                slot[1] = s as u32;
-            }
-        }
-    }
-    let mut used = vec![false; segs.len()];
+    let mut used = vec![false; segments.len()];
     let mut lines = Vec::new();
-    for start in 0..segs.len() {
+    for start in 0..segments.len() {
         if used[start] {
             continue;
         }
         used[start] = true;
-        let (first, mut here) = segs[start];
-        let mut line = vec![point(first, grid), point(here, grid)];
-        loop {
-            let slot = at[id(here)];
-            let next = if slot[0] != NONE && !used[slot[0] as usize] {
-                slot[0]
-            } else if slot[1] != NONE && !used[slot[1] as usize] {
-                slot[1]
-            } else {
-                break;
-            } as usize;
-            used[next] = true;
-            let (a, b) = segs[next];
-            here = if a == here { b } else { a };
-            line.push(point(here, grid));
+        let mut line = vec![segments[start][0], segments[start][1]];
+        // Extend forward from the last point, then backward from the first.
+        for backward in [false, true] {
+            loop {
+                let end = if backward {
+                    line[0]
+                } else {
+                    line[line.len() - 1]
+                };
+                let next = at
+                    .get(&key(end))
+                    .and_then(|v| v.iter().copied().find(|&i| !used[i]));
+                let Some(i) = next else { break };
+                used[i] = true;
+                let s = segments[i];
+                let other = if key(s[0]) == key(end) { s[1] } else { s[0] };
+                if backward {
+                    line.insert(0, other);
+                } else {
+                    line.push(other);
+                }
+            }
         }
         lines.push(line);
     }

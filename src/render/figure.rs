@@ -19,7 +19,7 @@
 use super::chart::{MapFrame, MapLayout, Rect, draw_heatmap, draw_map_frame, draw_overlay};
 use super::colormap::Colormap;
 use super::contour::wcw_boundary;
-use super::heatmap::{fill_rgb, fill_rgb_wcw};
+use super::heatmap::{ColourScale, fill_pixels, fill_pixels_wcw};
 use super::png::data_url_rgb;
 use super::{DrawResult, INK, Shift, bold_style, text_style};
 use crate::design::Design;
@@ -165,13 +165,14 @@ pub fn draw_figure_frames<DB: DrawingBackend>(
 pub fn figure_rgb(kind: MapKind, maps: &Maps, out: &mut [u8]) {
     let (nx, ny) = (maps.grid.nx, maps.grid.ny);
     let MapFrame { lo, hi, cmap, .. } = map_frame_spec(kind, maps);
+    let scale = ColourScale { lo, hi, cmap };
     match kind {
-        MapKind::Dexterity => fill_rgb(&maps.dexterity, nx, ny, lo, hi, cmap, out),
-        MapKind::StiffnessIndex => fill_rgb(&maps.stiffness_index, nx, ny, lo, hi, cmap, out),
+        MapKind::Dexterity => fill_pixels::<3>(&maps.dexterity, (nx, ny), scale, out),
+        MapKind::StiffnessIndex => fill_pixels::<3>(&maps.stiffness_index, (nx, ny), scale, out),
         MapKind::StiffnessMagnitude => {
-            fill_rgb(&maps.stiffness_magnitude, nx, ny, lo, hi, cmap, out)
+            fill_pixels::<3>(&maps.stiffness_magnitude, (nx, ny), scale, out)
         }
-        MapKind::WrenchClosure => fill_rgb_wcw(&maps.wrench_closure, nx, ny, out),
+        MapKind::WrenchClosure => fill_pixels_wcw::<3>(&maps.wrench_closure, nx, ny, out),
     }
 }
 
@@ -402,15 +403,12 @@ pub fn compare_svg(rows: &[CompareRow<'_>; 2]) -> String {
         let mut rgb = vec![0u8; 3 * nx * ny];
         for (q, kind) in MapKind::ALL.iter().enumerate() {
             if *kind == MapKind::StiffnessMagnitude {
-                fill_rgb(
-                    &row.maps.stiffness_magnitude,
-                    nx,
-                    ny,
-                    0.0,
-                    mag_hi,
-                    Colormap::Viridis,
-                    &mut rgb,
-                );
+                let scale = ColourScale {
+                    lo: 0.0,
+                    hi: mag_hi,
+                    cmap: Colormap::Viridis,
+                };
+                fill_pixels::<3>(&row.maps.stiffness_magnitude, (nx, ny), scale, &mut rgb);
             } else {
                 figure_rgb(*kind, row.maps, &mut rgb);
             }

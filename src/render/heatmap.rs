@@ -1,5 +1,6 @@
 //! Map values to pixels: [`fill_rgba`] (an index map through a colour map) and
-//! [`fill_rgba_wcw`] (the binary wrench-closure map), plus RGB variants for encoders.
+//! [`fill_rgba_wcw`] (the binary wrench-closure map), and [`fill_pixels`] /
+//! [`fill_pixels_wcw`] for any number of channels (RGB for encoders).
 //!
 //! The image is `nx` pixels wide and `ny` high, one pixel a grid cell. Maps are stored row by
 //! row from y_min; images run from the top, so image row 0 is the map's last row (y_max) and
@@ -26,16 +27,27 @@ fn pixel_table<const C: usize>(cmap: Colormap) -> [[u8; C]; 257] {
     })
 }
 
+/// The colour scale of a map image: `lo` and `hi` the values at its ends, through `cmap`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ColourScale {
+    /// The value at the scale's start (t = 0).
+    pub lo: f64,
+    /// The value at the scale's end (t = 1).
+    pub hi: f64,
+    /// The colour map.
+    pub cmap: Colormap,
+}
+
+/// As [`fill_rgba`] with `C` bytes a pixel: 4 (RGBA, for canvases) or 3 (RGB, for encoders);
+/// a fourth channel is alpha 255.
 #[inline]
-fn fill<const C: usize>(
+pub fn fill_pixels<const C: usize>(
     values: &[f32],
-    nx: usize,
-    ny: usize,
-    lo: f64,
-    hi: f64,
-    cmap: Colormap,
+    (nx, ny): (usize, usize),
+    scale: ColourScale,
     out: &mut [u8],
 ) {
+    let ColourScale { lo, hi, cmap } = scale;
     let table = pixel_table::<C>(cmap);
     let rows = rows_that_fit(values.len(), nx, ny, out.len(), C);
     // entry = round(255 (v - lo) / (hi - lo)) = floor(v k + off); a flat map (hi <= lo) takes
@@ -73,23 +85,16 @@ pub fn fill_rgba(
     cmap: Colormap,
     out: &mut [u8],
 ) {
-    fill::<4>(values, nx, ny, lo, hi, cmap, out);
+    fill_pixels::<4>(values, (nx, ny), ColourScale { lo, hi, cmap }, out);
 }
 
-/// As [`fill_rgba`], 3 bytes a pixel.
-pub fn fill_rgb(
-    values: &[f32],
+/// As [`fill_rgba_wcw`] with `C` bytes a pixel (see [`fill_pixels`]).
+pub fn fill_pixels_wcw<const C: usize>(
+    wrench_closure: &[u8],
     nx: usize,
     ny: usize,
-    lo: f64,
-    hi: f64,
-    cmap: Colormap,
     out: &mut [u8],
 ) {
-    fill::<3>(values, nx, ny, lo, hi, cmap, out);
-}
-
-fn fill_wcw<const C: usize>(wrench_closure: &[u8], nx: usize, ny: usize, out: &mut [u8]) {
     let lut = Colormap::Wcw.lut();
     let (outside, inside) = (lut[0], lut[255]);
     let rows = rows_that_fit(wrench_closure.len(), nx, ny, out.len(), C);
@@ -108,12 +113,7 @@ fn fill_wcw<const C: usize>(wrench_closure: &[u8], nx: usize, ny: usize, out: &m
 /// Writes the RGBA pixels of the wrench-closure map (non-zero = inside), same layout as
 /// [`fill_rgba`].
 pub fn fill_rgba_wcw(wrench_closure: &[u8], nx: usize, ny: usize, out: &mut [u8]) {
-    fill_wcw::<4>(wrench_closure, nx, ny, out);
-}
-
-/// As [`fill_rgba_wcw`], 3 bytes a pixel.
-pub fn fill_rgb_wcw(wrench_closure: &[u8], nx: usize, ny: usize, out: &mut [u8]) {
-    fill_wcw::<3>(wrench_closure, nx, ny, out);
+    fill_pixels_wcw::<4>(wrench_closure, nx, ny, out);
 }
 
 /// Nearest-neighbour resampling of an RGB image (`w` x `h`) to `tw` x `th`, for backends that

@@ -65,43 +65,63 @@ pub(crate) struct Tick {
     pub style: ShapeStyle,
 }
 
-/// A tick mark under the bottom edge `bottom` at column `px`, and its label below it.
-pub(crate) fn x_tick<DB: DrawingBackend>(
+/// Which axis a tick mark is on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Axis {
+    /// Under the plot's bottom edge, the label below the mark.
+    X,
+    /// Left of the plot's left edge (the frame is drawn one pixel further out), the label to
+    /// the mark's left.
+    Y,
+}
+
+/// A tick mark at `at` (a column for [`Axis::X`], a row for [`Axis::Y`]) on the plot's edge
+/// `edge` (its bottom or its left), and its label.
+pub(crate) fn tick<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     t: &Tick,
-    px: i32,
-    bottom: i32,
+    axis: Axis,
+    at: i32,
+    edge: i32,
     label: String,
 ) -> DrawResult<DB> {
-    root.draw(&PathElement::new(
-        vec![(px, bottom), (px, bottom + t.len)],
-        t.style,
-    ))?;
+    let (mark, anchor, pos) = match axis {
+        Axis::X => (
+            [(at, edge), (at, edge + t.len)],
+            (at, edge + t.len + t.gap),
+            (HPos::Center, VPos::Top),
+        ),
+        Axis::Y => (
+            [(edge - 1 - t.len, at), (edge - 1, at)],
+            (edge - 1 - t.len - t.gap, at),
+            (HPos::Right, VPos::Center),
+        ),
+    };
+    root.draw(&PathElement::new(mark.to_vec(), t.style))?;
     root.draw(&Text::new(
         label,
-        (px, bottom + t.len + t.gap),
-        text_style(t.font, INK, HPos::Center, VPos::Top),
+        anchor,
+        text_style(t.font, INK, pos.0, pos.1),
     ))
 }
 
-/// A tick mark left of the plot's left edge `left` (the frame is drawn one pixel further out)
-/// at row `py`, and its label to its left.
-pub(crate) fn y_tick<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    t: &Tick,
-    py: i32,
-    left: i32,
-    label: String,
-) -> DrawResult<DB> {
-    root.draw(&PathElement::new(
-        vec![(left - 1 - t.len, py), (left - 1, py)],
-        t.style,
-    ))?;
-    root.draw(&Text::new(
-        label,
-        (left - 1 - t.len - t.gap, py),
-        text_style(t.font, INK, HPos::Right, VPos::Center),
-    ))
+/// A line style of `width` CSS px at drawing scale `s` (at least one pixel).
+pub(crate) fn stroke(color: RGBColor, width: f64, s: f64) -> ShapeStyle {
+    ShapeStyle {
+        color: color.to_rgba(),
+        filled: false,
+        stroke_width: ((width * s).round() as u32).max(1),
+    }
+}
+
+/// `v` mapped linearly from the interval `from` onto `to` (either may run backwards).
+pub(crate) fn axis_map(v: f64, from: [f64; 2], to: [f64; 2]) -> f64 {
+    to[0] + (v - from[0]) / (from[1] - from[0]) * (to[1] - to[0])
+}
+
+/// A point mapped by [`axis_map`] axis by axis: `from` and `to` hold the x and y intervals.
+pub(crate) fn plane_map(p: (f64, f64), from: [[f64; 2]; 2], to: [[f64; 2]; 2]) -> (f64, f64) {
+    (axis_map(p.0, from[0], to[0]), axis_map(p.1, from[1], to[1]))
 }
 
 /// Bold variant of [`text_style`].

@@ -8,7 +8,7 @@
 //! several actuators is drawn in the first one's colour with the others' as dashes over it.
 
 use super::palette::actuator_rgb;
-use super::{DrawResult, GREY, INK, Shift, bold_style, dashed_polyline, text_style};
+use super::{DrawResult, GREY, INK, Shift, bold_style, dashed_polyline, stroke, text_style};
 use crate::design::{Design, Platform};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
@@ -58,14 +58,9 @@ impl RobotView {
         };
         let r = platform_radius(design);
         let ws = &design.workspace;
-        let mut lo = [ws.x[0] - r, ws.y[0] - r];
-        let mut hi = [ws.x[1] + r, ws.y[1] + r];
-        for c in &design.cables {
-            for a in 0..2 {
-                lo[a] = lo[a].min(c.base[a]);
-                hi[a] = hi[a].max(c.base[a]);
-            }
-        }
+        let (alo, ahi) = anchor_box(design);
+        let lo = [(ws.x[0] - r).min(alo[0]), (ws.y[0] - r).min(alo[1])];
+        let hi = [(ws.x[1] + r).max(ahi[0]), (ws.y[1] + r).max(ahi[1])];
         let span = [(hi[0] - lo[0]).max(1e-9), (hi[1] - lo[1]).max(1e-9)];
         let margin = 30.0 * s;
         let aw = (width as f64 - 2.0 * margin).max(1.0);
@@ -186,6 +181,19 @@ fn convex_hull(mut pts: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
     hull
 }
 
+/// The box of the base anchors: (lower-left, upper-right); infinite with no cables.
+fn anchor_box(design: &Design) -> ([f64; 2], [f64; 2]) {
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    for c in &design.cables {
+        for a in 0..2 {
+            lo[a] = lo[a].min(c.base[a]);
+            hi[a] = hi[a].max(c.base[a]);
+        }
+    }
+    (lo, hi)
+}
+
 /// Draws the robot at `pose` = (x, y, phi): clears to white, then the workspace rectangle
 /// (dashed), the frame (the box of the anchors), the cables in their actuator's colour, the
 /// anchors with their cable numbers (1-based, as in the paper) and the platform (a point, or
@@ -198,11 +206,6 @@ pub fn draw_robot<DB: DrawingBackend>(
 ) -> DrawResult<DB> {
     root.fill(&WHITE)?;
     let s = view.scale;
-    let line = |c: RGBColor, w: f64| ShapeStyle {
-        color: c.to_rgba(),
-        filled: false,
-        stroke_width: ((w * s).round() as u32).max(1),
-    };
     // Workspace, dashed.
     let ws = &design.workspace;
     let corners = [
@@ -213,27 +216,40 @@ pub fn draw_robot<DB: DrawingBackend>(
         [ws.x[0], ws.y[0]],
     ];
     let wpx: Vec<(f64, f64)> = corners.iter().map(|p| view.to_px(p[0], p[1])).collect();
-    dashed_polyline(root, &wpx, 5.0 * s, 4.0 * s, line(GREY, 1.0))?;
+    dashed_polyline(root, &wpx, 5.0 * s, 4.0 * s, stroke(GREY, 1.0, s))?;
     // Frame: the box of the anchors.
-    let k = design.cables.len();
-    let mut lo = [f64::INFINITY; 2];
-    let mut hi = [f64::NEG_INFINITY; 2];
-    for c in &design.cables {
-        for a in 0..2 {
-            lo[a] = lo[a].min(c.base[a]);
-            hi[a] = hi[a].max(c.base[a]);
-        }
-    }
-    if k > 0 && hi[0] > lo[0] && hi[1] > lo[1] {
+    let (lo, hi) = anchor_box(design);
+    if hi[0] > lo[0] && hi[1] > lo[1] {
         root.draw(&Rectangle::new(
             [view.ipx(lo), view.ipx(hi)],
-            line(RGBColor(150, 150, 150), 3.0),
+            stroke(RGBColor(150, 150, 150), 3.0, s),
         ))?;
     }
-    // Cables, grouped where they coincide.
+    let k = design.cables.len();
     let ends: Vec<([f64; 2], [f64; 2])> = (0..k)
         .map(|j| (design.cables[j].base, platform_point_at(design, j, pose)))
         .collect();
+    draw_cables(root, view, design, &ends)?;
+    draw_anchors(
+        root,
+        view,
+        design,
+        [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])],
+    )?;
+    let points: Vec<[f64; 2]> = ends.iter().map(|e| e.1).collect();
+    draw_platform(root, view, design, (pose.0, pose.1), &points)
+}
+
+/// The cables from their base anchors to their platform points (`ends`), grouped where they
+/// coincide: side by side with a "×n" badge.
+fn draw_cables<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    view: &RobotView,
+    design: &Design,
+    ends: &[([f64; 2], [f64; 2])],
+) -> DrawResult<DB> {
+    let s = view.scale;
+    let k = ends.len();
     let same = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() < 1e-9 && (a[1] - b[1]).abs() < 1e-9;
     let mut grouped = vec![false; k];
     let spacing = 4.5 * s;
@@ -247,10 +263,8 @@ pub fn draw_robot<DB: DrawingBackend>(
         for &i in &group {
             grouped[i] = true;
         }
-        let (a, b) = (
-            view.to_px(ends[j].0[0], ends[j].0[1]),
-            view.to_px(ends[j].1[0], ends[j].1[1]),
-        );
+        let a = view.to_px(ends[j].0[0], ends[j].0[1]);
+        let b = view.to_px(ends[j].1[0], ends[j].1[1]);
         let len = (b.0 - a.0).hypot(b.1 - a.1);
         if len < 0.5 {
             continue; // zero length: the platform sits on the anchor
@@ -258,49 +272,13 @@ pub fn draw_robot<DB: DrawingBackend>(
         let n = (-(b.1 - a.1) / len, (b.0 - a.0) / len); // unit normal (pixels)
         for (q, &i) in group.iter().enumerate() {
             let off = (q as f64 - (group.len() - 1) as f64 / 2.0) * spacing;
-            let (r, g, bl) = actuator_of(design, i).map_or((0, 0, 0), actuator_rgb);
-            let shift = |p: (f64, f64)| {
-                (
-                    (p.0 + n.0 * off).round() as i32,
-                    (p.1 + n.1 * off).round() as i32,
-                )
-            };
-            root.draw(&PathElement::new(
-                vec![shift(a), shift(b)],
-                line(RGBColor(r, g, bl), 2.0),
-            ))?;
-            // A cable that several actuators drive: the others' colours as dashes over it.
-            let others: Vec<usize> = design
-                .transmission
-                .iter()
-                .enumerate()
-                .filter(|(_, row)| row.get(i).is_some_and(|&c| c != 0))
-                .map(|(m, _)| m)
-                .skip(1)
-                .collect();
-            for (o, &m) in others.iter().enumerate() {
-                let (r, g, bl) = actuator_rgb(m);
-                let d = 6.0 * s;
-                let start = (
-                    a.0 + (b.0 - a.0) * d * (o + 1) as f64 / len,
-                    a.1 + (b.1 - a.1) * d * (o + 1) as f64 / len,
-                );
-                let (sa, sb) = (shift(start), shift(b));
-                dashed_polyline(
-                    root,
-                    &[(sa.0 as f64, sa.1 as f64), (sb.0 as f64, sb.1 as f64)],
-                    d,
-                    d * others.len() as f64,
-                    line(RGBColor(r, g, bl), 2.0),
-                )?;
-            }
+            let shift = |p: (f64, f64)| (p.0 + n.0 * off, p.1 + n.1 * off);
+            draw_cable(root, view, design, i, shift(a), shift(b))?;
         }
         if group.len() > 1 {
             // Badge at the cable's midpoint, pushed off to one side.
-            let m = (
-                0.5 * (a.0 + b.0) + n.0 * (spacing * group.len() as f64 / 2.0 + 8.0 * s),
-                0.5 * (a.1 + b.1) + n.1 * (spacing * group.len() as f64 / 2.0 + 8.0 * s),
-            );
+            let d = spacing * group.len() as f64 / 2.0 + 8.0 * s;
+            let m = (0.5 * (a.0 + b.0) + n.0 * d, 0.5 * (a.1 + b.1) + n.1 * d);
             root.draw(&Text::new(
                 format!("×{}", group.len()),
                 (m.0.round() as i32, m.1.round() as i32),
@@ -308,8 +286,64 @@ pub fn draw_robot<DB: DrawingBackend>(
             ))?;
         }
     }
-    // Anchors: one disc a distinct point, labelled with its cables' numbers.
-    let centre = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
+    Ok(())
+}
+
+/// Cable `i` from pixel `a` to `b` in its first actuator's colour, with the colours of the
+/// other actuators that drive it as dashes over it.
+fn draw_cable<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    view: &RobotView,
+    design: &Design,
+    i: usize,
+    a: (f64, f64),
+    b: (f64, f64),
+) -> DrawResult<DB> {
+    let s = view.scale;
+    let colour = |m: usize| {
+        let (r, g, bl) = actuator_rgb(m);
+        stroke(RGBColor(r, g, bl), 2.0, s)
+    };
+    let round = |p: (f64, f64)| (p.0.round() as i32, p.1.round() as i32);
+    let first = actuator_of(design, i).map_or(stroke(BLACK, 2.0, s), colour);
+    root.draw(&PathElement::new(vec![round(a), round(b)], first))?;
+    let others: Vec<usize> = design
+        .transmission
+        .iter()
+        .enumerate()
+        .filter(|(_, row)| row.get(i).is_some_and(|&c| c != 0))
+        .map(|(m, _)| m)
+        .skip(1)
+        .collect();
+    let len = (b.0 - a.0).hypot(b.1 - a.1);
+    let d = 6.0 * s;
+    for (o, &m) in others.iter().enumerate() {
+        let f = d * (o + 1) as f64 / len;
+        let start = round((a.0 + (b.0 - a.0) * f, a.1 + (b.1 - a.1) * f));
+        let end = round(b);
+        dashed_polyline(
+            root,
+            &[
+                (start.0 as f64, start.1 as f64),
+                (end.0 as f64, end.1 as f64),
+            ],
+            d,
+            d * others.len() as f64,
+            colour(m),
+        )?;
+    }
+    Ok(())
+}
+
+/// One disc a distinct anchor, labelled with its cables' numbers outward from `centre`.
+fn draw_anchors<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    view: &RobotView,
+    design: &Design,
+    centre: [f64; 2],
+) -> DrawResult<DB> {
+    let s = view.scale;
+    let k = design.cables.len();
     let mut done = vec![false; k];
     for j in 0..k {
         if done[j] {
@@ -345,11 +379,23 @@ pub fn draw_robot<DB: DrawingBackend>(
             text_style(11.0 * s, INK, HPos::Center, VPos::Center),
         ))?;
     }
-    // Platform.
-    let c = view.ipx([pose.0, pose.1]);
-    let pts: Vec<[f64; 2]> = (0..k).map(|j| ends[j].1).collect();
-    let hull = convex_hull(pts.clone());
-    if design.platform == Platform::Rigid && hull.len() >= 3 {
+    Ok(())
+}
+
+/// The platform at `centre` (metres): a rigid one as the hull of its `points` with a cross at
+/// its reference point, a point platform as a ring.
+fn draw_platform<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    view: &RobotView,
+    design: &Design,
+    centre: (f64, f64),
+    points: &[[f64; 2]],
+) -> DrawResult<DB> {
+    let s = view.scale;
+    let c = view.ipx([centre.0, centre.1]);
+    let rigid = design.platform == Platform::Rigid;
+    let hull = convex_hull(points.to_vec());
+    if rigid && hull.len() >= 3 {
         let poly: Vec<(i32, i32)> = hull.iter().map(|&p| view.ipx(p)).collect();
         root.draw(&Polygon::new(
             poly.clone(),
@@ -357,8 +403,8 @@ pub fn draw_robot<DB: DrawingBackend>(
         ))?;
         let mut closed = poly;
         closed.push(closed[0]);
-        root.draw(&PathElement::new(closed, line(INK, 1.5)))?;
-        for p in &pts {
+        root.draw(&PathElement::new(closed, stroke(INK, 1.5, s)))?;
+        for p in points {
             root.draw(&Circle::new(
                 view.ipx(*p),
                 (2.5 * s).round() as i32,
@@ -366,27 +412,24 @@ pub fn draw_robot<DB: DrawingBackend>(
             ))?;
         }
         let arm = (4.0 * s).round() as i32;
-        root.draw(&PathElement::new(
-            vec![(c.0 - arm, c.1), (c.0 + arm, c.1)],
-            line(INK, 1.0),
-        ))?;
-        root.draw(&PathElement::new(
-            vec![(c.0, c.1 - arm), (c.0, c.1 + arm)],
-            line(INK, 1.0),
-        ))?;
-    } else {
-        if design.platform == Platform::Rigid && hull.len() == 2 {
+        for (dx, dy) in [(arm, 0), (0, arm)] {
             root.draw(&PathElement::new(
-                vec![view.ipx(hull[0]), view.ipx(hull[1])],
-                line(INK, 3.0),
+                vec![(c.0 - dx, c.1 - dy), (c.0 + dx, c.1 + dy)],
+                stroke(INK, 1.0, s),
             ))?;
         }
-        // A ring as nested discs (a stroked circle has gaps on some backends).
-        root.draw(&Circle::new(c, (7.0 * s).round() as i32, INK.filled()))?;
-        root.draw(&Circle::new(c, (5.0 * s).round() as i32, WHITE.filled()))?;
-        root.draw(&Circle::new(c, (2.0 * s).round() as i32, INK.filled()))?;
+        return Ok(());
     }
-    Ok(())
+    if rigid && hull.len() == 2 {
+        root.draw(&PathElement::new(
+            vec![view.ipx(hull[0]), view.ipx(hull[1])],
+            stroke(INK, 3.0, s),
+        ))?;
+    }
+    // A ring as nested discs (a stroked circle has gaps on some backends).
+    root.draw(&Circle::new(c, (7.0 * s).round() as i32, INK.filled()))?;
+    root.draw(&Circle::new(c, (5.0 * s).round() as i32, WHITE.filled()))?;
+    root.draw(&Circle::new(c, (2.0 * s).round() as i32, INK.filled()))
 }
 
 #[cfg(test)]

@@ -3,7 +3,10 @@
 //! [`ScatterLayout`] (its transform, and [`ScatterLayout::nearest`] for hovering).
 
 use super::chart::Rect;
-use super::{DrawResult, INK, Shift, Tick, format_tick, nice_ticks, text_style, x_tick, y_tick};
+use super::{
+    Axis, DrawResult, INK, Shift, Tick, format_tick, nice_ticks, plane_map, stroke, text_style,
+    tick,
+};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
@@ -73,20 +76,27 @@ impl ScatterLayout {
 
     /// Pixel of data point (x, y).
     pub fn to_px(&self, x: f64, y: f64) -> (f64, f64) {
-        let p = &self.plot;
-        (
-            p.x as f64 + (x - self.x[0]) / (self.x[1] - self.x[0]) * p.w as f64,
-            p.y as f64 + (self.y[1] - y) / (self.y[1] - self.y[0]) * p.h as f64,
-        )
+        plane_map((x, y), self.data_spans(), self.pixel_spans())
     }
 
     /// Data coordinates of pixel (px, py).
     pub fn to_data(&self, px: f64, py: f64) -> (f64, f64) {
-        let p = &self.plot;
-        (
-            self.x[0] + (px - p.x as f64) / p.w as f64 * (self.x[1] - self.x[0]),
-            self.y[1] - (py - p.y as f64) / p.h as f64 * (self.y[1] - self.y[0]),
-        )
+        plane_map((px, py), self.pixel_spans(), self.data_spans())
+    }
+
+    /// The plot's columns (left to right edge) and rows (top to bottom edge).
+    fn pixel_spans(&self) -> [[f64; 2]; 2] {
+        self.plot.spans()
+    }
+
+    /// The data shown from the left to the right edge and from the top (y_max) to the bottom.
+    fn data_spans(&self) -> [[f64; 2]; 2] {
+        [self.x, [self.y[1], self.y[0]]]
+    }
+
+    fn ipx(&self, q: (f64, f64)) -> (i32, i32) {
+        let (a, b) = self.to_px(q.0, q.1);
+        (a.round() as i32, b.round() as i32)
     }
 
     /// The index of the point nearest to pixel (px, py) within `reach` px (times the scale).
@@ -130,54 +140,80 @@ pub fn draw_scatter_in<DB: DrawingBackend>(
     y_label: &str,
 ) -> DrawResult<DB> {
     root.fill(&WHITE)?;
+    draw_axes(root, layout, x_label, y_label)?;
+    let s = layout.scale;
+    let finite = |q: &(f64, f64)| q.0.is_finite() && q.1.is_finite();
+    for q in points.iter().filter(|q| finite(q)) {
+        root.draw(&Circle::new(
+            layout.ipx(*q),
+            (2.5 * s).round() as i32,
+            CANDIDATE.mix(0.7).filled(),
+        ))?;
+    }
+    let mut front: Vec<(f64, f64)> = pareto
+        .iter()
+        .filter_map(|&i| points.get(i).copied())
+        .filter(finite)
+        .collect();
+    front.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(std::cmp::Ordering::Equal));
+    if front.len() > 1 {
+        let line: Vec<(i32, i32)> = front.iter().map(|&q| layout.ipx(q)).collect();
+        root.draw(&PathElement::new(line, stroke(PARETO, 1.5, s)))?;
+    }
+    for &q in &front {
+        root.draw(&Circle::new(
+            layout.ipx(q),
+            (3.5 * s).round() as i32,
+            PARETO.filled(),
+        ))?;
+    }
+    for &(i, name) in highlighted {
+        if let Some(&q) = points.get(i).filter(|q| finite(q)) {
+            draw_named(root, layout, layout.ipx(q), name)?;
+        }
+    }
+    Ok(())
+}
+
+/// The grid lines, ticks and labels of both axes, and the plot's frame.
+fn draw_axes<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    layout: &ScatterLayout,
+    x_label: &str,
+    y_label: &str,
+) -> DrawResult<DB> {
     let s = layout.scale;
     let p = layout.plot;
-    let thin = ShapeStyle {
-        color: INK.to_rgba(),
-        filled: false,
-        stroke_width: (s.round() as u32).max(1),
-    };
+    let thin = stroke(INK, 1.0, s);
     let grid_line = ShapeStyle {
         color: RGBColor(228, 228, 228).to_rgba(),
         filled: false,
         stroke_width: 1,
     };
-    let font = 11.0 * s;
-    let tick = Tick {
+    let marks = Tick {
         len: (4.0 * s).round() as i32,
         gap: (3.0 * s).round() as i32,
-        font,
+        font: 11.0 * s,
         style: thin,
     };
-    let ipx = |x: f64, y: f64| {
-        let (a, b) = layout.to_px(x, y);
-        (a.round() as i32, b.round() as i32)
-    };
-    let (xt, xd) = nice_ticks(
-        layout.x[0],
-        layout.x[1],
-        ((p.w as f64 / (70.0 * s)) as usize).clamp(2, 10),
-    );
+    let target = |len: i32, per: f64| ((len as f64 / (per * s)) as usize).clamp(2, 10);
+    let (xt, xd) = nice_ticks(layout.x[0], layout.x[1], target(p.w, 70.0));
     for v in xt {
-        let (px, _) = ipx(v, layout.y[0]);
+        let (px, _) = layout.ipx((v, layout.y[0]));
         root.draw(&PathElement::new(
             vec![(px, p.y), (px, p.bottom())],
             grid_line,
         ))?;
-        x_tick(root, &tick, px, p.bottom(), format_tick(v, xd))?;
+        tick(root, &marks, Axis::X, px, p.bottom(), format_tick(v, xd))?;
     }
-    let (yt, yd) = nice_ticks(
-        layout.y[0],
-        layout.y[1],
-        ((p.h as f64 / (45.0 * s)) as usize).clamp(2, 10),
-    );
+    let (yt, yd) = nice_ticks(layout.y[0], layout.y[1], target(p.h, 45.0));
     for v in yt {
-        let (_, py) = ipx(layout.x[0], v);
+        let (_, py) = layout.ipx((layout.x[0], v));
         root.draw(&PathElement::new(
             vec![(p.x, py), (p.right(), py)],
             grid_line,
         ))?;
-        y_tick(root, &tick, py, p.x, format_tick(v, yd))?;
+        tick(root, &marks, Axis::Y, py, p.x, format_tick(v, yd))?;
     }
     root.draw(&Rectangle::new(
         [(p.x - 1, p.y - 1), (p.right(), p.bottom())],
@@ -192,68 +228,34 @@ pub fn draw_scatter_in<DB: DrawingBackend>(
         y_label.to_string(),
         ((12.0 * s).round() as i32, p.y + p.h / 2),
         text_style(12.0 * s, INK, HPos::Center, VPos::Center).transform(FontTransform::Rotate270),
+    ))
+}
+
+/// A ring round the point at pixel `c` and its name beside it: to the right, or to the left
+/// near the plot's right edge.
+fn draw_named<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    layout: &ScatterLayout,
+    c: (i32, i32),
+    name: &str,
+) -> DrawResult<DB> {
+    let s = layout.scale;
+    let p = layout.plot;
+    root.draw(&Circle::new(
+        c,
+        (6.5 * s).round() as i32,
+        stroke(INK, 1.5, s),
     ))?;
-    let finite = |q: &(f64, f64)| q.0.is_finite() && q.1.is_finite();
-    for q in points.iter().filter(|q| finite(q)) {
-        root.draw(&Circle::new(
-            ipx(q.0, q.1),
-            (2.5 * s).round() as i32,
-            CANDIDATE.mix(0.7).filled(),
-        ))?;
-    }
-    let mut front: Vec<(f64, f64)> = pareto
-        .iter()
-        .filter_map(|&i| points.get(i).copied())
-        .filter(finite)
-        .collect();
-    front.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(std::cmp::Ordering::Equal));
-    if front.len() > 1 {
-        root.draw(&PathElement::new(
-            front.iter().map(|q| ipx(q.0, q.1)).collect::<Vec<_>>(),
-            ShapeStyle {
-                color: PARETO.to_rgba(),
-                filled: false,
-                stroke_width: ((1.5 * s).round() as u32).max(1),
-            },
-        ))?;
-    }
-    for q in &front {
-        root.draw(&Circle::new(
-            ipx(q.0, q.1),
-            (3.5 * s).round() as i32,
-            PARETO.filled(),
-        ))?;
-    }
-    for &(i, name) in highlighted {
-        let Some(q) = points.get(i).filter(|q| finite(q)) else {
-            continue;
-        };
-        let c = ipx(q.0, q.1);
-        root.draw(&Circle::new(
-            c,
-            (6.5 * s).round() as i32,
-            ShapeStyle {
-                color: INK.to_rgba(),
-                filled: false,
-                stroke_width: ((1.5 * s).round() as u32).max(1),
-            },
-        ))?;
-        // Label to the right, or to the left near the right edge.
-        let right = (c.0 as f64) < p.x as f64 + 0.75 * p.w as f64;
-        let dx = (9.0 * s).round() as i32;
-        root.draw(&Text::new(
-            name.to_string(),
-            (
-                if right { c.0 + dx } else { c.0 - dx },
-                c.1 - (8.0 * s).round() as i32,
-            ),
-            text_style(
-                font,
-                INK,
-                if right { HPos::Left } else { HPos::Right },
-                VPos::Center,
-            ),
-        ))?;
-    }
-    Ok(())
+    let right = (c.0 as f64) < p.x as f64 + 0.75 * p.w as f64;
+    let dx = (9.0 * s).round() as i32;
+    let (x, h) = if right {
+        (c.0 + dx, HPos::Left)
+    } else {
+        (c.0 - dx, HPos::Right)
+    };
+    root.draw(&Text::new(
+        name.to_string(),
+        (x, c.1 - (8.0 * s).round() as i32),
+        text_style(11.0 * s, INK, h, VPos::Center),
+    ))
 }
