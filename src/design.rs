@@ -19,6 +19,12 @@ pub mod limits {
     pub const MAX_COORDINATE: f64 = 1.0e6;
     /// Longest design name, in characters.
     pub const MAX_NAME: usize = 200;
+    /// Highest cable layer (cables on different layers run in parallel planes).
+    pub const MAX_LAYER: u32 = 64;
+    /// Largest tension bound, load force or tolerance, in newtons (and largest moment, in N m).
+    pub const MAX_FORCE: f64 = 1.0e9;
+    /// Largest |phi| of an orientation range, in radians (two full turns).
+    pub const MAX_PHI_RANGE: f64 = 2.0 * std::f64::consts::PI;
 }
 use limits::*;
 
@@ -51,6 +57,14 @@ pub struct Cable {
     /// b_j, metres, in the platform frame; omitted (zero) for a point platform.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub platform: Option<[f64; 2]>,
+    /// The plane the cable runs in (0 to [`MAX_LAYER`]): cables on different layers never
+    /// interfere with each other. Default 0, omitted when 0.
+    #[serde(default, skip_serializing_if = "is_zero_u32")]
+    pub layer: u32,
+}
+
+fn is_zero_u32(v: &u32) -> bool {
+    *v == 0
 }
 
 impl Cable {
@@ -101,6 +115,108 @@ pub struct Workspace {
     pub nx: usize,
     /// Cells along y.
     pub ny: usize,
+    /// [lo, hi], radians: the range of orientations of a rigid platform for the orientation
+    /// workspaces, sampled at `nphi` angles, ends included. Rigid platforms only, with `nphi`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phi_range: Option<[f64; 2]>,
+    /// Number of sampled orientations in `phi_range` (at least 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nphi: Option<usize>,
+}
+
+impl Workspace {
+    /// The sampled orientations phi_s = lo + (hi - lo) s / (nphi - 1), s = 0..nphi-1, when the
+    /// workspace has an orientation range.
+    pub fn phi_samples(&self) -> Option<Vec<f64>> {
+        let ([lo, hi], n) = (self.phi_range?, self.nphi?);
+        let last = n.saturating_sub(1).max(1) as f64;
+        Some((0..n).map(|s| lo + (hi - lo) * s as f64 / last).collect())
+    }
+}
+
+/// A value per actuator: one number for every actuator, or a list with one per actuator.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum PerActuator {
+    /// The same value for every actuator.
+    Uniform(f64),
+    /// One value per actuator (row of C).
+    List(Vec<f64>),
+}
+
+impl PerActuator {
+    /// The value for every actuator, given m actuators (a list is returned as it is).
+    pub fn values(&self, m: usize) -> Vec<f64> {
+        match self {
+            PerActuator::Uniform(v) => vec![*v; m],
+            PerActuator::List(v) => v.clone(),
+        }
+    }
+}
+
+/// Bounds on each actuator's tension tau_i, N: every cable of actuator i carries tau_i.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TensionBounds {
+    /// tau_min, N (>= 0).
+    pub min: PerActuator,
+    /// tau_max, N (> tau_min).
+    pub max: PerActuator,
+}
+
+/// The external wrench acting on the platform.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Load {
+    /// [fx, fy], N, in the fixed frame.
+    #[serde(default)]
+    pub force: [f64; 2],
+    /// Where the force acts, metres in the platform frame (rigid platforms only; default the
+    /// reference point): it adds the moment (R(phi) at) x force.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at: Option<[f64; 2]>,
+    /// An extra pure moment, N m (rigid platforms only; default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moment: Option<f64>,
+}
+
+impl Load {
+    fn is_default(&self) -> bool {
+        *self == Load::default()
+    }
+}
+
+/// Half-widths of the box of extra external wrenches around the load that the robot must
+/// also hold (disturbances, accelerations).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tolerance {
+    /// [dx, dy], N (>= 0).
+    #[serde(default)]
+    pub force: [f64; 2],
+    /// d_moment, N m (>= 0; rigid platforms only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moment: Option<f64>,
+}
+
+impl Tolerance {
+    fn is_default(&self) -> bool {
+        *self == Tolerance::default()
+    }
+}
+
+/// The optional `forces` section: tension bounds, the load and its tolerance box.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Forces {
+    /// Bounds on the actuator tensions.
+    pub tension: TensionBounds,
+    /// The external wrench; default none.
+    #[serde(default, skip_serializing_if = "Load::is_default")]
+    pub load: Load,
+    /// The tolerance box around the load; default zero (the load alone).
+    #[serde(default, skip_serializing_if = "Tolerance::is_default")]
+    pub tolerance: Tolerance,
 }
 
 /// A planar CDPR design, exactly as the design file spells it.
@@ -125,6 +241,9 @@ pub struct Design {
     /// condition numbers do not depend on units. Default: the largest |b_j|.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub characteristic_length: Option<f64>,
+    /// Tension bounds and load for the force analysis; none: no force analysis.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub forces: Option<Forces>,
 }
 
 fn check_coordinate(field: String, v: f64) -> Result<()> {
@@ -186,6 +305,36 @@ impl Design {
                 format!("is longer than {MAX_NAME} characters: shorten it"),
             ));
         }
+        self.validate_cables()?;
+        self.validate_transmission()?;
+        self.validate_stiffness()?;
+        self.validate_workspace()?;
+        self.validate_orientation_range()?;
+        if let Some(l) = self.characteristic_length
+            && (!l.is_finite() || l <= 0.0 || l > MAX_COORDINATE)
+        {
+            return Err(Error::field(
+                "characteristic_length",
+                "must be a positive length in metres",
+            ));
+        }
+        if self.platform == Platform::Rigid
+            && self.characteristic_length.is_none()
+            && self.cables.iter().all(|c| c.platform_point() == [0.0, 0.0])
+        {
+            return Err(Error::field(
+                "cables",
+                "a rigid platform needs at least one non-zero platform point: give the b_j, \
+                 or set platform to \"point\"",
+            ));
+        }
+        if let Some(f) = &self.forces {
+            self.validate_forces(f)?;
+        }
+        Ok(())
+    }
+
+    fn validate_cables(&self) -> Result<()> {
         let k = self.cables.len();
         if k == 0 {
             return Err(Error::field("cables", "is empty: add at least one cable"));
@@ -215,7 +364,22 @@ impl Design {
                     ));
                 }
             }
+            if c.layer > MAX_LAYER {
+                return Err(Error::field(
+                    format!("cables[{j}].layer"),
+                    format!(
+                        "is {}: give a layer between 0 and {MAX_LAYER} (cables on different \
+                         layers run in parallel planes)",
+                        c.layer
+                    ),
+                ));
+            }
         }
+        Ok(())
+    }
+
+    fn validate_transmission(&self) -> Result<()> {
+        let k = self.cables.len();
         let m = self.transmission.len();
         if m == 0 {
             return Err(Error::field(
@@ -269,8 +433,13 @@ impl Design {
                 ));
             }
         }
+        Ok(())
+    }
+
+    fn validate_stiffness(&self) -> Result<()> {
+        let m = self.transmission.len();
         match &self.axial_stiffness {
-            AxialStiffness::Uniform(v) => check_stiffness("axial_stiffness".into(), *v)?,
+            AxialStiffness::Uniform(v) => check_stiffness("axial_stiffness".into(), *v),
             AxialStiffness::PerActuator(vs) => {
                 if vs.len() != m {
                     return Err(Error::field(
@@ -285,8 +454,12 @@ impl Design {
                 for (i, v) in vs.iter().enumerate() {
                     check_stiffness(format!("axial_stiffness[{i}]"), *v)?;
                 }
+                Ok(())
             }
         }
+    }
+
+    fn validate_workspace(&self) -> Result<()> {
         let w = &self.workspace;
         for (name, r) in [("x", w.x), ("y", w.y)] {
             for (a, v) in r.iter().enumerate() {
@@ -320,30 +493,144 @@ impl Design {
             return Err(Error::field(
                 "workspace",
                 format!(
-                    "{} x {} = {} poses is more than the cap of {MAX_GRID_POSES}: lower nx or ny",
+                    "{} x {} = {} poses is more than the cap of {MAX_GRID_POSES}: use fewer cells",
                     w.nx,
                     w.ny,
                     w.nx * w.ny
                 ),
             ));
         }
-        if let Some(l) = self.characteristic_length
-            && (!l.is_finite() || l <= 0.0 || l > MAX_COORDINATE)
-        {
+        Ok(())
+    }
+
+    /// `phi_range` and `nphi` (issue 10): rigid only, both or neither, a non-empty range of
+    /// usable angles, at least two samples, and the poses times the samples within the cap.
+    fn validate_orientation_range(&self) -> Result<()> {
+        let w = &self.workspace;
+        let (range, n) = match (w.phi_range, w.nphi) {
+            (None, None) => return Ok(()),
+            (Some(_), None) => {
+                return Err(Error::field(
+                    "workspace.nphi",
+                    "is missing: give the number of orientations to sample in phi_range \
+                     (at least 2), or remove phi_range",
+                ));
+            }
+            (None, Some(_)) => {
+                return Err(Error::field(
+                    "workspace.phi_range",
+                    "is missing: give [lo, hi] in radians for nphi to sample, or remove nphi",
+                ));
+            }
+            (Some(r), Some(n)) => (r, n),
+        };
+        if self.platform == Platform::Point {
             return Err(Error::field(
-                "characteristic_length",
-                "must be a positive length in metres",
+                "workspace.phi_range",
+                "a point platform has no orientation: remove phi_range and nphi, or set \
+                 platform to \"rigid\"",
             ));
         }
-        if self.platform == Platform::Rigid
-            && self.characteristic_length.is_none()
-            && self.cables.iter().all(|c| c.platform_point() == [0.0, 0.0])
-        {
+        for (a, v) in range.iter().enumerate() {
+            if !v.is_finite() || v.abs() > MAX_PHI_RANGE {
+                return Err(Error::field(
+                    format!("workspace.phi_range[{a}]"),
+                    "is not a usable angle: give radians between -2 pi and 2 pi",
+                ));
+            }
+        }
+        if range[0] >= range[1] {
             return Err(Error::field(
-                "cables",
-                "a rigid platform needs at least one non-zero platform point: give the b_j, \
-                 or set platform to \"point\"",
+                "workspace.phi_range",
+                format!(
+                    "[{}, {}] is empty: the first bound must be smaller than the second",
+                    range[0], range[1]
+                ),
             ));
+        }
+        let poses = w.nx * w.ny;
+        if poses.saturating_mul(2) > MAX_GRID_POSES {
+            return Err(Error::field(
+                "workspace",
+                format!(
+                    "{} x {} poses leave no room for 2 orientations within the cap of \
+                     {MAX_GRID_POSES} poses: use fewer cells",
+                    w.nx, w.ny
+                ),
+            ));
+        }
+        if n < 2 || poses.saturating_mul(n) > MAX_GRID_POSES {
+            return Err(Error::field(
+                "workspace.nphi",
+                format!(
+                    "is {n}: give at least 2 orientations, and at most {} for a {} x {} grid \
+                     (poses times orientations within the cap of {MAX_GRID_POSES})",
+                    MAX_GRID_POSES / poses,
+                    w.nx,
+                    w.ny
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The `forces` section (issue 9): bounds 0 <= min < max per actuator, one value or one
+    /// per actuator; finite load and tolerance within [`MAX_FORCE`]; no `at` or `moment` on a
+    /// point platform; tolerances not negative.
+    fn validate_forces(&self, f: &Forces) -> Result<()> {
+        let m = self.transmission.len();
+        let min = check_bounds("forces.tension.min", &f.tension.min, m)?;
+        let max = check_bounds("forces.tension.max", &f.tension.max, m)?;
+        for i in 0..m {
+            if min[i] >= max[i] {
+                let field = match (&f.tension.min, &f.tension.max) {
+                    (_, PerActuator::List(_)) => format!("forces.tension.max[{i}]"),
+                    (PerActuator::List(_), _) => format!("forces.tension.min[{i}]"),
+                    _ => "forces.tension.max".to_string(),
+                };
+                return Err(Error::field(
+                    field,
+                    format!(
+                        "actuator {}: max {} N is not above min {} N: make max larger than min",
+                        i + 1,
+                        max[i],
+                        min[i]
+                    ),
+                ));
+            }
+        }
+        for (a, v) in f.load.force.iter().enumerate() {
+            check_force(format!("forces.load.force[{a}]"), *v, false)?;
+        }
+        for (a, v) in f.tolerance.force.iter().enumerate() {
+            check_force(format!("forces.tolerance.force[{a}]"), *v, true)?;
+        }
+        let point = self.platform == Platform::Point;
+        let rigid_only = |field: &str| {
+            Error::field(
+                field,
+                "a point platform takes no moment: remove it, or set platform to \"rigid\"",
+            )
+        };
+        if let Some(at) = f.load.at {
+            if point {
+                return Err(rigid_only("forces.load.at"));
+            }
+            for (a, v) in at.iter().enumerate() {
+                check_coordinate(format!("forces.load.at[{a}]"), *v)?;
+            }
+        }
+        if let Some(v) = f.load.moment {
+            if point {
+                return Err(rigid_only("forces.load.moment"));
+            }
+            check_force("forces.load.moment".into(), v, false)?;
+        }
+        if let Some(v) = f.tolerance.moment {
+            if point {
+                return Err(rigid_only("forces.tolerance.moment"));
+            }
+            check_force("forces.tolerance.moment".into(), v, true)?;
         }
         Ok(())
     }
@@ -371,6 +658,12 @@ pub(crate) fn with_remedy(m: &str) -> String {
         return "axial_stiffness: give one E S in newtons for every actuator, or a list with \
                 one per actuator"
             .to_string();
+    } else if m.contains("untagged enum PerActuator") {
+        let path = m.split(": ").next().unwrap_or("forces.tension");
+        return format!(
+            "{path}: give one tension in newtons for every actuator, or a list with one per \
+             actuator"
+        );
     } else if m.contains("unknown field") {
         "remove it or correct its spelling"
     } else if m.contains("missing field") {
@@ -383,6 +676,8 @@ pub(crate) fn with_remedy(m: &str) -> String {
         "the design file is cut short or empty"
     } else if m.contains("trailing") {
         "remove what follows the design's closing brace"
+    } else if m.contains("invalid value: integer") {
+        "write a whole number of the allowed range (0 or more)"
     } else if m.contains("invalid type") {
         "change the value to the expected type"
     } else {
@@ -396,6 +691,46 @@ fn check_stiffness(field: String, v: f64) -> Result<()> {
         return Err(Error::field(
             field,
             "must be a positive axial stiffness E S in newtons",
+        ));
+    }
+    Ok(())
+}
+
+/// A tension bound: one value for all actuators or one per actuator, each in [0, MAX_FORCE].
+fn check_bounds(field: &str, b: &PerActuator, m: usize) -> Result<Vec<f64>> {
+    if let PerActuator::List(vs) = b {
+        if vs.len() != m {
+            return Err(Error::field(
+                field,
+                format!(
+                    "has {} values but there are {m} actuators: give one tension per actuator, \
+                     or a single number for all",
+                    vs.len()
+                ),
+            ));
+        }
+        for (i, v) in vs.iter().enumerate() {
+            check_force(format!("{field}[{i}]"), *v, true)?;
+        }
+    } else if let PerActuator::Uniform(v) = b {
+        check_force(field.to_string(), *v, true)?;
+    }
+    Ok(b.values(m))
+}
+
+/// A force (N) or moment (N m): finite, |v| <= MAX_FORCE, and not negative when
+/// `non_negative` (a tolerance or a tension bound).
+fn check_force(field: String, v: f64, non_negative: bool) -> Result<()> {
+    if !v.is_finite() || v.abs() > MAX_FORCE {
+        return Err(Error::field(
+            field,
+            format!("is not a usable force: give newtons (or N m) within {MAX_FORCE:e} in size"),
+        ));
+    }
+    if non_negative && v < 0.0 {
+        return Err(Error::field(
+            field,
+            format!("is {v}: it cannot be negative: give 0 or more"),
         ));
     }
     Ok(())

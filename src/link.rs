@@ -468,6 +468,7 @@ mod v1 {
             cables.push(Cable {
                 base,
                 platform: None,
+                layer: 0,
             });
         }
         if flags & F_PLATFORM != 0 {
@@ -512,8 +513,17 @@ mod v1 {
             cables,
             transmission,
             axial_stiffness,
-            workspace: Workspace { x, y, phi, nx, ny },
+            workspace: Workspace {
+                x,
+                y,
+                phi,
+                nx,
+                ny,
+                phi_range: None,
+                nphi: None,
+            },
             characteristic_length,
+            forces: None,
         })
     }
 

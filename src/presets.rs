@@ -67,6 +67,7 @@ fn point_design(name: &str, bases: &[[f64; 2]], transmission: Vec<Vec<u8>>) -> D
             .map(|&base| Cable {
                 base,
                 platform: None,
+                layer: 0,
             })
             .collect(),
         transmission,
@@ -77,8 +78,11 @@ fn point_design(name: &str, bases: &[[f64; 2]], transmission: Vec<Vec<u8>>) -> D
             phi: 0.0,
             nx: 101,
             ny: 101,
+            phi_range: None,
+            nphi: None,
         },
         characteristic_length: None,
+        forces: None,
     }
 }
 
@@ -164,10 +168,12 @@ pub fn rigid_parallelogram() -> Design {
         cables.push(Cable {
             base: a,
             platform: Some(b),
+            layer: 0,
         });
         cables.push(Cable {
             base: [a[0] + d, a[1]],
             platform: Some([b[0] + d, b[1]]),
+            layer: 0,
         });
     }
     rigid_design(
@@ -195,6 +201,7 @@ pub fn rigid_traditional() -> Design {
             .map(|&(base, b)| Cable {
                 base,
                 platform: Some(b),
+                layer: 0,
             })
             .collect(),
         identity(4),
@@ -214,8 +221,11 @@ fn rigid_design(name: &str, cables: Vec<Cable>, transmission: Vec<Vec<u8>>) -> D
             phi: 0.0,
             nx: 101,
             ny: 101,
+            phi_range: None,
+            nphi: None,
         },
         characteristic_length: None,
+        forces: None,
     }
 }
 

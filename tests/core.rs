@@ -279,6 +279,7 @@ fn random_point_design(rng: &mut Rng, k: usize, m: usize) -> Design {
         .map(|_| Cable {
             base: [rng.range(-1.0, 2.0), rng.range(-1.0, 2.0)],
             platform: None,
+            layer: 0,
         })
         .collect();
     let mut c = vec![vec![0u8; k]; m];
@@ -301,8 +302,11 @@ fn random_point_design(rng: &mut Rng, k: usize, m: usize) -> Design {
             phi: 0.0,
             nx: 11,
             ny: 11,
+            phi_range: None,
+            nphi: None,
         },
         characteristic_length: None,
+        forces: None,
     }
 }
 
@@ -554,6 +558,8 @@ fn zero_length_cable_is_undefined_and_does_not_poison_averages() {
         phi: 0.0,
         nx: 3,
         ny: 3,
+        phi_range: None,
+        nphi: None,
     };
     let r = Robot::new(&d).unwrap();
     assert_eq!(r.indices_at(0.0, 1.0, 0.0), LocalIndices::UNDEFINED);

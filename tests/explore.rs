@@ -278,6 +278,7 @@ fn every_candidate_agrees_with_robot_and_grid() {
     d.cables.push(Cable {
         base: [0.5, 0.5],
         platform: None,
+        layer: 0,
     });
     d.transmission = vec![vec![1; 5]];
     let mut o = Options::new(3);
@@ -341,6 +342,7 @@ fn rectangle() -> Design {
         .map(|base| Cable {
             base,
             platform: None,
+            layer: 0,
         })
         .collect();
     d.workspace.x = [0.5, 1.5];

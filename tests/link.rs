@@ -286,6 +286,7 @@ prop_compose! {
             } else {
                 None
             },
+            layer: 0,
         }).collect();
         // actuator j drives cable j for j < m; the others go to a seeded actuator, some to two
         let mut transmission = vec![vec![0u8; k]; m];
@@ -312,8 +313,11 @@ prop_compose! {
                 phi: ws.4 / 1000.0,
                 nx,
                 ny,
+                phi_range: None,
+                nphi: None,
             },
             characteristic_length: if rigid { char_length.or(Some(0.1)) } else { char_length },
+            forces: None,
         }
     }
 }

@@ -178,7 +178,11 @@ impl Edit {
                     ),
                 ]
             });
-            cables.push(Cable { base, platform });
+            cables.push(Cable {
+                base,
+                platform,
+                layer: 0,
+            });
         }
         let stiffness: Vec<f64> = self
             .stiffness
@@ -240,8 +244,11 @@ impl Edit {
                 phi: phi_deg.to_radians(),
                 nx,
                 ny,
+                phi_range: None,
+                nphi: None,
             },
             characteristic_length: self.characteristic_length,
+            forces: None,
         };
         design.validate().map_err(|e| vec![Problem::from(&e)])?;
         Ok(design)
