@@ -5,6 +5,7 @@
 //! - [`design`]: the design file ([`Design`]), its validation and caps.
 //! - [`robot`]: a compiled design ([`Robot`]): indices and matrices at one pose.
 //! - [`closure`]: exact wrench-closure tests.
+//! - [`forces`]: tension bounds, capacity margin, wrench feasibility, tension distribution.
 //! - [`grid`]: maps over the workspace grid and the global indices.
 //! - [`presets`]: the paper's designs and ours, and the paper's Table 1.
 #![warn(missing_docs)]
@@ -15,6 +16,7 @@ pub mod closure;
 pub mod design;
 pub mod error;
 pub mod explore;
+pub mod forces;
 pub mod grid;
 pub mod link;
 pub mod presets;

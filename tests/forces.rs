@@ -335,3 +335,920 @@ fn orientation_ranges_are_checked() {
     p.workspace.nphi = Some(3);
     assert_field(&p, "workspace.phi_range", &["point platform", "\"rigid\""]);
 }
+
+// ---------------------------------------------------------------------------------------------
+// The force analysis core
+
+use cdpr::Robot;
+use cdpr::forces::{self, ForceSpec};
+use nalgebra::DMatrix;
+
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+    fn below(&mut self, n: usize) -> usize {
+        ((self.next() * n as f64) as usize).min(n - 1)
+    }
+}
+
+/// The columns of A at a pose through the robot (moment row over L for a rigid platform).
+fn columns2(d: &Design, x: f64, y: f64) -> Vec<[f64; 2]> {
+    let a = Robot::new(d)
+        .unwrap()
+        .analyse(x, y, 0.0)
+        .unwrap()
+        .wrench_matrix;
+    (0..a.ncols()).map(|i| [a[(0, i)], a[(1, i)]]).collect()
+}
+
+fn columns3(d: &Design, x: f64, y: f64, phi: f64) -> Vec<[f64; 3]> {
+    let r = Robot::new(d).unwrap();
+    let l = r.characteristic_length();
+    let a = r.analyse(x, y, phi).unwrap().wrench_matrix;
+    (0..a.ncols())
+        .map(|i| [a[(0, i)], a[(1, i)], a[(2, i)] / l])
+        .collect()
+}
+
+fn margin2(c: &[[f64; 2]], lo: &[f64], hi: &[f64], w: [f64; 2], d: [f64; 2]) -> Option<f64> {
+    forces::capacity_margin_2d(c, lo, hi, w, d)
+}
+
+/// Fig. 4b's square (anchors at the corners of the unit square, C = I) at its centre: the
+/// columns are (-1, 1), (1, 1), (1, -1), (-1, -1) over sqrt 2, so A tau = (tau2 - tau4) e1 +
+/// (tau3 - tau1) e2 with e1 = (1, 1)/sqrt 2, e2 = (1, -1)/sqrt 2: W is the square
+/// {alpha e1 + beta e2 : |alpha|, |beta| <= D}, D = max - min, its facet normals +-e1, +-e2
+/// with h_W = D, and the margin is D - max(|w.e1|, |w.e2|) - (dx + dy)/sqrt 2.
+/// The minimum-norm tensions: tau2 - tau4 = w.e1 = 49.05/sqrt 2 = c, so tau4 = min and
+/// tau2 = min + c (the unconstrained c/2, -c/2 violates the bound), likewise tau1 = min + c,
+/// tau3 = min; the tension margin is 0.
+#[test]
+fn the_centre_of_the_square_robot_in_closed_form() {
+    let text = json_with(
+        &presets::fig4b(),
+        EXAMPLE
+            .replace(r#", "at": [0.0, 0.0], "moment": 0.0"#, "")
+            .replace(r#", "moment": 0.0 }"#, " }")
+            .as_str(),
+    );
+    let d = Design::from_json(&text).unwrap();
+    let spec = ForceSpec::new(&d).unwrap().unwrap();
+    let cols = columns2(&d, 0.5, 0.5);
+    let s = 0.5f64.sqrt();
+    let c = 49.05 * s;
+    let expected = 45.0 - c - 4.0 * s;
+    let got = spec.margin_2d(&cols).unwrap();
+    // rounding of unit vectors and sums of a few terms of size 50: 1e-12 is ample
+    assert!((got - expected).abs() < 1e-12, "{got} vs {expected}");
+    assert!(forces::wrench_feasible(Some(got)));
+    let r = spec.required(0.0);
+    assert_eq!(r.centre2(), [0.0, 49.05]);
+    let tau = forces::tensions(&cols, &spec.tmin, &spec.tmax, r.centre2()).unwrap();
+    let want = [5.0 + c, 5.0 + c, 5.0, 5.0];
+    for (t, e) in tau.iter().zip(want) {
+        assert!((t - e).abs() < 1e-10, "{tau:?} vs {want:?}");
+    }
+    assert!(forces::tension_margin(&tau, &spec.tmin, &spec.tmax).abs() < 1e-10);
+    // the polygon W: the square of half-diagonal D sqrt 2 along the axes... its vertices are
+    // +-D e1 +-D e2 = (+-D sqrt 2, 0), (0, +-D sqrt 2)
+    let poly = forces::wrench_polygon_2d(&cols, &spec.tmin, &spec.tmax);
+    assert_eq!(poly.len(), 4, "{poly:?}");
+    let r2 = 45.0 / s;
+    for v in [[r2, 0.0], [0.0, r2], [-r2, 0.0], [0.0, -r2]] {
+        assert!(
+            poly.iter()
+                .any(|p| (p[0] - v[0]).hypot(p[1] - v[1]) < 1e-10),
+            "{v:?} not in {poly:?}"
+        );
+    }
+    // a load beyond: w.e1 = 44 + tolerance pushes the box out by exactly the margin's sign
+    let big = [0.0, (45.0 - 4.0 * s + 1.0) / s];
+    let m = margin2(&cols, &spec.tmin, &spec.tmax, big, [2.0, 2.0]).unwrap();
+    assert!((m + 1.0).abs() < 1e-12, "{m}");
+    assert!(!forces::wrench_feasible(Some(m)));
+}
+
+/// Two cables on one actuator from the same anchor double its column: W is then the same as
+/// for one cable with twice the bounds. Two parallel columns on two actuators (a parallelogram
+/// pair on two motors) add their ranges; antiparallel ones give the range [min - max, max - min].
+#[test]
+fn merged_parallel_and_antiparallel_columns() {
+    let d = presets::fig3a(); // cables 1-3 on actuator 1: anchors (0, 1), (0, 1), (1, 1)
+    let cols = columns2(&d, 0.3, 0.6);
+    let u = |a: [f64; 2]| {
+        let (dx, dy) = (a[0] - 0.3, a[1] - 0.6);
+        let l = dx.hypot(dy);
+        [dx / l, dy / l]
+    };
+    let (u1, u3) = (u([0.0, 1.0]), u([1.0, 1.0]));
+    for r in 0..2 {
+        assert!((cols[0][r] - (2.0 * u1[r] + u3[r])).abs() < 1e-15);
+    }
+    let mut rng = Rng(7);
+    for _ in 0..200 {
+        let a: Vec<[f64; 2]> = (0..3)
+            .map(|_| [rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)])
+            .collect();
+        let (lo, hi) = (rng.range(0.0, 5.0), rng.range(6.0, 40.0));
+        let w = [rng.range(-20.0, 20.0), rng.range(-20.0, 20.0)];
+        let dd = [rng.range(0.0, 3.0), rng.range(0.0, 3.0)];
+        let reference = margin2(&a, &[2.0 * lo, lo, lo], &[2.0 * hi, hi, hi], w, dd).unwrap();
+        let doubled = margin2(
+            &[[2.0 * a[0][0], 2.0 * a[0][1]], a[1], a[2]],
+            &[lo; 3],
+            &[hi; 3],
+            w,
+            dd,
+        )
+        .unwrap();
+        let pair = margin2(&[a[0], a[0], a[1], a[2]], &[lo; 4], &[hi; 4], w, dd).unwrap();
+        let anti = margin2(
+            &[a[0], [-a[0][0], -a[0][1]], a[1], a[2]],
+            &[lo; 4],
+            &[hi; 4],
+            w,
+            dd,
+        )
+        .unwrap();
+        let anti_ref = margin2(&a, &[lo - hi, lo, lo], &[hi - lo, hi, hi], w, dd).unwrap();
+        // sums of a dozen terms of size <= 100: 1e-12
+        assert!((doubled - reference).abs() < 1e-12, "{doubled} {reference}");
+        assert!((pair - reference).abs() < 1e-12, "{pair} {reference}");
+        assert!((anti - anti_ref).abs() < 1e-12, "{anti} {anti_ref}");
+        // n = 3: a parallel pair of columns on two actuators, and a doubled one
+        let b: Vec<[f64; 3]> = (0..4)
+            .map(|_| {
+                [
+                    rng.range(-1.0, 1.0),
+                    rng.range(-1.0, 1.0),
+                    rng.range(-1.0, 1.0),
+                ]
+            })
+            .collect();
+        let w3 = [w[0], w[1], rng.range(-5.0, 5.0)];
+        let d3 = [dd[0], dd[1], rng.range(0.0, 1.0)];
+        let m3 = |c: &[[f64; 3]], l: &[f64], h: &[f64]| {
+            forces::capacity_margin_3d(c, l, h, w3, d3).unwrap()
+        };
+        let reference = m3(&b, &[2.0 * lo, lo, lo, lo], &[2.0 * hi, hi, hi, hi]);
+        let pair = m3(&[b[0], b[0], b[1], b[2], b[3]], &[lo; 5], &[hi; 5]);
+        let twice = m3(
+            &[b[0].map(|v| 2.0 * v), b[1], b[2], b[3]],
+            &[lo; 4],
+            &[hi; 4],
+        );
+        assert!((pair - reference).abs() < 1e-12, "{pair} {reference}");
+        assert!((twice - reference).abs() < 1e-12, "{twice} {reference}");
+    }
+}
+
+#[test]
+fn zero_columns_count_for_nothing() {
+    let mut rng = Rng(99);
+    for _ in 0..200 {
+        let a: Vec<[f64; 2]> = (0..3)
+            .map(|_| [rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)])
+            .collect();
+        let w = [rng.range(-5.0, 5.0), rng.range(-5.0, 5.0)];
+        let base = margin2(&a, &[1.0; 3], &[20.0; 3], w, [0.5, 0.5]).unwrap();
+        for z in [[0.0, 0.0], [1e-13, -1e-13]] {
+            let mut b = a.clone();
+            b.insert(1, z);
+            let m = margin2(&b, &[1.0; 4], &[20.0; 4], w, [0.5, 0.5]).unwrap();
+            // the tiny column changes h_W by at most 2e-13 * 20
+            assert!((m - base).abs() < 1e-11, "{m} {base}");
+        }
+        let b: Vec<[f64; 3]> = (0..4)
+            .map(|_| {
+                [
+                    rng.range(-1.0, 1.0),
+                    rng.range(-1.0, 1.0),
+                    rng.range(-1.0, 1.0),
+                ]
+            })
+            .collect();
+        let w3 = [w[0], w[1], 0.3];
+        let base = forces::capacity_margin_3d(&b, &[1.0; 4], &[20.0; 4], w3, [0.0; 3]).unwrap();
+        let mut c = b.clone();
+        c.push([0.0; 3]);
+        let m = forces::capacity_margin_3d(&c, &[1.0; 5], &[20.0; 5], w3, [0.0; 3]).unwrap();
+        assert!((m - base).abs() < 1e-12);
+    }
+    // only zero columns: undefined
+    assert_eq!(
+        margin2(&[[0.0, 0.0]; 3], &[0.0; 3], &[1.0; 3], [0.0; 2], [0.0; 2]),
+        None
+    );
+}
+
+/// rank A < n: W is flat, so no box of positive width fits, and even a zero box on the flat
+/// set is reported undefined, never feasible.
+#[test]
+fn rank_deficient_poses_are_undefined() {
+    let line = [[1.0, 0.0], [-2.0, 0.0], [3.0, 1e-10]];
+    assert_eq!(
+        margin2(&line, &[0.0; 3], &[10.0; 3], [0.0, 0.0], [0.0, 0.0]),
+        None
+    );
+    assert_eq!(
+        forces::tensions(&line, &[0.0; 3], &[10.0; 3], [1.0, 0.0]),
+        None
+    );
+    assert!(!forces::wrench_feasible(None));
+    // just above the angle tolerance: defined
+    let thin = [[1.0, 0.0], [-2.0, 0.0], [3.0, 1e-7]];
+    assert!(margin2(&thin, &[0.0; 3], &[10.0; 3], [0.0, 0.0], [0.0, 0.0]).unwrap() < 1e-5);
+    // through the robot: three anchors on the x axis, the platform on that axis
+    let mut d = presets::fig4a();
+    for (c, x) in d.cables.iter_mut().zip([0.0, 1.0, 2.0]) {
+        c.base = [x, 0.0];
+    }
+    let cols = columns2(&d, 0.5, 0.0);
+    assert_eq!(
+        margin2(&cols, &[0.0; 3], &[10.0; 3], [0.0, 0.0], [0.0, 0.0]),
+        None
+    );
+    // n = 3: all columns on one line; all in one plane (and within 1e-10 of it)
+    let m3 = |c: &[[f64; 3]]| {
+        forces::capacity_margin_3d(
+            c,
+            &vec![1.0; c.len()],
+            &vec![9.0; c.len()],
+            [0.0; 3],
+            [0.0; 3],
+        )
+    };
+    assert_eq!(
+        m3(&[[1.0, 2.0, 3.0], [-2.0, -4.0, -6.0], [0.5, 1.0, 1.5]]),
+        None
+    );
+    let plane = [
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [-1.0, -1.0, 1e-10],
+        [0.3, -0.7, 0.0],
+    ];
+    assert_eq!(m3(&plane), None);
+    let mut lifted = plane;
+    lifted[2][2] = 1e-6;
+    assert!(m3(&lifted).is_some());
+    // a parallel pair plus two more columns that all lie in one plane: still rank 2
+    assert_eq!(
+        m3(&[
+            [1.0, 1.0, 0.0],
+            [2.0, 2.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [-1.0, -3.0, 0.0]
+        ]),
+        None
+    );
+    // through the robot: the rigid preset with every platform point on the reference point
+    // gives zero moments, rank 2
+    let mut r = presets::rigid_traditional();
+    r.characteristic_length = Some(0.1);
+    for c in &mut r.cables {
+        c.platform = Some([0.0, 0.0]);
+    }
+    let cols = columns3(&r, 0.4, 0.5, 0.0);
+    assert_eq!(m3(&cols), None);
+    assert_eq!(
+        forces::tensions(&cols, &[1.0; 4], &[9.0; 4], [0.0; 3]),
+        None
+    );
+}
+
+/// Vertices of W: every combination of bounds (2^m).
+fn zonotope_vertices<const N: usize>(c: &[[f64; N]], lo: &[f64], hi: &[f64]) -> Vec<[f64; N]> {
+    (0..1usize << c.len())
+        .map(|bits| {
+            let mut v = [0.0; N];
+            for (i, a) in c.iter().enumerate() {
+                let t = if bits >> i & 1 == 1 { hi[i] } else { lo[i] };
+                for r in 0..N {
+                    v[r] += a[r] * t;
+                }
+            }
+            v
+        })
+        .collect()
+}
+
+/// Andrew's monotone chain, collinear points dropped: the hull counter-clockwise.
+fn hull_2d(mut p: Vec<[f64; 2]>, eps: f64) -> Vec<[f64; 2]> {
+    p.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
+        (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    };
+    let mut h: Vec<[f64; 2]> = Vec::new();
+    for pass in 0..2 {
+        let start = h.len();
+        let pts: Vec<[f64; 2]> = if pass == 0 {
+            p.clone()
+        } else {
+            p.iter().rev().copied().collect()
+        };
+        for q in pts {
+            while h.len() >= start + 2 && cross(h[h.len() - 2], h[h.len() - 1], q) <= eps {
+                h.pop();
+            }
+            h.push(q);
+        }
+        h.pop();
+    }
+    h
+}
+
+/// The margin from the convex hull of the 2^m vertices: for each hull edge its outward unit
+/// normal n and offset n.p, less the box's support.
+fn margin_brute_2d(
+    c: &[[f64; 2]],
+    lo: &[f64],
+    hi: &[f64],
+    w: [f64; 2],
+    d: [f64; 2],
+    eps: f64,
+) -> f64 {
+    let h = hull_2d(zonotope_vertices(c, lo, hi), eps);
+    assert!(h.len() >= 3);
+    (0..h.len())
+        .map(|k| {
+            let (p, q) = (h[k], h[(k + 1) % h.len()]);
+            let (ex, ey) = (q[0] - p[0], q[1] - p[1]);
+            let l = ex.hypot(ey);
+            let n = [ey / l, -ex / l];
+            n[0] * p[0] + n[1] * p[1]
+                - n[0] * w[0]
+                - n[1] * w[1]
+                - n[0].abs() * d[0]
+                - n[1].abs() * d[1]
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The margin from the facets found among the planes through three vertices that leave every
+/// vertex on one side.
+fn margin_brute_3d(
+    c: &[[f64; 3]],
+    lo: &[f64],
+    hi: &[f64],
+    w: [f64; 3],
+    d: [f64; 3],
+    eps: f64,
+) -> f64 {
+    let v = zonotope_vertices(c, lo, hi);
+    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let mut best = f64::INFINITY;
+    for i in 0..v.len() {
+        for j in i + 1..v.len() {
+            for k in j + 1..v.len() {
+                let (p, q) = (sub(v[j], v[i]), sub(v[k], v[i]));
+                let n = [
+                    p[1] * q[2] - p[2] * q[1],
+                    p[2] * q[0] - p[0] * q[2],
+                    p[0] * q[1] - p[1] * q[0],
+                ];
+                let nn = dot(n, n).sqrt();
+                if nn <= eps * (dot(p, p) * dot(q, q)).sqrt().max(eps) {
+                    continue;
+                }
+                let n = n.map(|x| x / nn);
+                let h = dot(n, v[i]);
+                let (mut above, mut below) = (false, false);
+                for x in &v {
+                    let s = dot(n, *x) - h;
+                    above |= s > eps;
+                    below |= s < -eps;
+                }
+                for (sign, outside) in [(1.0, above), (-1.0, below)] {
+                    if !outside {
+                        let n = n.map(|x| sign * x);
+                        let hb = dot(n, w) + (0..3).map(|r| n[r].abs() * d[r]).sum::<f64>();
+                        best = best.min(sign * h - hb);
+                    }
+                }
+            }
+        }
+    }
+    best
+}
+
+/// A random set of columns with the degenerate cases parallelogram designs produce: repeated,
+/// opposite and zero columns.
+fn random_columns<const N: usize>(rng: &mut Rng, m: usize) -> Vec<[f64; N]> {
+    let mut c: Vec<[f64; N]> = Vec::with_capacity(m);
+    for i in 0..m {
+        let fresh: [f64; N] = std::array::from_fn(|_| rng.range(-2.0, 2.0));
+        let pick = rng.next();
+        c.push(if i >= N && pick < 0.15 {
+            let s = [2.0, -1.0, 0.5][rng.below(3)];
+            c[rng.below(i)].map(|v| s * v)
+        } else if i >= N && pick < 0.2 {
+            [0.0; N]
+        } else {
+            fresh
+        });
+    }
+    c
+}
+
+fn random_bounds(rng: &mut Rng, m: usize) -> (Vec<f64>, Vec<f64>) {
+    let lo: Vec<f64> = (0..m).map(|_| rng.range(0.0, 10.0)).collect();
+    let hi = lo.iter().map(|l| l + rng.range(1.0, 50.0)).collect();
+    (lo, hi)
+}
+
+#[test]
+fn the_margin_agrees_with_the_hull_of_all_vertices() {
+    let mut rng = Rng(2024);
+    let (mut pos, mut neg) = (0, 0);
+    for case in 0..600 {
+        let m = 2 + case % 7;
+        let c = random_columns::<2>(&mut rng, m);
+        let (lo, hi) = random_bounds(&mut rng, m);
+        let w = [rng.range(-60.0, 60.0), rng.range(-60.0, 60.0)];
+        let d = [rng.range(0.0, 5.0), rng.range(0.0, 5.0)];
+        let scale: f64 = c
+            .iter()
+            .zip(&hi)
+            .map(|(a, h)| a[0].hypot(a[1]) * h)
+            .sum::<f64>()
+            + 100.0;
+        let Some(s) = margin2(&c, &lo, &hi, w, d) else {
+            continue;
+        };
+        // both sides are sums of O(m) terms of size <= scale: 1e-11 of it
+        let b = margin_brute_2d(&c, &lo, &hi, w, d, 1e-12 * scale * scale);
+        assert!((s - b).abs() < 1e-11 * scale, "m {m}: {s} vs {b} for {c:?}");
+        if s > 0.0 {
+            pos += 1
+        } else {
+            neg += 1
+        }
+        // and the polygon W has the hull's vertices
+        let poly = forces::wrench_polygon_2d(&c, &lo, &hi);
+        let hull = hull_2d(zonotope_vertices(&c, &lo, &hi), 1e-12 * scale * scale);
+        assert_eq!(poly.len(), hull.len(), "{poly:?} {hull:?}");
+        for p in &poly {
+            assert!(
+                hull.iter()
+                    .any(|q| (p[0] - q[0]).hypot(p[1] - q[1]) < 1e-10 * scale)
+            );
+        }
+    }
+    assert!(pos > 50 && neg > 50, "{pos} {neg}");
+    for case in 0..150 {
+        let m = 3 + case % 3;
+        let c = random_columns::<3>(&mut rng, m);
+        let (lo, hi) = random_bounds(&mut rng, m);
+        let w = [
+            rng.range(-40.0, 40.0),
+            rng.range(-40.0, 40.0),
+            rng.range(-40.0, 40.0),
+        ];
+        let d = [
+            rng.range(0.0, 3.0),
+            rng.range(0.0, 3.0),
+            rng.range(0.0, 3.0),
+        ];
+        let scale: f64 = c
+            .iter()
+            .zip(&hi)
+            .map(|(a, h)| a.iter().map(|x| x * x).sum::<f64>().sqrt() * h)
+            .sum::<f64>()
+            + 100.0;
+        let Some(s) = forces::capacity_margin_3d(&c, &lo, &hi, w, d) else {
+            continue;
+        };
+        let b = margin_brute_3d(&c, &lo, &hi, w, d, 1e-9 * scale);
+        assert!((s - b).abs() < 1e-9 * scale, "m {m}: {s} vs {b} for {c:?}");
+    }
+}
+
+/// The minimum-norm tensions by brute force over the 3^m active sets: for each choice of lower
+/// bound, upper bound or free per actuator, the free tensions of least norm solving the
+/// equations (pseudo-inverse, nalgebra's SVD); the feasible candidate of least norm is the QP's
+/// solution (the optimum's own active set gives it, every other feasible candidate is no
+/// shorter).
+fn tensions_brute<const N: usize>(
+    c: &[[f64; N]],
+    lo: &[f64],
+    hi: &[f64],
+    w: [f64; N],
+) -> Option<Vec<f64>> {
+    let m = c.len();
+    let scale: f64 = hi.iter().sum::<f64>() + 1.0;
+    let mut best: Option<(f64, Vec<f64>)> = None;
+    for code in 0..3usize.pow(m as u32) {
+        let mut tau = vec![0.0; m];
+        let mut free = Vec::new();
+        let mut rest = w;
+        let mut k = code;
+        for i in 0..m {
+            match k % 3 {
+                0 => tau[i] = lo[i],
+                1 => tau[i] = hi[i],
+                _ => free.push(i),
+            }
+            k /= 3;
+            if !free.contains(&i) {
+                for r in 0..N {
+                    rest[r] -= c[i][r] * tau[i];
+                }
+            }
+        }
+        if !free.is_empty() {
+            let af = DMatrix::from_fn(N, free.len(), |r, q| c[free[q]][r]);
+            let Ok(pinv) = af.clone().pseudo_inverse(1e-12) else {
+                continue;
+            };
+            let x = pinv * DMatrix::from_column_slice(N, 1, &rest);
+            for (q, &i) in free.iter().enumerate() {
+                tau[i] = x[q];
+            }
+        }
+        let residual: f64 = (0..N)
+            .map(|r| (0..m).map(|i| c[i][r] * tau[i]).sum::<f64>() - w[r])
+            .map(f64::abs)
+            .sum();
+        let inside = (0..m).all(|i| tau[i] >= lo[i] - 1e-9 && tau[i] <= hi[i] + 1e-9);
+        if residual < 1e-9 * scale && inside {
+            let n2: f64 = tau.iter().map(|t| t * t).sum();
+            if best.as_ref().is_none_or(|(b, _)| n2 < *b) {
+                best = Some((n2, tau));
+            }
+        }
+    }
+    best.map(|(_, t)| t)
+}
+
+fn check_qp<const N: usize>(rng: &mut Rng, m: usize, stats: &mut [usize; 2]) {
+    let c = random_columns::<N>(rng, m);
+    let (lo, hi) = random_bounds(rng, m);
+    let w: [f64; N] = std::array::from_fn(|_| rng.range(-40.0, 40.0));
+    let qp = forces::tensions(&c, &lo, &hi, w);
+    let scale: f64 = hi.iter().sum::<f64>() + 1.0;
+    let margin = match N {
+        2 => margin2(
+            &c.iter().map(|a| [a[0], a[1]]).collect::<Vec<_>>(),
+            &lo,
+            &hi,
+            [w[0], w[1]],
+            [0.0; 2],
+        ),
+        _ => forces::capacity_margin_3d(
+            &c.iter().map(|a| [a[0], a[1], a[N - 1]]).collect::<Vec<_>>(),
+            &lo,
+            &hi,
+            [w[0], w[1], w[N - 1]],
+            [0.0; 3],
+        ),
+    };
+    let Some(s) = margin else {
+        assert_eq!(qp, None, "rank deficient");
+        return;
+    };
+    if s.abs() < 1e-6 * scale {
+        return; // within a band of the boundary
+    }
+    assert_eq!(qp.is_some(), s > 0.0, "QP {qp:?}, margin {s}");
+    let brute = tensions_brute(&c, &lo, &hi, w);
+    assert_eq!(brute.is_some(), qp.is_some(), "{brute:?} {qp:?}");
+    if let (Some(a), Some(b)) = (qp, brute) {
+        stats[0] += 1;
+        // the optimum is unique; both solve it to rounding (the brute force's 1e-9 tolerance
+        // on bounds is the loosest step): 1e-7 of the largest bound
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).abs() < 1e-7 * scale, "{a:?} vs {b:?}");
+        }
+        let tm = forces::tension_margin(&a, &lo, &hi);
+        assert!(tm >= 0.0);
+        let res: f64 = (0..N)
+            .map(|r| (0..m).map(|i| c[i][r] * a[i]).sum::<f64>() - w[r])
+            .map(f64::abs)
+            .sum();
+        assert!(res < 1e-9 * scale, "{res}");
+    } else {
+        stats[1] += 1;
+    }
+}
+
+#[test]
+fn the_qp_agrees_with_brute_force_over_active_sets() {
+    let mut rng = Rng(31337);
+    let mut stats = [0; 2];
+    for case in 0..400 {
+        check_qp::<2>(&mut rng, 2 + case % 5, &mut stats);
+    }
+    for case in 0..200 {
+        check_qp::<3>(&mut rng, 3 + case % 4, &mut stats);
+    }
+    assert!(stats[0] > 60 && stats[1] > 60, "{stats:?}");
+}
+
+/// For m = n + 2 the QP's point is the feasible polygon's point nearest the origin, found here
+/// independently (zero if the origin is inside, else the nearest point of an edge).
+#[test]
+fn the_tension_polygon_holds_the_chosen_tensions() {
+    let mut rng = Rng(4242);
+    let mut seen = [0; 2];
+    for case in 0..300 {
+        let (poly, tau, lo, hi) = if case % 2 == 0 {
+            let c = random_columns::<2>(&mut rng, 4);
+            let (lo, hi) = random_bounds(&mut rng, 4);
+            let w = [rng.range(-30.0, 30.0), rng.range(-30.0, 30.0)];
+            (
+                forces::tension_polygon(&c, &lo, &hi, w),
+                forces::tensions(&c, &lo, &hi, w),
+                lo,
+                hi,
+            )
+        } else {
+            let c = random_columns::<3>(&mut rng, 5);
+            let (lo, hi) = random_bounds(&mut rng, 5);
+            let w = [
+                rng.range(-30.0, 30.0),
+                rng.range(-30.0, 30.0),
+                rng.range(-30.0, 30.0),
+            ];
+            (
+                forces::tension_polygon(&c, &lo, &hi, w),
+                forces::tensions(&c, &lo, &hi, w),
+                lo,
+                hi,
+            )
+        };
+        let Some(poly) = poly else {
+            assert_eq!(tau, None);
+            continue;
+        };
+        let scale = hi.iter().sum::<f64>();
+        match tau {
+            None => {
+                // empty, or (within rounding) a sliver at the boundary
+                assert!(
+                    poly.vertices.len() < 3 || polygon_area(&poly.vertices) < 1e-9 * scale * scale
+                );
+                seen[1] += 1;
+            }
+            Some(t) => {
+                seen[0] += 1;
+                let z = poly.coordinates(&t);
+                let back = poly.tensions_at(z);
+                for (a, b) in back.iter().zip(&t) {
+                    assert!((a - b).abs() < 1e-9 * scale);
+                }
+                let nearest = nearest_to_origin(&poly.vertices);
+                assert!(
+                    (z[0].hypot(z[1]) - nearest).abs() < 1e-8 * scale,
+                    "{z:?} {nearest}"
+                );
+                for v in &poly.vertices {
+                    let tv = poly.tensions_at(*v);
+                    for i in 0..tv.len() {
+                        assert!(tv[i] > lo[i] - 1e-9 * scale && tv[i] < hi[i] + 1e-9 * scale);
+                    }
+                }
+            }
+        }
+    }
+    assert!(seen[0] > 30 && seen[1] > 30, "{seen:?}");
+}
+
+fn polygon_area(p: &[[f64; 2]]) -> f64 {
+    (0..p.len())
+        .map(|k| {
+            let (a, b) = (p[k], p[(k + 1) % p.len()]);
+            a[0] * b[1] - a[1] * b[0]
+        })
+        .sum::<f64>()
+        / 2.0
+}
+
+fn nearest_to_origin(p: &[[f64; 2]]) -> f64 {
+    let inside = (0..p.len()).all(|k| {
+        let (a, b) = (p[k], p[(k + 1) % p.len()]);
+        a[0] * b[1] - a[1] * b[0] >= 0.0
+    });
+    if inside {
+        return 0.0;
+    }
+    (0..p.len())
+        .map(|k| {
+            let (a, b) = (p[k], p[(k + 1) % p.len()]);
+            let e = [b[0] - a[0], b[1] - a[1]];
+            let t = (-(a[0] * e[0] + a[1] * e[1]) / (e[0] * e[0] + e[1] * e[1]).max(1e-300))
+                .clamp(0.0, 1.0);
+            (a[0] + t * e[0]).hypot(a[1] + t * e[1])
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The slice of W at a moment against the QP's feasibility test: random forces well inside the
+/// slice are held, those well outside are not.
+#[test]
+fn the_wrench_slice_agrees_with_the_qp() {
+    let d = presets::rigid_parallelogram();
+    let mut rng = Rng(5);
+    let mut seen = [0; 2];
+    for _ in 0..20 {
+        let (x, y, phi) = (
+            rng.range(0.3, 0.7),
+            rng.range(0.3, 0.7),
+            rng.range(-0.2, 0.2),
+        );
+        let cols = columns3(&d, x, y, phi);
+        let (lo, hi) = ([2.0; 4], [40.0; 4]);
+        let moment = rng.range(-3.0, 3.0);
+        let slice = forces::wrench_slice_3d(&cols, &lo, &hi, moment);
+        for _ in 0..40 {
+            let f = [rng.range(-60.0, 60.0), rng.range(-60.0, 60.0)];
+            let dist = signed_distance(&slice, f);
+            if dist.abs() < 1e-6 {
+                continue;
+            }
+            let held = forces::tensions(&cols, &lo, &hi, [f[0], f[1], moment]).is_some();
+            assert_eq!(held, dist < 0.0, "{f:?} {dist}");
+            seen[held as usize] += 1;
+        }
+    }
+    assert!(seen[0] > 50 && seen[1] > 50, "{seen:?}");
+}
+
+/// Negative inside a convex counter-clockwise polygon (minus the distance to the nearest edge
+/// line), positive outside (at least the largest edge-line distance); +inf for an empty one.
+fn signed_distance(p: &[[f64; 2]], f: [f64; 2]) -> f64 {
+    if p.len() < 3 {
+        return f64::INFINITY;
+    }
+    (0..p.len())
+        .map(|k| {
+            let (a, b) = (p[k], p[(k + 1) % p.len()]);
+            let e = [b[0] - a[0], b[1] - a[1]];
+            let l = e[0].hypot(e[1]);
+            ((f[0] - a[0]) * e[1] - (f[1] - a[1]) * e[0]) / l
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+#[test]
+fn margins_are_invariant_under_translation_and_relabelling_and_scale_with_the_forces() {
+    let d = with_forces(presets::fig3b(), bounds(3.0, 30.0));
+    let mut moved = d.clone();
+    for c in &mut moved.cables {
+        c.base = [c.base[0] + 12.5, c.base[1] - 7.25];
+    }
+    let mut rng = Rng(11);
+    for _ in 0..50 {
+        let (x, y) = (rng.range(0.1, 0.9), rng.range(0.1, 0.9));
+        let w = [rng.range(-20.0, 20.0), rng.range(-20.0, 20.0)];
+        let half = [rng.range(0.0, 2.0), rng.range(0.0, 2.0)];
+        let (lo, hi) = ([3.0, 1.0, 2.0, 4.0], [30.0, 20.0, 25.0, 35.0]);
+        let a = columns2(&d, x, y);
+        let b = columns2(&moved, x + 12.5, y - 7.25);
+        let s = margin2(&a, &lo, &hi, w, half).unwrap();
+        // translated coordinates lose up to ~13 ulp-scale bits in the unit vectors: 1e-12
+        assert!((margin2(&b, &lo, &hi, w, half).unwrap() - s).abs() < 1e-12 * 100.0);
+        let k = 7.5;
+        let scaled = margin2(
+            &a,
+            &lo.map(|v| k * v),
+            &hi.map(|v| k * v),
+            w.map(|v| k * v),
+            half.map(|v| k * v),
+        )
+        .unwrap();
+        assert!(
+            (scaled - k * s).abs() < 1e-12 * 1000.0,
+            "{scaled} {}",
+            k * s
+        );
+        let perm = [2, 0, 3, 1];
+        let pa: Vec<[f64; 2]> = perm.iter().map(|&i| a[i]).collect();
+        let (pl, ph): (Vec<f64>, Vec<f64>) = perm.iter().map(|&i| (lo[i], hi[i])).unzip();
+        assert!((margin2(&pa, &pl, &ph, w, half).unwrap() - s).abs() < 1e-12 * 100.0);
+        // the tensions follow the labels and the scale
+        let t = forces::tensions(&a, &lo, &hi, w);
+        let tp = forces::tensions(&pa, &pl, &ph, w);
+        let ts = forces::tensions(&a, &lo.map(|v| k * v), &hi.map(|v| k * v), w.map(|v| k * v));
+        assert_eq!(t.is_some(), tp.is_some());
+        if let (Some(t), Some(tp), Some(ts)) = (t, tp, ts) {
+            for (q, &i) in perm.iter().enumerate() {
+                assert!((tp[q] - t[i]).abs() < 1e-9);
+                assert!((ts[i] - k * t[i]).abs() < 1e-8);
+            }
+        }
+    }
+    // n = 3 through the rigid preset, translating the frame
+    let r = presets::rigid_parallelogram();
+    let mut rm = r.clone();
+    for c in &mut rm.cables {
+        c.base = [c.base[0] - 3.0, c.base[1] + 4.0];
+    }
+    for _ in 0..20 {
+        let (x, y, phi) = (
+            rng.range(0.3, 0.7),
+            rng.range(0.3, 0.7),
+            rng.range(-0.3, 0.3),
+        );
+        let a = columns3(&r, x, y, phi);
+        let b = columns3(&rm, x - 3.0, y + 4.0, phi);
+        let w = [
+            rng.range(-10.0, 10.0),
+            rng.range(-10.0, 10.0),
+            rng.range(-1.0, 1.0),
+        ];
+        let s = forces::capacity_margin_3d(&a, &[1.0; 4], &[30.0; 4], w, [0.5; 3]).unwrap();
+        let t = forces::capacity_margin_3d(&b, &[1.0; 4], &[30.0; 4], w, [0.5; 3]).unwrap();
+        assert!((s - t).abs() < 1e-10, "{s} {t}");
+    }
+}
+
+/// The load of a rigid platform acting off the reference point: its moment is
+/// (R(phi) at) x force + moment, over L.
+#[test]
+fn the_required_box_of_a_rigid_platform() {
+    let mut d = presets::rigid_parallelogram();
+    let mut f = bounds(1.0, 20.0);
+    f.load.force = [0.0, -10.0];
+    f.load.at = Some([0.1, 0.0]);
+    f.load.moment = Some(0.25);
+    f.tolerance = Tolerance {
+        force: [1.0, 2.0],
+        moment: Some(0.3),
+    };
+    d.forces = Some(f);
+    let l = d.characteristic_length();
+    let spec = ForceSpec::new(&d).unwrap().unwrap();
+    assert_eq!(spec.dof, 3);
+    // phi = 0: R at = (0.1, 0), moment of the force 0.1 * -10 = -1, plus 0.25
+    let r = spec.required(0.0);
+    assert_eq!(&r.centre[..2], &[0.0, 10.0]);
+    assert!((r.centre[2] - 0.75 / l).abs() < 1e-15);
+    assert!((r.half[2] - 0.3 / l).abs() < 1e-15);
+    assert_eq!(&r.half[..2], &[1.0, 2.0]);
+    // phi = pi/2: R at = (0, 0.1), parallel to the force: only the pure moment
+    let r = spec.required(std::f64::consts::FRAC_PI_2);
+    assert!((r.centre[2] + 0.25 / l).abs() < 1e-15);
+    // phi = pi: R at = (-0.1, 0): +1 + 0.25
+    let r = spec.required(std::f64::consts::PI);
+    assert!((r.centre[2] + 1.25 / l).abs() < 1e-14);
+    assert_eq!(ForceSpec::new(&presets::fig3a()).unwrap(), None);
+    let mut bad = d.clone();
+    bad.forces.as_mut().unwrap().tension.min = PerActuator::Uniform(50.0);
+    assert!(ForceSpec::new(&bad).is_err());
+}
+
+/// ns per pose of the capacity margin (cargo test --release --test forces -- --ignored
+/// --nocapture bench).
+#[test]
+#[ignore]
+fn bench_capacity_margin() {
+    use std::hint::black_box;
+    use std::time::Instant;
+    let mut rng = Rng(1);
+    let sets = 1024;
+    for m in [3usize, 4, 8] {
+        let cols: Vec<Vec<[f64; 2]>> = (0..sets)
+            .map(|_| random_columns::<2>(&mut rng, m))
+            .collect();
+        let (lo, hi) = (vec![5.0; m], vec![50.0; m]);
+        let reps = 2000;
+        let t0 = Instant::now();
+        let mut acc = 0.0;
+        for _ in 0..reps {
+            for c in &cols {
+                acc += margin2(black_box(c), &lo, &hi, [0.0, 9.81], [1.0, 1.0]).unwrap_or(0.0);
+            }
+        }
+        let ns = t0.elapsed().as_nanos() as f64 / (reps * sets) as f64;
+        println!("n = 2, m = {m}: {ns:.1} ns/pose ({acc:.1})");
+    }
+    for m in [4usize, 8] {
+        let cols: Vec<Vec<[f64; 3]>> = (0..sets)
+            .map(|_| random_columns::<3>(&mut rng, m))
+            .collect();
+        let (lo, hi) = (vec![5.0; m], vec![50.0; m]);
+        let reps = 500;
+        let t0 = Instant::now();
+        let mut acc = 0.0;
+        for _ in 0..reps {
+            for c in &cols {
+                acc +=
+                    forces::capacity_margin_3d(black_box(c), &lo, &hi, [0.0, 9.81, 0.1], [1.0; 3])
+                        .unwrap_or(0.0);
+            }
+        }
+        let ns = t0.elapsed().as_nanos() as f64 / (reps * sets) as f64;
+        println!("n = 3, m = {m}: {ns:.1} ns/pose ({acc:.1})");
+    }
+}
