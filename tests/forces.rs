@@ -1215,6 +1215,42 @@ fn the_required_box_of_a_rigid_platform() {
 fn bench_capacity_margin() {
     use std::hint::black_box;
     use std::time::Instant;
+    // the per-pose cost of today's indices for fig3b, for scale under the same machine load
+    let d = presets::fig3b();
+    let robot = Robot::new(&d).unwrap();
+    let poses: Vec<(f64, f64)> = (0..1024)
+        .map(|k| {
+            (
+                0.05 + 0.9 * (k % 32) as f64 / 31.0,
+                0.05 + 0.9 * (k / 32) as f64 / 31.0,
+            )
+        })
+        .collect();
+    let t0 = Instant::now();
+    let mut acc = 0.0;
+    for _ in 0..500 {
+        for &(x, y) in &poses {
+            acc += robot.indices_at(black_box(x), y, 0.0).dexterity.unwrap_or(0.0);
+        }
+    }
+    let ns = t0.elapsed().as_nanos() as f64 / (500.0 * 1024.0);
+    println!("fig3b indices_at (reference): {ns:.1} ns/pose ({acc:.1})");
+    let fig3b_cols: Vec<Vec<[f64; 2]>> = poses.iter().map(|&(x, y)| columns2(&d, x, y)).collect();
+    let t0 = Instant::now();
+    for _ in 0..500 {
+        for c in &fig3b_cols {
+            acc += margin2(
+                black_box(c),
+                &[5.0; 4],
+                &[50.0; 4],
+                [0.0, 49.05],
+                [2.0, 2.0],
+            )
+            .unwrap_or(0.0);
+        }
+    }
+    let ns = t0.elapsed().as_nanos() as f64 / (500.0 * 1024.0);
+    println!("fig3b capacity margin, columns given: {ns:.1} ns/pose ({acc:.1})");
     let mut rng = Rng(1);
     let sets = 1024;
     for m in [3usize, 4, 8] {
@@ -1250,5 +1286,40 @@ fn bench_capacity_margin() {
         }
         let ns = t0.elapsed().as_nanos() as f64 / (reps * sets) as f64;
         println!("n = 3, m = {m}: {ns:.1} ns/pose ({acc:.1})");
+    }
+}
+
+/// More columns than the n = 3 margin tabulates (12): two copies of seven columns on 14
+/// actuators must give the margin of the seven with doubled bounds (which uses the table).
+#[test]
+fn many_columns_in_3d_agree_with_merged_ones() {
+    let mut rng = Rng(77);
+    for _ in 0..50 {
+        let c = random_columns::<3>(&mut rng, 7);
+        let (lo, hi) = random_bounds(&mut rng, 7);
+        let w = [
+            rng.range(-90.0, 90.0),
+            rng.range(-90.0, 90.0),
+            rng.range(-90.0, 90.0),
+        ];
+        let d = [
+            rng.range(0.0, 3.0),
+            rng.range(0.0, 3.0),
+            rng.range(0.0, 3.0),
+        ];
+        let twice: Vec<[f64; 3]> = c.iter().chain(&c).copied().collect();
+        let (l2, h2): (Vec<f64>, Vec<f64>) = (lo.repeat(2), hi.repeat(2));
+        let merged = forces::capacity_margin_3d(
+            &c,
+            &lo.iter().map(|v| 2.0 * v).collect::<Vec<_>>(),
+            &hi.iter().map(|v| 2.0 * v).collect::<Vec<_>>(),
+            w,
+            d,
+        );
+        let direct = forces::capacity_margin_3d(&twice, &l2, &h2, w, d);
+        match (merged, direct) {
+            (Some(a), Some(b)) => assert!((a - b).abs() < 1e-10 * (1.0 + a.abs()), "{a} {b}"),
+            (a, b) => assert_eq!(a.is_some(), b.is_some()),
+        }
     }
 }

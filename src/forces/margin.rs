@@ -88,6 +88,15 @@ pub fn capacity_margin_2d(
     if !full {
         return None;
     }
+    // R_i = sum_k |perp(a_i).a_k| rad_k; |a_i x a_k| is symmetric, so each pair once
+    let mut r = [0.0; MAX_ACTUATORS];
+    for i in 0..m {
+        for k in i + 1..m {
+            let x = (cols[i][0] * cols[k][1] - cols[i][1] * cols[k][0]).abs();
+            r[i] += x * rad[k];
+            r[k] += x * rad[i];
+        }
+    }
     let dw = [w0[0] - centre[0], w0[1] - centre[1]];
     let mut margin = f64::INFINITY;
     for i in 0..m {
@@ -95,11 +104,7 @@ pub fn capacity_margin_2d(
             continue;
         }
         let c = [-cols[i][1], cols[i][0]];
-        let mut r = 0.0;
-        for k in 0..m {
-            r += dot(&c, &cols[k]).abs() * rad[k];
-        }
-        let slack = r - c[0].abs() * half[0] - c[1].abs() * half[1] - dot(&c, &dw).abs();
+        let slack = r[i] - c[0].abs() * half[0] - c[1].abs() * half[1] - dot(&c, &dw).abs();
         margin = margin.min(slack / n2[i].sqrt());
     }
     Some(margin)
@@ -126,27 +131,33 @@ pub fn capacity_margin_3d(
     let m = cols.len();
     let zero2 = ZERO_COLUMN * ZERO_COLUMN * max2;
     let dw = [w0[0] - centre[0], w0[1] - centre[1], w0[2] - centre[2]];
+    // R_ij = sum_k |det(a_i, a_j, a_k)| rad_k, each triple once when the pairs fit the table
+    let mut table = [0.0; TABLE_PAIRS];
+    let tabled = m <= TABLE_COLUMNS;
+    if tabled {
+        fill_pair_table(cols, &rad, &mut table);
+    }
     let mut margin = f64::INFINITY;
     // best-conditioned pair so far: its normal and sine^2 = num / den
     let (mut best, mut num, mut den) = ([0.0; 3], 0.0, 1.0);
+    let mut pair = 0;
     for i in 0..m {
-        if n2[i] <= zero2 {
-            continue;
-        }
         for j in i + 1..m {
             let c = cross3(&cols[i], &cols[j]);
             let c2 = dot(&c, &c);
             let d = n2[i] * n2[j];
-            if (n2[j] <= zero2) | (c2 <= TOL2 * d) {
+            pair += 1;
+            if (n2[i] <= zero2) | (n2[j] <= zero2) | (c2 <= TOL2 * d) {
                 continue; // zero or parallel: no facet
             }
             if c2 * den > num * d {
                 (best, num, den) = (c, c2, d);
             }
-            let mut r = 0.0;
-            for k in 0..m {
-                r += dot(&c, &cols[k]).abs() * rad[k];
-            }
+            let r = if tabled {
+                table[pair - 1]
+            } else {
+                (0..m).map(|k| dot(&c, &cols[k]).abs() * rad[k]).sum()
+            };
             let slack = r
                 - c[0].abs() * half[0]
                 - c[1].abs() * half[1]
@@ -164,4 +175,30 @@ pub fn capacity_margin_3d(
         (n2[k] > zero2) & (s * s > TOL2 * nb * n2[k])
     });
     full.then_some(margin)
+}
+
+/// Up to this many columns the n = 3 margin tabulates the pairs' support sums (a small table
+/// on the stack, filled from each triple once: m^3 / 6 triple products instead of m^3 / 2).
+const TABLE_COLUMNS: usize = 12;
+const TABLE_PAIRS: usize = TABLE_COLUMNS * (TABLE_COLUMNS - 1) / 2;
+
+/// table[p(i, j)] = sum_k |det(a_i, a_j, a_k)| rad_k for the pairs i < j in lexicographic
+/// order; |det| is the same for every order of a triple, so each triple feeds its three pairs.
+#[inline]
+fn fill_pair_table(cols: &[[f64; 3]], rad: &[f64], table: &mut [f64; TABLE_PAIRS]) {
+    let m = cols.len();
+    // index of pair (i, j): start[i] + j - i - 1, start[i] = i m - i (i + 1) / 2
+    let start = |i: usize| i * m - i * (i + 1) / 2;
+    for i in 0..m {
+        for j in i + 1..m {
+            let c = cross3(&cols[i], &cols[j]);
+            let pij = start(i) + j - i - 1;
+            for k in j + 1..m {
+                let x = dot(&c, &cols[k]).abs();
+                table[pij] += x * rad[k];
+                table[start(i) + k - i - 1] += x * rad[j];
+                table[start(j) + k - j - 1] += x * rad[i];
+            }
+        }
+    }
 }
