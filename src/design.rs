@@ -151,14 +151,14 @@ impl Design {
             let path = e.path().to_string();
             let inner = e.into_inner().to_string();
             if path == "." || path.is_empty() {
-                Error::Parse(with_remedy(&format!("design file: {inner}")))
+                Error::parse(with_remedy(&format!("design file: {inner}")))
             } else {
-                Error::Parse(with_remedy(&format!("{path}: {inner}")))
+                Error::parse_at(&path, with_remedy(&format!("{path}: {inner}")))
             }
         })?;
         // text after the design's closing brace is a mistake too
         de.end()
-            .map_err(|e| Error::Parse(with_remedy(&format!("design file: {e}"))))?;
+            .map_err(|e| Error::parse(with_remedy(&format!("design file: {e}"))))?;
         design.validate()?;
         Ok(design)
     }
@@ -253,7 +253,8 @@ impl Design {
                          or remove the actuator",
                         i + 1
                     ),
-                ));
+                )
+                .with_actuator(i));
             }
         }
         for j in 0..k {
@@ -266,7 +267,8 @@ impl Design {
                         j + 1,
                         j + 1
                     ),
-                ));
+                )
+                .with_cable(j));
             }
         }
         match &self.axial_stiffness {

@@ -7,6 +7,8 @@
 //! - [`closure`]: exact wrench-closure tests.
 //! - [`grid`]: maps over the workspace grid and the global indices.
 //! - [`presets`]: the paper's designs and ours, and the paper's Table 1.
+//! - [`session`]: the designer's state (edits, undo, compare, autosave, links) the page drives.
+//! - [`report`]: the texts shown about a design (summary, hover readout, inspector, CSV).
 #![warn(missing_docs)]
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -19,7 +21,9 @@ pub mod grid;
 pub mod link;
 pub mod presets;
 pub mod render;
+pub mod report;
 pub mod robot;
+pub mod session;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 

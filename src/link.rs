@@ -147,7 +147,7 @@ pub fn decode(text: &str) -> Result<LinkState> {
     match version {
         "v1" => v1::decode(payload),
         v if v.len() <= 8 && v.starts_with('v') && v[1..].bytes().all(|b| b.is_ascii_digit()) => {
-            Err(Error::Parse(format!(
+            Err(Error::parse(format!(
                 "link: it is a {v} link, newer than this version of the tool (it reads v1): \
                  reload the page to update the tool, or ask the sender for a v1 link"
             )))
@@ -159,7 +159,7 @@ pub fn decode(text: &str) -> Result<LinkState> {
 }
 
 fn link_error(what: String) -> Error {
-    Error::Parse(format!("link: {what} — ask the sender for a new link"))
+    Error::parse(format!("link: {what} — ask the sender for a new link"))
 }
 
 /// The v1 format. Frozen: change it only by adding a `v2` module beside it.

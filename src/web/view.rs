@@ -1,103 +1,83 @@
-//! Drawing onto the page's canvases. A map panel is drawn in three layers on one canvas: the
-//! frame (axes, ticks, title, colour bar; plotters-canvas via [`render::chart`]), redrawn only
-//! when its size, bounds or scale change; the heatmap, written into an RGBA buffer
-//! ([`render::heatmap`]), put into an offscreen canvas of one pixel a cell with `putImageData`
-//! and scaled into the plot area with `drawImage`; and the overlay (dashed WCW boundary and
-//! pose marker) on top.
+//! The page's canvases. A map panel is drawn in three layers on one canvas: the frame (axes,
+//! ticks, title, colour bar; [`crate::render::chart`]), redrawn only when its size, bounds or
+//! kind change; the heatmap ([`panel::rgba`]), put into an offscreen canvas of one pixel a cell
+//! and scaled into the plot area; and the overlay (dashed WCW boundary, pose marker).
 
-use super::{Slot, js_error};
+use super::js_error;
 use crate::design::Design;
 use crate::grid::{Grid, MapKind, Maps};
-use crate::render::chart::{MARGINS, MapFrame, MapLayout, draw_map_frame, draw_overlay};
-use crate::render::colormap::Colormap;
-use crate::render::heatmap::{fill_rgba, fill_rgba_wcw};
+use crate::render::chart::{MapLayout, draw_map_frame, draw_overlay};
 use crate::render::robot::{RobotView, draw_robot};
+use crate::session::{Slot, panel};
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
 use wasm_bindgen::{Clamped, JsCast, JsValue};
-use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, ImageData};
+use web_sys::{CanvasRenderingContext2d as Ctx, HtmlCanvasElement as Canvas, ImageData};
 
 fn dpr() -> f64 {
-    web_sys::window()
-        .map(|w| w.device_pixel_ratio())
-        .filter(|r| r.is_finite() && *r > 0.0)
-        .unwrap_or(1.0)
-        .min(3.0)
+    let r = web_sys::window().map_or(1.0, |w| w.device_pixel_ratio());
+    if r.is_finite() && r > 0.0 {
+        r.min(3.0)
+    } else {
+        1.0
+    }
 }
 
-fn context(c: &HtmlCanvasElement) -> Result<CanvasRenderingContext2d, JsValue> {
+fn context(c: &Canvas) -> Result<Ctx, JsValue> {
     c.get_context("2d")?
-        .ok_or_else(|| js_error("canvas: this browser gives no 2D context", &[]))?
-        .dyn_into::<CanvasRenderingContext2d>()
-        .map_err(|_| js_error("canvas: the 2D context has an unexpected type", &[]))
+        .ok_or_else(|| js_error("canvas: this browser gives no 2D context"))?
+        .dyn_into::<Ctx>()
+        .map_err(|_| js_error("canvas: the 2D context has an unexpected type"))
 }
 
-fn canvas_by_id(id: &str) -> Result<HtmlCanvasElement, JsValue> {
-    web_sys::window()
-        .and_then(|w| w.document())
-        .and_then(|d| d.get_element_by_id(id))
-        .ok_or_else(|| js_error(&format!("page: the canvas #{id} is missing"), &[]))?
-        .dyn_into::<HtmlCanvasElement>()
-        .map_err(|_| js_error(&format!("page: #{id} is not a canvas"), &[]))
+fn document() -> Result<web_sys::Document, JsValue> {
+    (web_sys::window().and_then(|w| w.document())).ok_or_else(|| js_error("page: no document"))
 }
 
-fn draw_error<E: std::fmt::Debug>(e: E) -> JsValue {
-    js_error(&format!("drawing failed: {e:?}"), &[])
+fn canvas_by_id(id: &str) -> Result<Canvas, JsValue> {
+    (document()?.get_element_by_id(id))
+        .ok_or_else(|| js_error(&format!("page: the canvas #{id} is missing")))?
+        .dyn_into::<Canvas>()
+        .map_err(|_| js_error(&format!("page: #{id} is not a canvas")))
 }
 
-fn backend(c: &HtmlCanvasElement) -> Result<CanvasBackend, JsValue> {
+pub(crate) fn draw_error<E: std::fmt::Debug>(e: E) -> JsValue {
+    js_error(&format!("drawing failed: {e:?}"))
+}
+
+pub(crate) fn backend(c: &Canvas) -> Result<CanvasBackend, JsValue> {
     CanvasBackend::with_canvas_object(c.clone())
-        .ok_or_else(|| js_error("canvas: cannot draw on this canvas", &[]))
+        .ok_or_else(|| js_error("canvas: cannot draw on this canvas"))
 }
 
-/// Sets a canvas to `css_w` x `css_h` CSS pixels at the device pixel ratio; returns whether its
-/// pixel size changed.
-fn size_canvas(c: &HtmlCanvasElement, css_w: f64, css_h: f64, scale: f64) -> bool {
-    let (w, h) = (
-        (css_w * scale).round().max(1.0) as u32,
-        (css_h * scale).round().max(1.0) as u32,
-    );
+/// Sets a canvas to `css_w` x `css_h` CSS pixels at `scale`; returns whether its pixels changed.
+fn size_canvas(c: &Canvas, css_w: f64, css_h: f64, scale: f64) -> bool {
+    let (w, h) = panel::device_size(css_w, css_h, scale);
     let changed = c.width() != w || c.height() != h;
     if changed {
         c.set_width(w);
         c.set_height(h);
     }
-    let style = c.style();
-    let _ = style.set_property("height", &format!("{}px", css_h.round()));
+    let _ = c
+        .style()
+        .set_property("height", &format!("{}px", css_h.round()));
     changed
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct FrameKey {
-    width: u32,
-    height: u32,
-    x: [f64; 2],
-    y: [f64; 2],
-    kind: MapKind,
-}
+type FrameKey = (u32, u32, [f64; 2], [f64; 2], MapKind);
 
-/// One map panel.
+/// One map panel: its canvas, the offscreen canvas of its cells, and what they show.
 pub(crate) struct MapCanvas {
-    canvas: HtmlCanvasElement,
-    ctx: CanvasRenderingContext2d,
-    image: HtmlCanvasElement,
-    image_ctx: CanvasRenderingContext2d,
+    canvas: Canvas,
+    ctx: Ctx,
+    image: Canvas,
+    image_ctx: Ctx,
     rgba: Vec<u8>,
     scale: f64,
+    /// (pixel size, bounds, kind) of the frame drawn.
     frame: Option<FrameKey>,
     /// (generation of the maps, normalisation) of the pixels in `image`.
     pixels: Option<(u64, u64)>,
-}
-
-/// Title, colour-bar range and colour map of a panel. M is drawn normalised by `norm` (the
-/// largest M over the map, or over both maps when comparing), so its bar runs from 0 to 1.
-fn spec(kind: MapKind) -> (&'static str, Colormap, &'static str) {
-    match kind {
-        MapKind::Dexterity => ("Dexterity 1/κ(J)", Colormap::Viridis, ""),
-        MapKind::StiffnessIndex => ("Stiffness index 1/κ(K)", Colormap::Viridis, ""),
-        MapKind::StiffnessMagnitude => ("Stiffness M / max M", Colormap::Viridis, ""),
-        MapKind::WrenchClosure => ("Wrench closure", Colormap::Wcw, ""),
-    }
 }
 
 impl MapCanvas {
@@ -105,14 +85,9 @@ impl MapCanvas {
         MapCanvas::new(canvas_by_id(id)?)
     }
 
-    pub(crate) fn new(canvas: HtmlCanvasElement) -> Result<MapCanvas, JsValue> {
-        let doc = web_sys::window()
-            .and_then(|w| w.document())
-            .ok_or_else(|| js_error("page: no document", &[]))?;
-        let image = doc
-            .create_element("canvas")?
-            .dyn_into::<HtmlCanvasElement>()
-            .map_err(|_| js_error("page: cannot make a canvas", &[]))?;
+    pub(crate) fn new(canvas: Canvas) -> Result<MapCanvas, JsValue> {
+        let image = (document()?.create_element("canvas")?.dyn_into::<Canvas>())
+            .map_err(|_| js_error("page: cannot make a canvas"))?;
         Ok(MapCanvas {
             ctx: context(&canvas)?,
             image_ctx: context(&image)?,
@@ -125,48 +100,22 @@ impl MapCanvas {
         })
     }
 
-    /// Sizes the canvas to the width of its box (the figure around it); the height follows the
-    /// workspace's aspect. With `max_h` (CSS px) the canvas is at most that tall, and then only as
-    /// wide as a plot of the workspace's aspect needs (centred in its box), so that a page can
-    /// fit its maps to the window's or the frame's height as well as its width.
+    /// Sizes the canvas to its box, see [`panel::size`].
     pub(crate) fn fit(&mut self, grid: &Grid, max_h: Option<f64>) {
-        let box_w = self
+        let parent = self
             .canvas
             .parent_element()
-            .map(|p| f64::from(p.client_width()))
-            .filter(|w| *w >= 20.0)
+            .map(|p| f64::from(p.client_width()));
+        let box_w = (parent.filter(|w| *w >= 20.0))
             .unwrap_or_else(|| f64::from(self.canvas.client_width()));
-        if box_w < 20.0 {
+        let Some((css_w, css_h)) = panel::size(box_w, grid, max_h) else {
             return;
-        }
-        let aspect = (grid.x[1] - grid.x[0]) / (grid.y[1] - grid.y[0]);
-        let aspect = if aspect.is_finite() && aspect > 0.0 {
-            aspect
-        } else {
-            1.0
         };
-        let [l, r, t, b] = MARGINS;
-        let mut css_w = box_w;
-        let mut css_h =
-            ((css_w - l - r).max(1.0) / aspect + t + b).clamp(0.55 * css_w, 1.1 * css_w);
-        if let Some(cap) = max_h.filter(|c| c.is_finite() && *c >= 80.0)
-            && css_h > cap
-        {
-            css_h = cap;
-            css_w = ((cap - t - b).max(1.0) * aspect + l + r).clamp(box_w.min(160.0), box_w);
-        }
         self.scale = dpr();
-        let _ = self
-            .canvas
-            .style()
-            .set_property("width", &format!("{}px", css_w.floor()));
-        if size_canvas(&self.canvas, css_w.floor(), css_h, self.scale) {
-            self.invalidate();
+        let _ = (self.canvas.style()).set_property("width", &format!("{css_w}px"));
+        if size_canvas(&self.canvas, css_w, css_h, self.scale) {
+            self.frame = None;
         }
-    }
-
-    pub(crate) fn invalidate(&mut self) {
-        self.frame = None;
     }
 
     fn layout(&self, grid: &Grid) -> MapLayout {
@@ -178,10 +127,10 @@ impl MapCanvas {
         self.layout(grid).to_pose(px, py, grid)
     }
 
-    /// Draws the panel of `kind`. `generation` identifies the maps' values: the heatmap pixels
-    /// are refilled only when it or `norm` changed.
+    /// Draws the panel of `kind`; the cells' pixels are refilled only when `generation` or
+    /// `norm` changed, the frame when its key changed or `force_frame`.
     #[allow(clippy::too_many_arguments)]
-    pub(crate) fn draw_gen(
+    pub(crate) fn draw(
         &mut self,
         kind: MapKind,
         maps: &Maps,
@@ -193,168 +142,107 @@ impl MapCanvas {
     ) -> Result<(), JsValue> {
         let g = &maps.grid;
         let layout = self.layout(g);
-        let (title, cmap, unit) = spec(kind);
-        let key = FrameKey {
-            width: self.canvas.width(),
-            height: self.canvas.height(),
-            x: g.x,
-            y: g.y,
-            kind,
-        };
-        let frame_redrawn = force_frame || self.frame != Some(key);
-        if frame_redrawn {
+        let key = (self.canvas.width(), self.canvas.height(), g.x, g.y, kind);
+        if force_frame || self.frame != Some(key) {
             let root = backend(&self.canvas)?.into_drawing_area();
-            draw_map_frame(
-                &root,
-                &layout,
-                &MapFrame {
-                    title,
-                    grid: g,
-                    lo: 0.0,
-                    hi: 1.0,
-                    cmap,
-                    unit,
-                },
-            )
-            .map_err(draw_error)?;
+            let title = panel::title(kind);
+            draw_map_frame(&root, &layout, &panel::frame(kind, &title, g)).map_err(draw_error)?;
             root.present().map_err(draw_error)?;
             self.frame = Some(key);
         }
-        let (nx, ny) = (g.nx, g.ny);
+        let (nx, ny) = (g.nx as u32, g.ny as u32);
         let norm_key = if kind == MapKind::StiffnessMagnitude {
             norm.to_bits()
         } else {
             0
         };
-        if self.pixels != Some((generation, norm_key))
-            || self.image.width() != nx as u32
-            || self.image.height() != ny as u32
-        {
-            self.rgba.resize(4 * nx * ny, 0);
-            let hi = if norm > 0.0 { norm } else { 1.0 };
-            match kind {
-                MapKind::Dexterity => {
-                    fill_rgba(&maps.dexterity, nx, ny, 0.0, 1.0, cmap, &mut self.rgba)
-                }
-                MapKind::StiffnessIndex => fill_rgba(
-                    &maps.stiffness_index,
-                    nx,
-                    ny,
-                    0.0,
-                    1.0,
-                    cmap,
-                    &mut self.rgba,
-                ),
-                MapKind::StiffnessMagnitude => fill_rgba(
-                    &maps.stiffness_magnitude,
-                    nx,
-                    ny,
-                    0.0,
-                    hi,
-                    cmap,
-                    &mut self.rgba,
-                ),
-                MapKind::WrenchClosure => {
-                    fill_rgba_wcw(&maps.wrench_closure, nx, ny, &mut self.rgba)
-                }
+        let resized = self.image.width() != nx || self.image.height() != ny;
+        if self.pixels != Some((generation, norm_key)) || resized {
+            panel::rgba(kind, maps, norm, &mut self.rgba);
+            if resized {
+                self.image.set_width(nx);
+                self.image.set_height(ny);
             }
-            if self.image.width() != nx as u32 || self.image.height() != ny as u32 {
-                self.image.set_width(nx as u32);
-                self.image.set_height(ny as u32);
-            }
-            let data = ImageData::new_with_u8_clamped_array_and_sh(
-                Clamped(&self.rgba[..]),
-                nx as u32,
-                ny as u32,
-            )?;
+            let data = ImageData::new_with_u8_clamped_array_and_sh(Clamped(&self.rgba), nx, ny)?;
             self.image_ctx.put_image_data(&data, 0.0, 0.0)?;
             self.pixels = Some((generation, norm_key));
         }
         let p = layout.plot;
         // Smooth when several cells share a pixel; crisp cells when a cell spans pixels.
-        self.ctx
-            .set_image_smoothing_enabled(nx as i32 > p.w || ny as i32 > p.h);
-        self.ctx.draw_image_with_html_canvas_element_and_dw_and_dh(
-            &self.image,
-            f64::from(p.x),
-            f64::from(p.y),
-            f64::from(p.w),
-            f64::from(p.h),
-        )?;
+        (self.ctx).set_image_smoothing_enabled(nx as i32 > p.w || ny as i32 > p.h);
+        let (x, y, w, h) = (p.x, p.y, p.w, p.h);
+        let (x, y, w, h) = (f64::from(x), f64::from(y), f64::from(w), f64::from(h));
+        (self.ctx).draw_image_with_html_canvas_element_and_dw_and_dh(&self.image, x, y, w, h)?;
         let root = backend(&self.canvas)?.into_drawing_area();
-        let segs: &[[[f64; 2]; 2]] = if kind == MapKind::Dexterity {
+        let segs = if kind == MapKind::Dexterity {
             segments
         } else {
             &[]
         };
         draw_overlay(&root, &layout, g, segs, pose).map_err(draw_error)?;
-        root.present().map_err(draw_error)?;
+        root.present().map_err(draw_error)
+    }
+}
+
+/// One row of four panels.
+pub(crate) struct MapRow(pub(crate) Vec<MapCanvas>);
+
+impl MapRow {
+    /// The panels `#<prefix><kind>` of the page.
+    pub(crate) fn by_prefix(prefix: &str) -> Result<MapRow, JsValue> {
+        let ids = MapKind::ALL.map(|k| format!("{prefix}{}", k.name()));
+        ids.iter()
+            .map(|id| MapCanvas::by_id(id))
+            .collect::<Result<_, _>>()
+            .map(MapRow)
+    }
+
+    /// Draws a slot's four maps.
+    pub(crate) fn draw(
+        &mut self,
+        s: &Slot,
+        norm: f64,
+        pose: (f64, f64),
+        frames: bool,
+    ) -> Result<(), JsValue> {
+        for (k, c) in self.0.iter_mut().enumerate() {
+            let (segs, g) = (&s.segments, s.generation);
+            c.draw(MapKind::ALL[k], &s.maps, segs, norm, Some(pose), frames, g)?;
+        }
         Ok(())
     }
 
-    /// Draws a panel once (no caching), for [`super::DesignHandle::draw_map`].
-    pub(crate) fn draw(
-        &mut self,
-        kind: MapKind,
-        maps: &Maps,
-        segments: &[[[f64; 2]; 2]],
-        norm: f64,
-        pose: Option<(f64, f64)>,
-        force_frame: bool,
-    ) -> Result<(), JsValue> {
-        self.pixels = None;
-        self.draw_gen(kind, maps, segments, norm, pose, force_frame, 0)
-    }
-}
-
-/// Draws a row of four maps of a slot.
-pub(crate) fn draw_row(
-    slot: &mut Slot,
-    norm: f64,
-    pose: Option<(f64, f64)>,
-    frames: bool,
-) -> Result<(), JsValue> {
-    let generation = slot.generation;
-    for (k, c) in slot.canvases.iter_mut().enumerate() {
-        c.draw_gen(
-            MapKind::ALL[k],
-            &slot.maps,
-            &slot.segments,
-            norm,
-            pose,
-            frames,
-            generation,
-        )?;
-    }
-    Ok(())
-}
-
-/// Sizes a row's canvases to their boxes, at most `max_h` CSS px tall.
-pub(crate) fn fit_row(slot: &mut Slot, max_h: Option<f64>) {
-    let g = slot.maps.grid;
-    for c in slot.canvases.iter_mut() {
-        c.fit(&g, max_h);
+    /// Sizes the panels to their boxes, at most `max_h` CSS px tall; `fresh` redraws frames.
+    pub(crate) fn fit(&mut self, g: &Grid, max_h: Option<f64>, fresh: bool) {
+        for c in self.0.iter_mut() {
+            if fresh {
+                c.frame = None;
+            }
+            c.fit(g, max_h);
+        }
     }
 }
 
 /// The robot view canvas.
 pub(crate) struct RobotCanvas {
-    canvas: HtmlCanvasElement,
-    ctx: CanvasRenderingContext2d,
+    canvas: Canvas,
+    ctx: Ctx,
     view: Option<RobotView>,
-    frozen: bool,
+    /// Keeps the current transform while an anchor is dragged.
+    pub(crate) frozen: bool,
     scale: f64,
 }
 
 impl RobotCanvas {
     pub(crate) fn by_id(id: &str) -> Result<RobotCanvas, JsValue> {
         let canvas = canvas_by_id(id)?;
+        let (ctx, view, frozen, scale) = (context(&canvas)?, None, false, 1.0);
         Ok(RobotCanvas {
-            ctx: context(&canvas)?,
             canvas,
-            view: None,
-            frozen: false,
-            scale: 1.0,
+            ctx,
+            view,
+            frozen,
+            scale,
         })
     }
 
@@ -364,19 +252,9 @@ impl RobotCanvas {
         if css_w < 20.0 {
             return;
         }
-        let css_h = css_w.min(440.0);
         self.scale = dpr();
-        size_canvas(&self.canvas, css_w, css_h, self.scale);
+        size_canvas(&self.canvas, css_w, css_w.min(440.0), self.scale);
         self.view = None;
-    }
-
-    /// Keeps the current transform while an anchor is dragged.
-    pub(crate) fn freeze(&mut self) {
-        self.frozen = true;
-    }
-
-    pub(crate) fn unfreeze(&mut self) {
-        self.frozen = false;
     }
 
     pub(crate) fn hit(&self, px: f64, py: f64) -> Option<usize> {
@@ -393,31 +271,27 @@ impl RobotCanvas {
         self.view.as_ref().map(|v| v.to_m(px, py))
     }
 
-    /// Draws the robot at `pose`, ringing the anchor picked for the keyboard.
+    /// Draws the robot at `pose`, ringing the anchor picked.
     pub(crate) fn draw(
         &mut self,
-        design: &Design,
+        d: &Design,
         pose: (f64, f64, f64),
-        selected: Option<usize>,
+        picked: Option<usize>,
     ) -> Result<(), JsValue> {
         match self.view.as_mut() {
-            Some(v) if self.frozen => v.update_anchors(design),
+            Some(v) if self.frozen => v.update_anchors(d),
             _ => {
-                self.view = Some(RobotView::with_scale(
-                    self.canvas.width(),
-                    self.canvas.height(),
-                    self.scale,
-                    design,
-                ))
+                let (w, h) = (self.canvas.width(), self.canvas.height());
+                self.view = Some(RobotView::with_scale(w, h, self.scale, d));
             }
         }
         let Some(view) = self.view.as_ref() else {
             return Ok(());
         };
         let root = backend(&self.canvas)?.into_drawing_area();
-        draw_robot(&root, view, design, pose).map_err(draw_error)?;
+        draw_robot(&root, view, d, pose).map_err(draw_error)?;
         root.present().map_err(draw_error)?;
-        if let Some(c) = selected.and_then(|j| design.cables.get(j)) {
+        if let Some(c) = picked.and_then(|j| d.cables.get(j)) {
             let (x, y) = view.to_px(c.base[0], c.base[1]);
             let ctx = &self.ctx;
             ctx.save();

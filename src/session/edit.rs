@@ -1,4 +1,4 @@
-//! The page's edit state: every input's raw text, so that nothing typed is thrown away, and the
+//! The edit state of a [`super::Session`]: every input's raw text, so that nothing typed is thrown away, and the
 //! conversion to a [`Design`] that reports every problem with the design-file field it concerns.
 //!
 //! Field paths are the design file's (`cables[2].base[0]`, `transmission[1][3]`,
@@ -51,30 +51,6 @@ pub struct Edit {
     /// L, kept from the design file (not edited on the page).
     #[serde(default)]
     pub characteristic_length: Option<f64>,
-}
-
-/// A problem with one field.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Problem {
-    /// Design-file path of the field (empty when the problem is not about one field).
-    pub field: String,
-    /// What is wrong and what to change.
-    pub message: String,
-}
-
-impl From<&Error> for Problem {
-    fn from(e: &Error) -> Self {
-        match e {
-            Error::Field { field, message } => Problem {
-                field: field.clone(),
-                message: message.clone(),
-            },
-            other => Problem {
-                field: String::new(),
-                message: other.to_string(),
-            },
-        }
-    }
 }
 
 /// The text shown for a number: the shortest that reads back as the same f64, except that
@@ -132,97 +108,31 @@ impl Edit {
         }
     }
 
-    /// The design this edit state describes, or every problem found (parse problems first,
-    /// then the core's validation).
-    pub fn design(&self) -> Result<Design, Vec<Problem>> {
-        let mut problems = Vec::new();
-        let mut number = |field: String, text: &str, what: &str| -> f64 {
-            let t = text.trim();
-            if t.is_empty() {
-                problems.push(Problem {
-                    field,
-                    message: format!("is empty: type {what}"),
-                });
-                return 0.0;
-            }
-            match t.parse::<f64>() {
-                Ok(v) => v,
-                Err(_) => {
-                    problems.push(Problem {
-                        field,
-                        message: format!("\"{}\" is not a number: type {what}", short(t)),
-                    });
-                    0.0
-                }
-            }
-        };
+    /// The design this edit state describes, or every problem found as [`Error::Invalid`]
+    /// (parse problems first, then the core's validation).
+    pub fn design(&self) -> Result<Design, Error> {
+        let mut p = Parser::default();
         let rigid = self.platform == Platform::Rigid;
-        let coordinate = "a coordinate in metres";
         let mut cables = Vec::with_capacity(self.cables.len());
         for (j, c) in self.cables.iter().enumerate() {
-            let base = [
-                number(format!("cables[{j}].base[0]"), &c.base[0], coordinate),
-                number(format!("cables[{j}].base[1]"), &c.base[1], coordinate),
-            ];
-            let platform = rigid.then(|| {
-                [
-                    number(
-                        format!("cables[{j}].platform[0]"),
-                        &c.platform[0],
-                        coordinate,
-                    ),
-                    number(
-                        format!("cables[{j}].platform[1]"),
-                        &c.platform[1],
-                        coordinate,
-                    ),
-                ]
-            });
+            let pair = |p: &mut Parser, part: &str, t: &[String; 2]| {
+                [0, 1].map(|a| p.number(format!("cables[{j}].{part}[{a}]"), &t[a], COORDINATE))
+            };
+            let base = pair(&mut p, "base", &c.base);
+            let platform = rigid.then(|| pair(&mut p, "platform", &c.platform));
             cables.push(Cable { base, platform });
         }
-        let stiffness: Vec<f64> = self
-            .stiffness
-            .iter()
-            .enumerate()
-            .map(|(i, t)| {
-                number(
-                    format!("axial_stiffness[{i}]"),
-                    t,
-                    "a positive axial stiffness E S in newtons",
-                )
-            })
+        let stiffness: Vec<f64> = (self.stiffness.iter().enumerate())
+            .map(|(i, t)| p.number(format!("axial_stiffness[{i}]"), t, STIFFNESS))
             .collect();
         let w = &self.workspace;
-        let x = [
-            number("workspace.x[0]".into(), &w.x[0], coordinate),
-            number("workspace.x[1]".into(), &w.x[1], coordinate),
-        ];
-        let y = [
-            number("workspace.y[0]".into(), &w.y[0], coordinate),
-            number("workspace.y[1]".into(), &w.y[1], coordinate),
-        ];
-        let phi_deg = number("workspace.phi".into(), &w.phi_deg, "an angle in degrees");
-        let mut cells = |field: &str, text: &str| -> usize {
-            let t = text.trim();
-            match t.parse::<usize>() {
-                Ok(n) => n,
-                Err(_) => {
-                    problems.push(Problem {
-                        field: field.into(),
-                        message: format!(
-                            "\"{}\" is not a whole number: give between 1 and {} cells",
-                            short(t),
-                            limits::MAX_GRID_SIDE
-                        ),
-                    });
-                    1
-                }
-            }
-        };
-        let nx = cells("workspace.nx", &w.nx);
-        let ny = cells("workspace.ny", &w.ny);
-        if !problems.is_empty() {
-            return Err(problems);
+        let x = [0, 1].map(|a| p.number(format!("workspace.x[{a}]"), &w.x[a], COORDINATE));
+        let y = [0, 1].map(|a| p.number(format!("workspace.y[{a}]"), &w.y[a], COORDINATE));
+        let phi_deg = p.number("workspace.phi".into(), &w.phi_deg, "an angle in degrees");
+        let nx = p.cells("workspace.nx", &w.nx);
+        let ny = p.cells("workspace.ny", &w.ny);
+        if !p.problems.is_empty() {
+            return Err(Error::Invalid(p.problems));
         }
         let axial_stiffness = match stiffness.first() {
             Some(&v0) if stiffness.iter().all(|&v| v == v0) => AxialStiffness::Uniform(v0),
@@ -243,7 +153,7 @@ impl Edit {
             },
             characteristic_length: self.characteristic_length,
         };
-        design.validate().map_err(|e| vec![Problem::from(&e)])?;
+        design.validate().map_err(|e| Error::Invalid(vec![e]))?;
         Ok(design)
     }
 
@@ -389,6 +299,44 @@ impl Edit {
         self.transmission.remove(i);
         self.stiffness.remove(i);
         Ok(())
+    }
+}
+
+const COORDINATE: &str = "a coordinate in metres";
+const STIFFNESS: &str = "a positive axial stiffness E S in newtons";
+
+/// Reads the numbers of an edit, collecting a problem for every one that does not read.
+#[derive(Default)]
+struct Parser {
+    problems: Vec<Error>,
+}
+
+impl Parser {
+    fn number(&mut self, field: String, text: &str, what: &str) -> f64 {
+        let t = text.trim();
+        if t.is_empty() {
+            self.problems
+                .push(Error::field(field, format!("is empty: type {what}")));
+            return 0.0;
+        }
+        t.parse::<f64>().unwrap_or_else(|_| {
+            let msg = format!("\"{}\" is not a number: type {what}", short(t));
+            self.problems.push(Error::field(field, msg));
+            0.0
+        })
+    }
+
+    fn cells(&mut self, field: &str, text: &str) -> usize {
+        let t = text.trim();
+        t.parse::<usize>().unwrap_or_else(|_| {
+            let msg = format!(
+                "\"{}\" is not a whole number: give between 1 and {} cells",
+                short(t),
+                limits::MAX_GRID_SIDE
+            );
+            self.problems.push(Error::field(field, msg));
+            1
+        })
     }
 }
 

@@ -1,0 +1,88 @@
+//! The page's map panels, apart from the browser: each panel's title, colour map and pixels,
+//! and the size a panel takes in its box. (Drawing maths, here until it can join
+//! `crate::render`.)
+
+use crate::grid::{Grid, MapKind, Maps};
+use crate::render::chart::{MARGINS, MapFrame};
+use crate::render::colormap::Colormap;
+use crate::render::heatmap::{fill_rgba, fill_rgba_wcw};
+
+/// The page's title of a panel: [`MapKind::title`], M with "/ max M" since the page shows M
+/// divided by its largest value.
+pub fn title(kind: MapKind) -> String {
+    match kind {
+        MapKind::StiffnessMagnitude => format!("{} / max M", kind.title()),
+        _ => kind.title().to_string(),
+    }
+}
+
+/// The colour map of a panel.
+pub fn colormap(kind: MapKind) -> Colormap {
+    match kind {
+        MapKind::WrenchClosure => Colormap::Wcw,
+        _ => Colormap::Viridis,
+    }
+}
+
+/// The frame of a panel (every bar runs from 0 to 1: M is normalised).
+pub fn frame<'a>(kind: MapKind, title: &'a str, grid: &'a Grid) -> MapFrame<'a> {
+    MapFrame {
+        title,
+        grid,
+        lo: 0.0,
+        hi: 1.0,
+        cmap: colormap(kind),
+        unit: "",
+    }
+}
+
+/// Writes the RGBA pixels of map `kind` into `out` (resized to 4 nx ny), one pixel a cell,
+/// rows from y_min; M is divided by `norm` (by 1 when `norm` is not positive).
+pub fn rgba(kind: MapKind, maps: &Maps, norm: f64, out: &mut Vec<u8>) {
+    let (nx, ny) = (maps.grid.nx, maps.grid.ny);
+    out.resize(4 * nx * ny, 0);
+    let cmap = colormap(kind);
+    let hi = if norm > 0.0 { norm } else { 1.0 };
+    match kind {
+        MapKind::Dexterity => fill_rgba(&maps.dexterity, nx, ny, 0.0, 1.0, cmap, out),
+        MapKind::StiffnessIndex => fill_rgba(&maps.stiffness_index, nx, ny, 0.0, 1.0, cmap, out),
+        MapKind::StiffnessMagnitude => {
+            fill_rgba(&maps.stiffness_magnitude, nx, ny, 0.0, hi, cmap, out)
+        }
+        MapKind::WrenchClosure => fill_rgba_wcw(&maps.wrench_closure, nx, ny, out),
+    }
+}
+
+/// The CSS size (width, height) of a panel in a box `box_w` wide: the height follows the
+/// workspace's aspect (between 0.55 and 1.1 widths); with `max_h` (at least 80 px) the panel
+/// is at most that tall, and then only as wide as a plot of that aspect needs. `None` for a
+/// box under 20 px (not laid out yet).
+pub fn size(box_w: f64, grid: &Grid, max_h: Option<f64>) -> Option<(f64, f64)> {
+    if box_w < 20.0 {
+        return None;
+    }
+    let aspect = (grid.x[1] - grid.x[0]) / (grid.y[1] - grid.y[0]);
+    let aspect = if aspect.is_finite() && aspect > 0.0 {
+        aspect
+    } else {
+        1.0
+    };
+    let [l, r, t, b] = MARGINS;
+    let mut css_w = box_w;
+    let mut css_h = ((css_w - l - r).max(1.0) / aspect + t + b).clamp(0.55 * css_w, 1.1 * css_w);
+    if let Some(cap) = max_h.filter(|c| c.is_finite() && *c >= 80.0)
+        && css_h > cap
+    {
+        css_h = cap;
+        css_w = ((cap - t - b).max(1.0) * aspect + l + r).clamp(box_w.min(160.0), box_w);
+    }
+    Some((css_w.floor(), css_h))
+}
+
+/// Device pixels of a canvas of `css_w` x `css_h` CSS pixels at `scale` (at least 1 x 1).
+pub fn device_size(css_w: f64, css_h: f64, scale: f64) -> (u32, u32) {
+    (
+        (css_w * scale).round().max(1.0) as u32,
+        (css_h * scale).round().max(1.0) as u32,
+    )
+}

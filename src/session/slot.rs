@@ -1,0 +1,110 @@
+//! One design of a [`super::Session`]: its last valid design, compiled robot, maps and global
+//! indices.
+
+use crate::design::Design;
+use crate::error::Result;
+use crate::grid::{self, AverageOver, GlobalIndices, MapKind, Maps};
+use crate::robot::Robot;
+
+/// A clock in milliseconds (the page's `performance.now`, `Instant` natively).
+pub type Clock = fn() -> f64;
+
+/// One design, evaluated on its grid.
+#[derive(Debug, Clone)]
+pub struct Slot {
+    /// The last valid design (what the maps show).
+    pub design: Design,
+    /// The design, compiled.
+    pub robot: Robot,
+    /// The four maps over the design's grid.
+    pub maps: Maps,
+    /// Sums over the grid and over its wrench-closure poses, so the averaging set can change
+    /// without recomputing.
+    acc: grid::Accumulator,
+    /// The set GDI, GSI and GSM average over.
+    over: AverageOver,
+    /// Global indices over `over`.
+    pub global: GlobalIndices,
+    /// The dashed boundary of the wrench-closure workspace.
+    pub segments: Vec<[[f64; 2]; 2]>,
+    /// The largest M over the map.
+    pub m_max: f64,
+    /// Identifies the maps' values (unique within a session), so that a panel refills its
+    /// pixels only for new maps.
+    pub generation: u64,
+    /// Milliseconds the last evaluation took.
+    pub compute_ms: f64,
+}
+
+impl Slot {
+    /// Evaluates `design`, averaging over `over`.
+    pub fn new(design: Design, over: AverageOver, generation: u64, clock: Clock) -> Result<Slot> {
+        let t0 = clock();
+        let robot = Robot::new(&design)?;
+        let g = grid::Grid::of(&robot);
+        let (maps, acc) = grid::evaluate(&robot, &g);
+        let mut s = Slot {
+            design,
+            robot,
+            acc,
+            over,
+            global: acc.global(over),
+            segments: Vec::new(),
+            m_max: 0.0,
+            maps,
+            generation,
+            compute_ms: 0.0,
+        };
+        s.finish();
+        s.compute_ms = clock() - t0;
+        Ok(s)
+    }
+
+    /// Averages GDI, GSI and GSM over `over` from now on.
+    pub fn set_over(&mut self, over: AverageOver) {
+        self.over = over;
+        self.global = self.acc.global(over);
+    }
+
+    fn finish(&mut self) {
+        self.segments =
+            crate::render::contour::wcw_boundary(&self.maps.wrench_closure, &self.maps.grid);
+        self.m_max = self.maps.max(MapKind::StiffnessMagnitude);
+    }
+
+    /// Recomputes for a new design; reuses the map buffers when the grid size is unchanged.
+    pub fn set_design(&mut self, design: Design, generation: u64, clock: Clock) -> Result<()> {
+        let t0 = clock();
+        let robot = Robot::new(&design)?;
+        let g = grid::Grid::of(&robot);
+        let acc = if g.nx == self.maps.grid.nx && g.ny == self.maps.grid.ny {
+            self.maps.grid = g;
+            let m = &mut self.maps;
+            let rows = grid::MapRows {
+                dexterity: &mut m.dexterity,
+                stiffness_index: &mut m.stiffness_index,
+                stiffness_magnitude: &mut m.stiffness_magnitude,
+                wrench_closure: &mut m.wrench_closure,
+            };
+            grid::evaluate_rows(&robot, &g, 0..g.ny, Some(rows))
+        } else {
+            let (maps, acc) = grid::evaluate(&robot, &g);
+            self.maps = maps;
+            acc
+        };
+        self.acc = acc;
+        self.global = acc.global(self.over);
+        self.design = design;
+        self.robot = robot;
+        self.finish();
+        self.generation = generation;
+        self.compute_ms = clock() - t0;
+        Ok(())
+    }
+
+    /// The centre of the design's workspace.
+    pub fn centre(&self) -> (f64, f64) {
+        let w = &self.design.workspace;
+        (0.5 * (w.x[0] + w.x[1]), 0.5 * (w.y[0] + w.y[1]))
+    }
+}
