@@ -1,0 +1,526 @@
+#![cfg(not(target_arch = "wasm32"))]
+//! The designer's session (`cdpr::session`) and its texts (`cdpr::report`), natively: undo and
+//! redo, the autosave with text typed but not valid yet, compare and swap, share links of the
+//! whole session, and the hover, inspector and CSV texts against `Robot::analyse` and
+//! `grid::evaluate`.
+
+use cdpr::error::Error;
+use cdpr::grid::{self, AverageOver, Grid, MapKind};
+use cdpr::link::Embed;
+use cdpr::session::{ExploreRun, Problem, Redraw, Sample, Session, panel};
+use cdpr::{Design, Robot, presets};
+
+fn fig3a() -> Session {
+    Session::new("fig3a").expect("the preset opens")
+}
+
+/// The numbers in a text, in order (e.g. "x = 0.500 m, 1/κ(J) = 0.707" -> [0.5, 1.0, 0.707]).
+fn numbers(text: &str) -> Vec<f64> {
+    let mut out = Vec::new();
+    let mut cur = String::new();
+    for c in text.chars().chain(std::iter::once(' ')) {
+        if c.is_ascii_digit() || c == '.' || (c == '-' && cur.is_empty()) {
+            cur.push(c);
+        } else {
+            if let Ok(v) = cur.parse::<f64>() {
+                out.push(v);
+            }
+            cur.clear();
+        }
+    }
+    out
+}
+
+/// The number after `key` in `text`.
+fn after(text: &str, key: &str) -> f64 {
+    let i = text
+        .find(key)
+        .unwrap_or_else(|| panic!("no {key:?} in {text}"))
+        + key.len();
+    numbers(&text[i..])[0]
+}
+
+#[test]
+fn undo_and_redo_walk_the_recorded_edits() {
+    let mut s = fig3a();
+    assert_eq!(s.history_state(), [false, false]);
+    s.set_field("cables[4].base[0]", "0.9").unwrap();
+    // typed but not recorded yet: undo has something to do
+    assert_eq!(s.history_state(), [true, false]);
+    s.checkpoint();
+    s.set_field("cables[4].base[0]", "0.8").unwrap();
+    s.checkpoint();
+    assert_eq!(s.design().cables[4].base[0], 0.8);
+    assert!(s.undo().unwrap());
+    assert_eq!(s.edit().cables[4].base[0], "0.9");
+    assert_eq!(s.design().cables[4].base[0], 0.9);
+    assert!(s.undo().unwrap());
+    assert_eq!(s.design(), &presets::fig3a());
+    assert!(!s.undo().unwrap(), "an undo past the first state");
+    assert_eq!(s.history_state(), [false, true]);
+    assert!(s.redo().unwrap());
+    assert_eq!(s.design().cables[4].base[0], 0.9);
+    // a new edit after an undo drops the states undone
+    s.set_field("cables[4].base[1]", "0.1").unwrap();
+    s.checkpoint();
+    assert_eq!(s.history_state(), [true, false]);
+    assert!(!s.redo().unwrap());
+    assert!(s.undo().unwrap());
+    assert_eq!(s.design().cables[4].base, [0.9, 0.0]);
+}
+
+#[test]
+fn an_undone_state_that_is_not_valid_is_kept_as_typed() {
+    let mut s = fig3a();
+    s.set_field("workspace.nx", "abc").unwrap_err();
+    s.checkpoint();
+    s.set_field("workspace.nx", "51").unwrap();
+    s.checkpoint();
+    assert_eq!(s.primary().maps.grid.nx, 51);
+    assert!(s.undo().unwrap(), "undo of an edit to an invalid one");
+    assert_eq!(s.edit().workspace.nx, "abc");
+    assert_eq!(s.problems().len(), 1);
+    assert_eq!(s.problems()[0].field_name(), Some("workspace.nx"));
+    // the maps keep the last valid design
+    assert_eq!(s.primary().maps.grid.nx, 51);
+    assert!(!s.summary(0.0, 0.0).valid);
+}
+
+#[test]
+fn typed_text_that_is_not_a_number_names_its_field_and_keeps_the_maps() {
+    let mut s = fig3a();
+    let before = s.primary().global;
+    let e = s.set_field("cables[2].base[1]", "1,5").unwrap_err();
+    assert!(matches!(e, Error::Invalid(_)), "{e:?}");
+    assert_eq!(e.field_name(), Some("cables[2].base[1]"));
+    assert_eq!(
+        e.to_string(),
+        "cables[2].base[1]: \"1,5\" is not a number: type a coordinate in metres"
+    );
+    assert_eq!(s.edit().cables[2].base[1], "1,5");
+    assert_eq!(s.primary().global, before);
+    let sum = s.summary(1.0, 2.0);
+    assert!(
+        sum.status
+            .ends_with(" — the maps show the last valid design")
+    );
+    // two problems: the message counts the others
+    let e = s.set_field("axial_stiffness[0]", "").unwrap_err();
+    assert_eq!(e.problems().len(), 2);
+    assert!(e.to_string().ends_with(" (and 1 more)"), "{e}");
+}
+
+#[test]
+fn a_column_of_c_without_a_one_names_the_cable_as_data() {
+    let mut s = fig3a();
+    // cable 8 (index 7) is driven by actuator 3 only
+    let e = s.toggle(2, 7).unwrap_err();
+    assert_eq!(e.field_name(), Some("transmission"));
+    assert_eq!(e.cable(), Some(7));
+    let p = Problem::from(&s.problems()[0]);
+    assert_eq!(p.field, "transmission");
+    assert_eq!(p.cable, Some(7));
+    assert!(
+        p.message.starts_with("cable 8 is driven by no actuator"),
+        "{}",
+        p.message
+    );
+    let json = serde_json::to_value(&p).unwrap();
+    assert_eq!(json["cable"], 7);
+    assert!(json.get("actuator").is_none());
+    // an actuator driving nothing: its row, and the actuator as data
+    let mut s = fig3a();
+    s.add_actuator().unwrap_err();
+    let p = Problem::from(&s.problems()[0]);
+    assert_eq!((p.field.as_str(), p.actuator), ("transmission[3]", Some(3)));
+}
+
+#[test]
+fn a_parse_error_carries_its_path() {
+    let mut d: serde_json::Value = serde_json::to_value(presets::fig4a()).unwrap();
+    d["cables"][1]["base"][0] = "one".into();
+    let e = Design::from_json(&d.to_string()).unwrap_err();
+    assert_eq!(e.field_name(), Some("cables[1].base[0]"));
+    assert!(
+        e.to_string().starts_with("cables[1].base[0]: invalid type"),
+        "{e}"
+    );
+    let e = Design::from_json("not a design").unwrap_err();
+    assert_eq!(e.field_name(), None);
+}
+
+#[test]
+fn the_autosave_restores_text_typed_but_not_valid_yet() {
+    let mut s = fig3a();
+    s.set_field("cables[0].base[0]", "0.15").unwrap();
+    s.checkpoint();
+    s.set_field("cables[0].base[0]", "0.2e").unwrap_err();
+    s.set_partner("fig4b").unwrap();
+    s.set_pose(0.25, 0.75).unwrap();
+    let saved = s.save_state();
+
+    let mut r = Session::new("fig4a").unwrap();
+    let e = r.restore_state(&saved).unwrap_err();
+    assert_eq!(e.field_name(), Some("cables[0].base[0]"));
+    assert_eq!(r.edit().cables[0].base[0], "0.2e", "the text typed is kept");
+    // the maps show the last valid design: fig3a with the anchor at 0.15
+    let mut want = presets::fig3a();
+    want.cables[0].base[0] = 0.15;
+    assert_eq!(r.design(), &want);
+    let robot = Robot::new(&want).unwrap();
+    let g = grid::global_indices(&robot, &Grid::of(&robot), AverageOver::Wcw);
+    assert_eq!(r.primary().global, g);
+    assert_eq!(r.pose(), (0.25, 0.75));
+    assert!(r.comparing());
+    assert_eq!(r.partner().unwrap().design, presets::fig4b());
+    assert_eq!(r.partner_source(), "fig4b");
+    assert_eq!(r.preset(), "fig3a");
+    // the restored session starts its own history, and saves the same state again
+    assert_eq!(r.history_state(), [false, false]);
+    assert_eq!(r.save_state(), saved);
+    // fixing the text gives the design typed
+    r.set_field("cables[0].base[0]", "0.2").unwrap();
+    assert_eq!(r.design().cables[0].base[0], 0.2);
+}
+
+#[test]
+fn a_damaged_autosave_changes_nothing() {
+    let mut s = fig3a();
+    let before = s.save_state();
+    let e = s.restore_state("{\"edit\": 3}").unwrap_err();
+    assert!(e.to_string().starts_with("saved state: "), "{e}");
+    let mut v: serde_json::Value = serde_json::from_str(&before).unwrap();
+    v["edit"]["transmission"][0].as_array_mut().unwrap().pop();
+    let e = s.restore_state(&v.to_string()).unwrap_err();
+    assert!(e.to_string().contains("C matrix does not match"), "{e}");
+    assert_eq!(s.save_state(), before);
+}
+
+#[test]
+fn compare_and_swap_exchange_the_designs_and_their_sources() {
+    let mut s = fig3a();
+    assert!(s.slot(1).is_none());
+    s.set_partner("fig4a").unwrap();
+    assert!(s.comparing());
+    let (a, b) = (s.primary().global, s.partner().unwrap().global);
+    // Table 1: GDI 0.759 (Fig. 3a) and 0.684 (Fig. 4a)
+    assert!((a.gdi.unwrap() - 0.759).abs() < 5e-4 && (b.gdi.unwrap() - 0.684).abs() < 5e-4);
+    let sum = s.summary(0.0, 0.0);
+    let ratio = sum.ratio.unwrap();
+    assert_eq!(ratio.gdi, format!("{:.4}", a.gdi.unwrap() / b.gdi.unwrap()));
+    assert_eq!(
+        sum.partner_name.as_deref(),
+        Some(presets::fig4a().name.as_str())
+    );
+    assert!(
+        sum.status.contains("; compared with 10,201 poses"),
+        "{}",
+        sum.status
+    );
+    // M is normalised over both rows
+    let m = s.primary().m_max.max(s.partner().unwrap().m_max);
+    assert_eq!(s.norm(), m);
+    assert_eq!(sum.m_max, format!("{m:.3}"));
+    s.swap().unwrap();
+    assert_eq!(s.design(), &presets::fig4a());
+    assert_eq!(s.partner().unwrap().design, presets::fig3a());
+    assert_eq!((s.preset(), s.partner_source()), ("fig4a", "fig3a"));
+    assert_eq!(s.primary().global, b);
+    // compare off: one row, M over its own map
+    s.set_compare(false).unwrap();
+    assert!(s.slot(1).is_none());
+    assert_eq!(s.norm(), s.primary().m_max);
+    assert!(s.summary(0.0, 0.0).ratio.is_none());
+    // compare on again: the same partner
+    s.set_compare(true).unwrap();
+    assert_eq!(s.slot(1).unwrap().design, presets::fig3a());
+}
+
+#[test]
+fn a_share_link_round_trips_the_whole_session() {
+    let mut s = fig3a();
+    s.set_field("cables[6].base[1]", "0.05").unwrap();
+    s.set_partner("fig4b").unwrap();
+    s.set_pose(0.3125, 0.625).unwrap();
+    let link = s.share_link(Embed::default());
+    let mut t = Session::new("fig4a").unwrap();
+    let opened = t.open_link(&link).unwrap();
+    assert_eq!(opened.maps, MapKind::ALL.to_vec());
+    assert_eq!(opened.embed, Embed::default());
+    assert_eq!(t.design(), s.design());
+    assert_eq!(t.preset(), "", "an edited design is no preset");
+    assert!(t.comparing());
+    assert_eq!(
+        t.partner_source(),
+        "fig4b",
+        "a preset partner travels by id"
+    );
+    assert_eq!(t.pose(), (0.3125, 0.625));
+    assert_eq!(t.primary().global, s.primary().global);
+    assert_eq!(t.share_link(Embed::default()), link);
+    // a partner of its own travels whole; an unchanged preset is found again by its design
+    let mut d = presets::fig4a();
+    d.name = "mine".into();
+    let mut u = Session::new("fig3b").unwrap();
+    u.set_partner_json(&d.to_json()).unwrap();
+    let embed = Embed {
+        enabled: true,
+        editors: false,
+        editable: true,
+    };
+    let link = u.share_link(embed);
+    let opened = t.open_link(&link).unwrap();
+    assert_eq!(opened.embed, embed);
+    assert_eq!(t.preset(), "fig3b");
+    assert_eq!(t.partner().unwrap().design, d);
+    assert_eq!(t.partner_source(), "");
+    // without compare the link holds no partner
+    u.set_compare(false).unwrap();
+    t.open_link(&u.share_link(Embed::default())).unwrap();
+    assert!(!t.comparing());
+    // a bad link changes nothing
+    let before = t.save_state();
+    assert!(t.open_link("v1.AAAA").is_err());
+    assert_eq!(t.save_state(), before);
+}
+
+#[test]
+fn the_hover_readout_shows_the_cell_values_of_the_grid() {
+    let mut s = fig3a();
+    let robot = Robot::new(&presets::fig3a()).unwrap();
+    let g = Grid::of(&robot);
+    let (maps, _) = grid::evaluate(&robot, &g);
+    let norm = maps.max(MapKind::StiffnessMagnitude);
+    for (i, r) in [(50, 50), (10, 80), (95, 3)] {
+        let (x, y) = (g.x_at(i), g.y_at(r));
+        let text = s.hover(0, x, y);
+        // the cell's centre, to the millimetre shown
+        assert!(
+            (after(&text, "x = ") - x).abs() <= 5e-4 && (after(&text, "y = ") - y).abs() <= 5e-4
+        );
+        // the values at the cell's centre from the per-pose path, three decimals shown; the
+        // maps store f32 (relative error 6e-8), so the text is within half a unit of 1e-3
+        let li = robot.indices_at(x, y, 0.0);
+        let p = r * g.nx + i;
+        for (key, want) in [
+            ("1/κ(J) = ", li.dexterity),
+            ("1/κ(K) = ", li.stiffness_index),
+        ] {
+            match want {
+                Some(v) => assert!(
+                    (after(&text, key) - v).abs() <= 5e-4 + 1e-6,
+                    "{key} in {text}"
+                ),
+                None => assert!(text.contains(&format!("{key}undefined")), "{text}"),
+            }
+        }
+        if let Some(m) = li.stiffness_magnitude {
+            assert!(
+                (after(&text, "M = ") - m).abs() <= 5e-4 + 1e-6 * m,
+                "{text}"
+            );
+            let share = after(&text, "N/m (");
+            assert!((share - m / norm).abs() <= 5e-4 + 1e-6, "{text}");
+        }
+        let wc = maps.wrench_closure[p] == 1;
+        assert_eq!(li.wrench_closure, wc);
+        assert_eq!(text.ends_with("· not wrench closure"), !wc, "{text}");
+    }
+    assert_eq!(s.hover(0, 5.0, 0.5), "", "outside the grid");
+    assert_eq!(s.hover(1, 0.5, 0.5), "", "no second row without compare");
+    s.set_partner("fig4a").unwrap();
+    assert!(s.hover(0, 0.5, 0.5).starts_with("top: x = 0.500 m"));
+    assert!(s.hover(1, 0.5, 0.5).starts_with("bottom: x = 0.500 m"));
+}
+
+#[test]
+fn the_inspector_shows_the_lengths_matrices_and_indices_at_the_pose() {
+    let mut s = fig3a();
+    s.set_pose(0.25, 0.5).unwrap();
+    let text = s.inspect();
+    let d = presets::fig3a();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "pose x = 0.2500 m, y = 0.5000 m");
+    // l_j = |a_j - p| by hand (eq. 1-2, point platform)
+    let l: Vec<f64> = (d.cables.iter())
+        .map(|c| (c.base[0] - 0.25).hypot(c.base[1] - 0.5))
+        .collect();
+    let shown = numbers(lines[1].split(':').nth(1).unwrap());
+    assert_eq!(shown.len(), 8);
+    for (a, b) in shown.iter().zip(&l) {
+        assert!((a - b).abs() <= 5e-5, "{}", lines[1]);
+    }
+    // l_T = C l: actuator 1 drives cables 1-3, 2 drives 4-6, 3 drives 7-8
+    let lt = numbers(lines[2].split(':').nth(1).unwrap());
+    let want = [l[0] + l[1] + l[2], l[3] + l[4] + l[5], l[6] + l[7]];
+    for (a, b) in lt.iter().zip(want) {
+        assert!((a - b).abs() <= 5e-5, "{}", lines[2]);
+    }
+    assert_eq!(lines[3], "A = U Cᵀ, eq. 8 (2 x 3):");
+    let a = Robot::new(&d).unwrap().analyse(0.25, 0.5, 0.0).unwrap();
+    let row = numbers(lines[4]);
+    for c in 0..3 {
+        assert!(
+            (row[c] - a.wrench_matrix[(0, c)]).abs() <= 5e-5,
+            "{}",
+            lines[4]
+        );
+    }
+    let last = lines.last().unwrap();
+    let k = a.indices.dexterity.unwrap();
+    assert!((after(last, "1/κ(J) = ") - k).abs() <= 5e-5, "{last}");
+    assert!(last.ends_with("wrench closure: yes"), "{last}");
+}
+
+#[test]
+fn the_csv_holds_every_pose_and_averages_to_the_global_indices() {
+    let mut s = Session::new("fig4a").unwrap();
+    s.set_field("workspace.nx", "21").unwrap();
+    s.set_field("workspace.ny", "11").unwrap();
+    let csv = s.csv();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("x,y,dexterity,stiffness_index,stiffness_magnitude,wrench_closure")
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 21 * 11);
+    let g = s.primary().global;
+    let wc: Vec<&Vec<&str>> = rows.iter().filter(|r| r[5] == "1").collect();
+    assert_eq!(wc.len(), g.wrench_closure_poses);
+    // GDI: the mean of 1/kappa(J) over the wrench-closure poses (eq. 12); the CSV holds the
+    // f32 maps (relative error 6e-8 each), the global index sums the f64 values
+    let mean: f64 = wc.iter().map(|r| r[2].parse::<f64>().unwrap()).sum::<f64>() / wc.len() as f64;
+    assert!(
+        (mean - g.gdi.unwrap()).abs() <= 1e-6,
+        "{mean} vs {:?}",
+        g.gdi
+    );
+    // the first line is the pose (x_min + dx / 2, y_min + dy / 2) of the grid
+    let grid = s.primary().maps.grid;
+    assert_eq!(rows[0][0].parse::<f64>().unwrap(), grid.x_at(0));
+    assert_eq!(rows[21][1].parse::<f64>().unwrap(), grid.y_at(1));
+}
+
+#[test]
+fn the_averaging_set_switches_both_rows_without_recomputing() {
+    let mut s = fig3a();
+    s.set_partner("fig4a").unwrap();
+    s.set_average_over("grid".parse().unwrap());
+    assert_eq!(s.average_over(), AverageOver::Grid);
+    for (slot, d) in [
+        (s.primary(), presets::fig3a()),
+        (s.partner().unwrap(), presets::fig4a()),
+    ] {
+        let r = Robot::new(&d).unwrap();
+        assert_eq!(
+            slot.global,
+            grid::global_indices(&r, &Grid::of(&r), AverageOver::Grid)
+        );
+    }
+    assert!("all".parse::<AverageOver>().is_err());
+}
+
+#[test]
+fn dragging_an_anchor_moves_the_cables_that_share_it_and_records_one_step() {
+    let mut s = fig3a();
+    // cables 1 and 2 share the anchor (0, d)
+    assert_eq!(s.group_of(0), vec![0, 1]);
+    s.take_redraw();
+    s.grab(0);
+    assert_eq!(s.take_redraw(), Redraw::Robot);
+    assert_eq!(s.drag_to(0.10049, 0.9).unwrap(), vec![0, 1]);
+    assert_eq!(s.take_redraw(), Redraw::All);
+    s.drag_to(0.2004, 0.9).unwrap();
+    assert!(s.release());
+    assert!(!s.release());
+    assert_eq!(s.design().cables[0].base, [0.2, 0.9], "to the millimetre");
+    assert_eq!(s.design().cables[1].base, [0.2, 0.9]);
+    assert!(s.undo().unwrap());
+    assert_eq!(s.design(), &presets::fig3a(), "one drag, one undo");
+    // the keyboard steps over the cables sharing an anchor, and nudges them together
+    assert_eq!(s.select_anchor(1), Some(0));
+    assert_eq!(s.select_anchor(1), Some(2));
+    assert_eq!(s.nudge(0.0, -0.01).unwrap(), vec![2, 3]);
+    assert_eq!(s.design().cables[3].base, [1.0, 0.99]);
+}
+
+#[test]
+fn the_session_says_what_to_redraw() {
+    let mut s = fig3a();
+    assert_eq!(
+        s.take_redraw(),
+        Redraw::All,
+        "a new session draws everything"
+    );
+    assert_eq!(s.take_redraw(), Redraw::None);
+    s.set_field("cables[0].base[0]", "0.0").unwrap();
+    assert_eq!(
+        s.take_redraw(),
+        Redraw::Robot,
+        "the same design: only the robot view"
+    );
+    s.set_field("cables[0].base[0]", "0.05").unwrap();
+    assert_eq!(s.take_redraw(), Redraw::All);
+    s.set_field("cables[0].base[0]", "x").unwrap_err();
+    assert_eq!(
+        s.take_redraw(),
+        Redraw::None,
+        "an invalid edit keeps the maps"
+    );
+    s.set_average_over(AverageOver::Grid);
+    assert_eq!(s.take_redraw(), Redraw::None);
+    let g1 = s.primary().generation;
+    s.load_preset("fig4b").unwrap();
+    assert!(s.primary().generation > g1, "new maps, a new generation");
+}
+
+#[test]
+fn the_page_titles_come_from_the_map_kinds() {
+    assert_eq!(
+        panel::title(MapKind::StiffnessMagnitude),
+        "Stiffness magnitude M / max M"
+    );
+    assert_eq!(panel::title(MapKind::Dexterity), MapKind::Dexterity.title());
+    // 1 m x 1 m workspace in a 400 px box: the plot is square, the canvas 400 px wide
+    let g = Grid::of(&Robot::new(&presets::fig3a()).unwrap());
+    let (w, h) = panel::size(400.0, &g, None).unwrap();
+    assert_eq!(w, 400.0);
+    assert_eq!(h, 400.0 - 54.0 - 62.0 + 30.0 + 40.0);
+    // at most 200 px tall: as wide as a square plot 130 px high needs
+    assert_eq!(
+        panel::size(400.0, &g, Some(200.0)).unwrap(),
+        (130.0 + 54.0 + 62.0, 200.0)
+    );
+    assert!(panel::size(10.0, &g, None).is_none());
+}
+
+#[test]
+fn an_explore_run_is_counted_and_timed_before_it_starts() {
+    let d = presets::fig4a();
+    let run = ExploreRun::new(&d, 2, 16, false).unwrap();
+    // S(3, 2) = 3 ways to put three cables on two actuators
+    assert_eq!(run.count(), 3);
+    let ex = run.explorer().unwrap();
+    let s = Sample::measure(&ex, cdpr::session::system_clock, 0.0);
+    assert!(s.candidates >= 1 && s.candidates <= 3, "{s:?}");
+    let all = Sample::measure(&ex, cdpr::session::system_clock, 1e9);
+    assert_eq!(
+        all.candidates, 3,
+        "a large budget evaluates the whole enumeration"
+    );
+    // 50 ms for 10 candidates: 1000 candidates on 2 workers take 2.5 s
+    let s = Sample {
+        candidates: 10,
+        ms: 50.0,
+    };
+    assert!((s.estimate_seconds(1000, 2) - 2.5).abs() < 1e-12);
+    assert_eq!(
+        Sample {
+            candidates: 0,
+            ms: 0.0
+        }
+        .estimate_seconds(10, 1),
+        0.0
+    );
+}
