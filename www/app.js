@@ -168,11 +168,14 @@ function updateAnchorInputs(cables) {
 
 // ---------------------------------------------------------------- problems at their fields
 
-function fieldsFor(field, message = "") {
+// A problem's inputs, from its data: the field path, and the cable (from 0) a problem of the
+// whole of C is about (a column without a 1).
+function fieldsFor({ field, cable }) {
   if (!field) return [];
   if (field === "workspace") return [$("ws-nx"), $("ws-ny")];
-  const column = field === "transmission" && /^cable (\d+) is driven by no actuator/.exec(message);
-  if (column) return [$("transmission"), ...document.querySelectorAll(`#transmission [data-cable="${column[1] - 1}"]`)];
+  if (field === "transmission" && Number.isInteger(cable)) {
+    return [$("transmission"), ...document.querySelectorAll(`#transmission [data-cable="${cable}"]`)];
+  }
   const all = [...document.querySelectorAll("[data-field]")];
   const exact = all.filter((e) => e.dataset.field === field);
   if (exact.length) return exact;
@@ -196,7 +199,7 @@ function mark(problems) {
   }
   for (const s of document.querySelectorAll(".field-error")) s.textContent = "";
   for (const p of problems) {
-    const targets = fieldsFor(p.field, p.message);
+    const targets = fieldsFor(p);
     if (!targets.length) {
       notice(p.field ? `${p.field}: ${p.message}` : p.message);
       continue;
@@ -276,6 +279,7 @@ function refresh() {
   window.cdprLastFrameMs = s.total_ms;
   if ($("inspector").open) $("inspect").textContent = app.inspect();
   if (embed.enabled) $("open-full").href = linkUrl(app.shareLink(false, false, false));
+  window.dispatchEvent(new Event("cdpr-change"));
 }
 
 // Storage may be refused (a sandboxed iframe, a privacy setting): the page works without it.

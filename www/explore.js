@@ -7,7 +7,9 @@
 // It mounts into <section id="explore"> once the page is ready (window.cdprPage, see app.js).
 // All text reaches the page through textContent. For scripts and tests: window.cdprExplore
 // ({run(options) -> Promise, cancel(), busy}) and window.cdprExploreLast (the last run's
-// figures).
+// figures). Before a run the panel shows its candidate count; a run started with the Explore
+// button is timed on a small sample first (window.cdprExploreEstimate) and, when it would take
+// more than a few seconds, asks inline (Start / Cancel) before it starts.
 
 import { ExploreResults } from "./cdpr.js";
 
@@ -29,6 +31,10 @@ const RANKS = [
  * line (`cdpr explore --shard I/N`, then `cdpr merge`) is the tool. */
 const MAX_PAGE_CANDIDATES = 250_000;
 const CHUNK = 64;
+/** A run estimated to take longer than this (seconds) asks before it starts. */
+const ASK_ABOVE_S = 3;
+/** How long the page evaluates candidates to time a run before it starts, ms. */
+const SAMPLE_MS = 120;
 
 const CSS = `
 #explore .ex-head { display: flex; flex-wrap: wrap; align-items: baseline; gap: 6px 16px; }
@@ -57,6 +63,9 @@ const CSS = `
 #explore .ex-tag { font-size: 11px; color: #9a3a00; }
 #explore .ex-note { font-size: 12px; color: #555; margin: 4px 0; }
 #explore .ex-table-wrap { max-height: 460px; overflow: auto; }
+#explore .ex-count { font-size: 12px; color: #555; align-self: center; }
+#explore .ex-confirm { display: flex; flex-wrap: wrap; align-items: center; gap: 6px 10px; margin: 4px 0; padding: 6px 10px; border: 1px solid #e0c080; border-radius: 4px; background: #fff8e6; font-size: 13px; }
+#explore .ex-confirm[hidden] { display: none; }
 @media (max-width: 600px) {
   #explore table { font-size: 11px; }
   #explore th, #explore td { padding: 3px 2px; }
@@ -125,6 +134,12 @@ class ExplorePanel {
     this.distinct = el("input", { type: "checkbox", id: "ex-distinct", checked: true, title: "Cables with the same anchors are interchangeable: show one of each design that differs physically" });
     this.start = el("button", { type: "button", id: "ex-start", text: "Explore" });
     this.cancelButton = el("button", { type: "button", id: "ex-cancel", text: "Cancel", disabled: true });
+    this.countNote = el("span", { id: "ex-count", className: "ex-count", role: "status" });
+    this.confirmText = el("span", { id: "ex-confirm-text" });
+    this.confirmStart = el("button", { type: "button", id: "ex-confirm-start", text: "Start" });
+    this.confirmCancel = el("button", { type: "button", id: "ex-confirm-cancel", text: "Cancel" });
+    this.confirmBox = el("div", { id: "ex-confirm", className: "ex-confirm", hidden: true, role: "alertdialog", "aria-labelledby": "ex-confirm-text" },
+      this.confirmText, this.confirmStart, this.confirmCancel);
     this.progress = el("progress", { id: "ex-progress", max: 1, value: 0 });
     this.status = el("span", { id: "ex-status", role: "status" });
     this.x = options(el("select", { id: "ex-x", "aria-label": "x axis" }), INDICES, "gdi");
@@ -151,7 +166,8 @@ class ExplorePanel {
         el("label", { for: "ex-top" }, "rows", this.top),
         el("label", { className: "ex-check", for: "ex-unused" }, this.unused, "cables may be left out"),
         el("label", { className: "ex-check", for: "ex-distinct" }, this.distinct, "one of each physically distinct design"),
-        this.start, this.cancelButton),
+        this.start, this.cancelButton, this.countNote),
+      this.confirmBox,
       el("div", { className: "ex-progress" }, this.progress, this.status),
       el("div", { className: "ex-body" },
         el("div", { className: "ex-plot" },
@@ -159,7 +175,9 @@ class ExplorePanel {
           this.placeholder, this.canvas),
         el("div", { className: "ex-table-wrap" }, table)),
     );
-    this.start.addEventListener("click", () => this.run().catch((e) => this.fail(e)));
+    this.start.addEventListener("click", () => this.run({ ask: true }).catch((e) => this.fail(e)));
+    for (const c of [this.m, this.n, this.unused]) c.addEventListener("input", () => this.queueCount());
+    window.addEventListener("cdpr-change", () => this.queueCount());
     this.cancelButton.addEventListener("click", () => this.cancel());
     for (const c of [this.rank, this.minWcw, this.top, this.x, this.y, this.distinct]) c.addEventListener("change", () => this.redraw());
     this.canvas.addEventListener("click", (ev) => this.clickPlot(ev));
@@ -167,6 +185,45 @@ class ExplorePanel {
     new ResizeObserver(() => this.queueDraw()).observe(this.canvas);
     this.syncActuators();
     this.setStatus("Choose m and press Explore.");
+    this.updateCount();
+  }
+
+  queueCount() {
+    clearTimeout(this.countTimer);
+    this.countTimer = setTimeout(() => this.updateCount(), 200);
+  }
+
+  /** Shows how many candidates a run with the panel's settings has, before it starts. */
+  updateCount() {
+    let text = "";
+    try {
+      const r = new ExploreResults(this.page.designJson(), Number(this.m.value), Number(this.n.value), this.unused.checked);
+      const n = r.count();
+      r.free();
+      text = `${n.toLocaleString()} candidate${n === 1 ? "" : "s"}`;
+    } catch {
+      // m out of range or a design the explorer refuses: the run says why
+    }
+    this.countNote.textContent = text;
+  }
+
+  /** Asks inline whether to start a run of `total` candidates estimated at `seconds`. */
+  ask(total, seconds) {
+    const t = seconds < 60 ? `${Math.ceil(seconds)} s` : `${(seconds / 60).toFixed(1)} min`;
+    this.confirmText.textContent = `This run has ${total.toLocaleString()} candidates, about ${t}:`;
+    this.confirmBox.hidden = false;
+    this.start.disabled = true;
+    this.confirmStart.focus();
+    return new Promise((resolve) => {
+      const answer = (yes) => {
+        this.confirmBox.hidden = true;
+        this.start.disabled = false;
+        this.confirmStart.onclick = this.confirmCancel.onclick = null;
+        resolve(yes);
+      };
+      this.confirmStart.onclick = () => answer(true);
+      this.confirmCancel.onclick = () => answer(false);
+    });
   }
 
   /** The current design's m, as the default. */
@@ -255,6 +312,18 @@ class ExplorePanel {
       results.free();
       throw new Error(`${total.toLocaleString()} candidates is more than the page's cap of ${MAX_PAGE_CANDIDATES.toLocaleString()}: use fewer actuators or cables, or the command line (cdpr explore --shard I/N)`);
     }
+    const cores = opts.workers || navigator.hardwareConcurrency || 2;
+    const count = Math.max(1, Math.min(cores, 4, Math.ceil(total / CHUNK)));
+    if (opts.ask) {
+      // time a small sample here, and ask before a long run
+      const est = results.estimate(SAMPLE_MS, count);
+      window.cdprExploreEstimate = est;
+      if (est.seconds > (opts.askAbove ?? ASK_ABOVE_S) && !(await this.ask(total, est.seconds))) {
+        results.free();
+        this.setStatus("Not started.");
+        return { cancelled: true, started: false, count: total };
+      }
+    }
     this.results = results;
     this.baseJson = design;
     this.placeholder.textContent = "The candidates appear here as they are evaluated.";
@@ -267,8 +336,6 @@ class ExplorePanel {
     const t0 = performance.now();
     const module = await this.compiled();
     if (id !== this.runId) return { cancelled: true };
-    const cores = opts.workers || navigator.hardwareConcurrency || 2;
-    const count = Math.max(1, Math.min(cores, 4, Math.ceil(total / CHUNK)));
     const done = new Array(count).fill(0);
     let finished = 0;
     const promise = new Promise((resolve, reject) => (this.pending = { resolve, reject }));

@@ -1124,7 +1124,33 @@ test('cancelling a big explore run leaves the page usable, and the page answers 
   await page.fill('#ex-actuators', '4');
   await page.selectOption('#ex-grid', '0');
   await page.check('#ex-unused');
+  // Before the run the panel shows the count cdpr counts.
+  const countText = `${total.toLocaleString('en-US')} candidates`;
+  await page.waitForFunction((t) => document.getElementById('ex-count').textContent === t, countText, { timeout: 5000 });
+  // A run asks first when its estimate (timed on a small sample) is over 3 s: Cancel starts nothing,
+  // Start starts it. Forced here (askAbove: 0) so that both answers are checked on any machine.
+  const asked = page.evaluate(() => window.cdprExplore.run({ ask: true, askAbove: 0 }));
+  await page.waitForSelector('#ex-confirm:not([hidden])', { timeout: 30_000 });
+  const question = (await page.textContent('#ex-confirm-text')).trim();
+  log(`asked: ${question}; estimate ${JSON.stringify(await page.evaluate(() => window.cdprExploreEstimate))}`);
+  assert.match(question, new RegExp(`^This run has ${total.toLocaleString('en-US')} candidates, about [\\d.]+ (s|min):$`));
+  assert.equal(await page.evaluate(() => window.cdprExploreEstimate.count), total, 'the estimate counts other candidates');
+  await page.click('#ex-confirm-cancel');
+  assert.deepEqual(await asked, { cancelled: true, started: false, count: total });
+  assert.equal(await page.evaluate(() => window.cdprExplore.busy), false, 'Cancel in the question started the run');
+  assert.ok(!(await page.isVisible('#ex-confirm')), 'the question stays after Cancel');
+  // The button asks only above 3 s: whether it asks follows the estimate.
+  await page.evaluate(() => (window.cdprExploreEstimate = null));
   await page.click('#ex-start');
+  await page.waitForFunction(() => window.cdprExploreEstimate, null, { timeout: 30_000 });
+  const est = await page.evaluate(() => window.cdprExploreEstimate);
+  if (est.seconds > 3) {
+    await page.waitForSelector('#ex-confirm:not([hidden])', { timeout: 5000 });
+    await page.click('#ex-confirm-start');
+  } else {
+    assert.ok(!(await page.isVisible('#ex-confirm')), `asked for a run estimated at ${est.seconds} s`);
+  }
+  log(`Explore button: estimate ${est.seconds.toFixed(1)} s from ${est.candidates} candidates in ${est.ms.toFixed(0)} ms, ${est.seconds > 3 ? 'asked, then Start' : 'started without asking'}`);
   await page.waitForFunction(() => window.cdprExplore.busy && window.cdprExplore.received > 0, null, { timeout: 60_000 });
   const status0 = (await page.textContent('#ex-status')).trim();
   log(`running: ${status0} (cdpr explore --count: ${total})`);
