@@ -503,11 +503,12 @@ fn an_explore_run_is_counted_and_timed_before_it_starts() {
     assert_eq!(run.count(), 3);
     let ex = run.explorer().unwrap();
     let s = Sample::measure(&ex, cdpr::session::system_clock, 0.0);
-    assert!(s.candidates >= 1 && s.candidates <= 3, "{s:?}");
+    // one untimed, then at least one timed
+    assert!(s.candidates >= 1 && s.candidates <= 2, "{s:?}");
     let all = Sample::measure(&ex, cdpr::session::system_clock, 1e9);
     assert_eq!(
-        all.candidates, 3,
-        "a large budget evaluates the whole enumeration"
+        all.candidates, 2,
+        "a large budget times the whole enumeration but the untimed first"
     );
     // 50 ms for 10 candidates: 1000 candidates on 2 workers take 2.5 s
     let s = Sample {

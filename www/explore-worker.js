@@ -22,7 +22,7 @@ self.onmessage = async (ev) => {
     }
     await ready;
     const t0 = performance.now();
-    const ex = new ExplorerHandle(msg.design, msg.actuators, msg.n, msg.allowUnused);
+    const ex = new ExplorerHandle({ design: msg.design, actuators: msg.actuators, n: msg.n, allowUnused: msg.allowUnused });
     const setupMs = performance.now() - t0;
     const chunk = Math.max(1, msg.chunk | 0 || 64);
     try {

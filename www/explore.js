@@ -197,7 +197,7 @@ class ExplorePanel {
   updateCount() {
     let text = "";
     try {
-      const r = new ExploreResults(this.page.designJson(), Number(this.m.value), Number(this.n.value), this.unused.checked);
+      const r = new ExploreResults({ design: this.page.designJson(), actuators: Number(this.m.value), n: Number(this.n.value), allowUnused: this.unused.checked });
       const n = r.count();
       r.free();
       text = `${n.toLocaleString()} candidate${n === 1 ? "" : "s"}`;
@@ -306,7 +306,7 @@ class ExplorePanel {
     this.canvas.hidden = true;
     this.placeholder.hidden = false;
     this.placeholder.textContent = "Run the explorer to plot the candidates.";
-    const results = new ExploreResults(design, m, n, allowUnused);
+    const results = new ExploreResults({ design, actuators: m, n, allowUnused });
     const total = results.count();
     if (total > MAX_PAGE_CANDIDATES) {
       results.free();
@@ -410,7 +410,7 @@ class ExplorePanel {
     const top = Math.max(1, Math.min(1000, Number(this.top.value) || 20));
     let rows;
     try {
-      rows = this.results.select(this.rank.value, minWcw, top, this.x.value, this.y.value, this.distinct.checked);
+      rows = this.results.select({ rank: this.rank.value, minWcw: Number.isFinite(minWcw) ? minWcw : null, top, x: this.x.value, y: this.y.value, distinct: this.distinct.checked });
     } catch (e) {
       this.setStatus(e.message);
       return;
@@ -422,7 +422,7 @@ class ExplorePanel {
     const width = Math.max(200, css.width || 480);
     const height = Math.round(Math.min(420, Math.max(240, width * 0.7)));
     try {
-      const front = this.results.drawScatter(this.canvas, this.x.value, this.y.value, width, height, window.devicePixelRatio || 1);
+      const front = this.results.drawScatter(this.canvas, { x: this.x.value, y: this.y.value, width, height, scale: window.devicePixelRatio || 1 });
       this.canvas.style.height = `${height}px`;
       this.front.textContent = `${this.results.shownCount().toLocaleString()} shown, ${front} on the Pareto front`;
     } catch (e) {

@@ -8,7 +8,7 @@ use crate::explore::{
 };
 use crate::presets;
 use crate::render::scatter::ScatterLayout;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::{HashMap, HashSet};
 
 /// The explorer's options for `actuators` actuators on an n x n grid (0: the design's own).
@@ -20,6 +20,51 @@ pub fn options(actuators: usize, n: usize, allow_unused: bool) -> Options {
         o.ny = Some(n);
     }
     o
+}
+
+/// What a run enumerates, as the page sends it: `{design, actuators, n, allowUnused}`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct RunSpec {
+    /// The design file (JSON text) whose cables are explored.
+    pub design: String,
+    /// m.
+    pub actuators: usize,
+    /// Cells along each side of the run's grid (0: the design's own grid).
+    #[serde(default)]
+    pub n: usize,
+    /// Whether cables may be left out.
+    #[serde(default)]
+    pub allow_unused: bool,
+}
+
+impl RunSpec {
+    /// The design and the explorer's options.
+    pub fn parse(&self) -> Result<(Design, Options)> {
+        let d = Design::from_json(&self.design)?;
+        Ok((d, options(self.actuators, self.n, self.allow_unused)))
+    }
+}
+
+/// Which candidates the table and the plot show, as the page sends it: `{rank, minWcw, top,
+/// x, y, distinct}`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Selection {
+    /// How to rank, as [`Rank::parse`] reads it (`gdi`, `gdi+wcw`, `gdi=1,wcw=0.5`).
+    pub rank: String,
+    /// Smallest WCW ratio kept (none: all).
+    #[serde(default)]
+    pub min_wcw: Option<f64>,
+    /// Rows returned.
+    pub top: usize,
+    /// The plot's x axis (and the Pareto front's first index).
+    pub x: Index,
+    /// The plot's y axis.
+    pub y: Index,
+    /// One candidate of each physically distinct design.
+    #[serde(default)]
+    pub distinct: bool,
 }
 
 /// A candidate with a name (a paper's design, the current design), ringed on the plot.
@@ -80,9 +125,18 @@ impl ExploreRun {
     /// design's); nothing is evaluated here. The paper's designs with the same cables, and the
     /// design itself, are named.
     pub fn new(d: &Design, actuators: usize, n: usize, allow_unused: bool) -> Result<ExploreRun> {
-        let opts = options(actuators, n, allow_unused);
+        ExploreRun::with_options(d, options(actuators, n, allow_unused))
+    }
+
+    /// A run of [`RunSpec`].
+    pub fn of(spec: &RunSpec) -> Result<ExploreRun> {
+        let (d, opts) = spec.parse()?;
+        ExploreRun::with_options(&d, opts)
+    }
+
+    fn with_options(d: &Design, opts: Options) -> Result<ExploreRun> {
         let base = explore::base_design(d, &opts)?;
-        let enumeration = Enumeration::new(base.cable_count(), actuators, allow_unused)?;
+        let enumeration = Enumeration::new(base.cable_count(), opts.actuators, opts.allow_unused)?;
         let mut named = Vec::new();
         let mut name = |t: &[Vec<u8>], label: String| {
             if let Some(index) = canonical(t).and_then(|a| enumeration.rank(&a))
@@ -138,6 +192,13 @@ impl ExploreRun {
     /// The named candidates.
     pub fn named(&self) -> &[Named] {
         &self.named
+    }
+
+    /// [`ExploreRun::select`] by a [`Selection`].
+    pub fn select_by(&mut self, s: &Selection) -> Result<Vec<Row<'_>>> {
+        let rank = Rank::parse(&s.rank)?;
+        let min = s.min_wcw.unwrap_or(f64::NAN);
+        Ok(self.select(&rank, min, s.top, (s.x, s.y), s.distinct))
     }
 
     /// Candidates that passed the last filter.
@@ -272,24 +333,34 @@ pub struct Sample {
 }
 
 impl Sample {
-    /// Evaluates the first candidates of `ex` (1, 2, 4, ... at a time) until `budget_ms` has
-    /// passed on `clock` or the enumeration ends, and times them.
+    /// Times the first candidates of `ex`: one untimed (the first call warms the caches and,
+    /// in a browser, the compiled code), then 1, 2, 4, ... at a time until `budget_ms` has
+    /// passed on `clock` or the enumeration ends. Only the timed candidates count (the
+    /// untimed one alone when it is the whole enumeration).
     pub fn measure(ex: &explore::Explorer, clock: super::Clock, budget_ms: f64) -> Sample {
         let total = ex.count();
         let t0 = clock();
-        let (mut done, mut step) = (0u64, 1u64);
+        std::hint::black_box(ex.evaluate_range(0..total.min(1)));
+        let t1 = clock();
+        let (mut done, mut step) = (total.min(1), 1u64);
         while done < total {
             let end = (done + step).min(total);
             std::hint::black_box(ex.evaluate_range(done..end));
             done = end;
             step *= 2;
-            if clock() - t0 >= budget_ms {
+            if clock() - t1 >= budget_ms {
                 break;
             }
         }
-        Sample {
-            candidates: done,
-            ms: clock() - t0,
+        match done {
+            0 | 1 => Sample {
+                candidates: done,
+                ms: t1 - t0,
+            },
+            _ => Sample {
+                candidates: done - 1,
+                ms: clock() - t1,
+            },
         }
     }
 

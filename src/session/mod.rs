@@ -20,7 +20,9 @@ mod saved;
 mod slot;
 
 pub use edit::{CableEdit, Edit, WorkspaceEdit, num};
-pub use explore::{ExploreRun, Named, Plot, Row, Sample, axis_label, options, parse_index};
+pub use explore::{
+    ExploreRun, Named, Plot, Row, RunSpec, Sample, Selection, axis_label, options, parse_index,
+};
 pub use history::History;
 pub use saved::Opened;
 pub use slot::{Clock, Slot};

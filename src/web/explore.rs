@@ -1,29 +1,30 @@
-//! The explorer on the page, two thin handles:
+//! The explorer on the page, two thin handles (`spec`: `{design, actuators, n, allowUnused}`,
+//! see [`RunSpec`]):
 //!
-//! - [`ExplorerHandle`] (the Web Worker, `www/explore-worker.js`): a [`crate::explore::Explorer`];
-//!   evaluates slices of the enumeration and hands them back as JSON.
+//! - [`ExplorerHandle`] (the Web Worker, `www/explore-worker.js`): a [`Explorer`]; evaluates
+//!   slices of the enumeration and hands them back as JSON.
 //! - [`ExploreResults`] (the panel, `www/explore.js`): an [`ExploreRun`]; counts and times a
 //!   run before it starts, filters and ranks the candidates, draws the scatter plot.
 
 use super::view::{backend, draw_error};
 use super::{js_error, now, to_js};
-use crate::design::Design;
-use crate::explore::{self, Candidate, Explorer, Rank};
+use crate::explore::{self, Candidate, Explorer};
 use crate::render::scatter::{ScatterLayout, draw_scatter_in};
-use crate::session::{ExploreRun, Sample, axis_label, options, parse_index};
+use crate::session::{ExploreRun, RunSpec, Sample, Selection, axis_label, parse_index};
 use plotters::prelude::*;
 use serde::Serialize;
+use serde::de::DeserializeOwned;
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
+fn from_js<T: DeserializeOwned>(v: JsValue, what: &str) -> Result<T, JsValue> {
+    serde_wasm_bindgen::from_value(v).map_err(|e| js_error(&format!("explore: {what}: {e}")))
+}
+
 fn index_arg(v: f64, what: &str) -> Result<u64, JsValue> {
-    if v.is_finite() && v >= 0.0 && v <= explore::MAX_CANDIDATES as f64 && v.fract() == 0.0 {
-        Ok(v as u64)
-    } else {
-        Err(js_error(&format!(
-            "explore: {what} {v} is not a candidate number"
-        )))
-    }
+    let ok = v.is_finite() && v >= 0.0 && v <= explore::MAX_CANDIDATES as f64 && v.fract() == 0.0;
+    ok.then_some(v as u64)
+        .ok_or_else(|| js_error(&format!("explore: {what} {v} is not a candidate number")))
 }
 
 /// The explorer of one design (worker side).
@@ -32,35 +33,22 @@ pub struct ExplorerHandle(Explorer);
 
 #[wasm_bindgen]
 impl ExplorerHandle {
-    /// The candidates of a design file's cables with `actuators` actuators on an n x n grid (0:
-    /// the design's own grid); `allow_unused` lets cables be left out.
+    /// The candidates of `spec`.
     #[wasm_bindgen(constructor)]
-    pub fn new(
-        design_json: &str,
-        actuators: usize,
-        n: usize,
-        allow_unused: bool,
-    ) -> Result<ExplorerHandle, JsValue> {
-        let d = Design::from_json(design_json)?;
-        Ok(ExplorerHandle(Explorer::new(
-            &d,
-            &options(actuators, n, allow_unused),
-        )?))
+    pub fn new(spec: JsValue) -> Result<ExplorerHandle, JsValue> {
+        let (d, opts) = from_js::<RunSpec>(spec, "the run")?.parse()?;
+        Ok(ExplorerHandle(Explorer::new(&d, &opts)?))
     }
+    /// Number of candidates.
     pub fn count(&self) -> f64 {
         self.0.count() as f64
-    }
-    /// `[start, end)` of the `i`-th (from 0) of `n` slices.
-    pub fn shard(&self, i: u32, n: u32) -> Vec<f64> {
-        let r = self.0.enumeration().shard(i as u64, n as u64);
-        vec![r.start as f64, r.end as f64]
     }
     /// Evaluates candidates `start..end` (clipped): JSON `[{index, transmission, global}]`.
     #[wasm_bindgen(js_name = evaluateRange)]
     pub fn evaluate_range(&self, start: f64, end: f64) -> Result<String, JsValue> {
         let (s, e) = (index_arg(start, "start")?, index_arg(end, "end")?);
-        serde_json::to_string(&self.0.evaluate_range(s..e))
-            .map_err(|e| js_error(&format!("internal: {e}")))
+        let list = self.0.evaluate_range(s..e);
+        serde_json::to_string(&list).map_err(|e| js_error(&format!("internal: {e}")))
     }
 }
 
@@ -81,35 +69,44 @@ struct Estimate {
     seconds: f64,
 }
 
+/// The scatter plot's axes and size: `{x, y, width, height, scale}` (CSS px, device pixels
+/// per CSS px).
+#[derive(serde::Deserialize)]
+struct PlotSpec {
+    x: String,
+    y: String,
+    width: f64,
+    height: f64,
+    scale: f64,
+}
+
 #[wasm_bindgen]
 impl ExploreResults {
-    /// A run over a design file's cables, as [`ExplorerHandle::new`] (no evaluation here).
+    /// A run of `spec` (nothing is evaluated here).
     #[wasm_bindgen(constructor)]
-    pub fn new(
-        design_json: &str,
-        actuators: usize,
-        n: usize,
-        allow_unused: bool,
-    ) -> Result<ExploreResults, JsValue> {
-        let d = Design::from_json(design_json)?;
-        let run = ExploreRun::new(&d, actuators, n, allow_unused)?;
+    pub fn new(spec: JsValue) -> Result<ExploreResults, JsValue> {
+        let run = ExploreRun::of(&from_js(spec, "the run")?)?;
         Ok(ExploreResults { run, layout: None })
     }
+    /// Number of candidates of the enumeration.
     pub fn count(&self) -> f64 {
         self.run.count() as f64
     }
-    /// `{count, candidates, ms, seconds}`: candidates of a sample timed for about `budget_ms`
-    /// here, and the seconds the whole run would take on `workers` workers at that rate.
+    /// `{count, candidates, ms, seconds}`: candidates timed here for about `budget_ms`, and
+    /// the seconds the whole run would take on `workers` workers at that rate.
     pub fn estimate(&self, budget_ms: f64, workers: usize) -> Result<JsValue, JsValue> {
         let sample = Sample::measure(&self.run.explorer()?, now, budget_ms);
-        let count = self.run.count();
-        let seconds = sample.estimate_seconds(count, workers);
+        let (count, seconds) = (
+            self.run.count(),
+            sample.estimate_seconds(self.run.count(), workers),
+        );
         to_js(&Estimate {
             count,
             sample,
             seconds,
         })
     }
+    /// Candidates received so far.
     pub fn received(&self) -> usize {
         self.run.received()
     }
@@ -123,44 +120,34 @@ impl ExploreResults {
     pub fn named(&self) -> Result<JsValue, JsValue> {
         to_js(self.run.named())
     }
-    /// The best `top` rows `{rank, index, transmission, global, label, pareto}`, see
-    /// [`ExploreRun::select`].
-    pub fn select(
-        &mut self,
-        rank: &str,
-        min_wcw: f64,
-        top: usize,
-        x: &str,
-        y: &str,
-        distinct: bool,
-    ) -> Result<JsValue, JsValue> {
-        let (rank, axes) = (Rank::parse(rank)?, (parse_index(x)?, parse_index(y)?));
-        to_js(&self.run.select(&rank, min_wcw, top, axes, distinct))
+    /// The best rows `{rank, index, transmission, global, label, pareto}` of a [`Selection`]
+    /// (`{rank, minWcw, top, x, y, distinct}`).
+    pub fn select(&mut self, selection: JsValue) -> Result<JsValue, JsValue> {
+        let s: Selection = from_js(selection, "the selection")?;
+        to_js(&self.run.select_by(&s)?)
     }
+    /// Candidates that passed the last filter.
     #[wasm_bindgen(js_name = shownCount)]
     pub fn shown_count(&self) -> usize {
         self.run.shown_count()
     }
-    /// Draws the last selection as `y` against `x` on `canvas` (`css_width` x `css_height` at
-    /// `scale` device pixels each); returns the size of the Pareto front.
+    /// Draws the last selection on `canvas` (`{x, y, width, height, scale}`), the Pareto front
+    /// joined and the named candidates ringed; returns the size of the front.
     #[wasm_bindgen(js_name = drawScatter)]
     pub fn draw_scatter(
         &mut self,
         canvas: &HtmlCanvasElement,
-        x: &str,
-        y: &str,
-        css_width: f64,
-        css_height: f64,
-        scale: f64,
+        spec: JsValue,
     ) -> Result<usize, JsValue> {
-        let (xi, yi) = (parse_index(x)?, parse_index(y)?);
-        let scale = if scale.is_finite() && scale > 0.0 {
-            scale.min(3.0)
+        let p: PlotSpec = from_js(spec, "the plot")?;
+        let (xi, yi) = (parse_index(&p.x)?, parse_index(&p.y)?);
+        let scale = if p.scale.is_finite() && p.scale > 0.0 {
+            p.scale.min(3.0)
         } else {
             1.0
         };
         let px = |v: f64| (v.clamp(100.0, 4000.0) * scale).round() as u32;
-        let (w, h) = (px(css_width), px(css_height));
+        let (w, h) = (px(p.width), px(p.height));
         if canvas.width() != w || canvas.height() != h {
             canvas.set_width(w);
             canvas.set_height(h);
