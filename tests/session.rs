@@ -359,12 +359,9 @@ fn the_inspector_shows_the_lengths_matrices_and_indices_at_the_pose() {
     assert_eq!(lines[3], "A = U Cᵀ, eq. 8 (2 x 3):");
     let a = Robot::new(&d).unwrap().analyse(0.25, 0.5, 0.0).unwrap();
     let row = numbers(lines[4]);
-    for c in 0..3 {
-        assert!(
-            (row[c] - a.wrench_matrix[(0, c)]).abs() <= 5e-5,
-            "{}",
-            lines[4]
-        );
+    assert_eq!(row.len(), 3);
+    for (c, v) in row.iter().enumerate() {
+        assert!((v - a.wrench_matrix[(0, c)]).abs() <= 5e-5, "{}", lines[4]);
     }
     let last = lines.last().unwrap();
     let k = a.indices.dexterity.unwrap();
