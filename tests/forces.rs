@@ -8,7 +8,7 @@ use cdpr::{Design, Error, presets};
 /// The field and message of a validation error (panics on success or another kind).
 fn field_error(d: &Design) -> (String, String) {
     match d.validate() {
-        Err(Error::Field { field, message }) => (field, message),
+        Err(Error::Field { field, message, .. }) => (field, message),
         other => panic!("expected a field error, got {other:?}"),
     }
 }
@@ -223,7 +223,7 @@ fn load_and_tolerance_are_checked() {
 /// A parse error's text (panics on success).
 fn parse_error(text: &str) -> String {
     match Design::from_json(text) {
-        Err(Error::Parse(m)) => m,
+        Err(Error::Parse { message, .. }) => message,
         other => panic!("expected a parse error, got {other:?}"),
     }
 }
