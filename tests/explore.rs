@@ -683,3 +683,28 @@ fn bench_explore_prints_its_figures() {
     assert_eq!(v[0]["threads"], 1);
     assert!(v[0]["total_seconds"].as_f64().unwrap() > 0.0);
 }
+
+/// Not a timed test (it asserts nothing about time): a benchmark that prints the explorer's
+/// time on one thread for rigid8p's cables (4 actuators, 64 x 64, 1,701 candidates) and for
+/// fig3a's. Run it with
+/// `cargo test --release --test explore -- --ignored --nocapture explorer_benchmark`.
+#[test]
+#[ignore]
+fn explorer_benchmark() {
+    for (id, d) in [
+        ("rigid8p", presets::rigid_parallelogram()),
+        ("fig3a", presets::fig3a()),
+    ] {
+        let d = with_grid(d, 64);
+        let mut best = f64::INFINITY;
+        let mut n = 0;
+        for _ in 0..3 {
+            let t = std::time::Instant::now();
+            let ex = Explorer::new(&d, &Options::new(4)).unwrap();
+            n = ex.evaluate_range(0..ex.count()).len();
+            best = best.min(t.elapsed().as_secs_f64());
+        }
+        assert_eq!(n, 1701);
+        println!("explorer {id}: 1701 candidates on 64 x 64, one thread: {best:.3} s");
+    }
+}
