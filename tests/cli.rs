@@ -762,3 +762,97 @@ fn explore_prints_count_and_estimate() {
     assert!(lines.len() <= 5, "{err}");
     assert_eq!(json(&loud).as_array().unwrap().len(), 966);
 }
+
+/// `(index, gdi, gsi, wcw)` of each candidate of an explore or merge output.
+fn gdi_gsi_wcw(out: &str) -> Vec<(u64, Option<f64>, Option<f64>, f64)> {
+    json(out)
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| {
+            let g = &c["global"];
+            (
+                c["index"].as_u64().unwrap(),
+                g["gdi"].as_f64(),
+                g["gsi"].as_f64(),
+                f(&g["wcw"]),
+            )
+        })
+        .collect()
+}
+
+/// The selection flags of `cdpr explore` and `cdpr merge` against a brute-force reference on
+/// the whole run: `--min-wcw` then `--pareto gdi,gsi` (kept: no other passing candidate at least
+/// as good in both and better in one, checked pair by pair) then `--rank gsi` (ties by index)
+/// then `--top`; and `cdpr merge --distinct DESIGN.json` of two shards equals
+/// `cdpr explore --distinct`.
+#[test]
+fn selection_flags_match_a_brute_force_reference() {
+    let fig3a = preset_json("fig3a");
+    let base = ["explore", "-", "--actuators", "3", "--nx", "7", "--ny", "7"];
+    let run = |extra: &[&str]| {
+        let (code, out, err) = cdpr(&[&base[..], extra].concat(), fig3a.as_bytes());
+        assert_eq!((code, err.as_str()), (0, ""), "{extra:?}");
+        out
+    };
+    let all = gdi_gsi_wcw(&run(&["--top", "0"]));
+    assert_eq!(all.len(), 966);
+    let passed: Vec<_> = all.iter().filter(|c| c.3 >= 0.3).copied().collect();
+    let dominated = |a: &(u64, Option<f64>, Option<f64>, f64)| {
+        let (Some(x), Some(y)) = (a.1, a.2) else {
+            return true;
+        };
+        passed.iter().any(|b| match (b.1, b.2) {
+            (Some(bx), Some(by)) => bx >= x && by >= y && (bx > x || by > y),
+            _ => false,
+        })
+    };
+    let mut want: Vec<_> = passed.iter().filter(|c| !dominated(c)).copied().collect();
+    assert!(
+        want.len() >= 2,
+        "a front of one point tests little: {want:?}"
+    );
+    want.sort_by(|a, b| b.2.unwrap().total_cmp(&a.2.unwrap()).then(a.0.cmp(&b.0)));
+    want.truncate(3);
+    let got = gdi_gsi_wcw(&run(&[
+        "--min-wcw",
+        "0.3",
+        "--pareto",
+        "gdi,gsi",
+        "--rank",
+        "gsi",
+        "--top",
+        "3",
+    ]));
+    assert_eq!(got, want);
+    // merge --distinct of two shards = explore --distinct
+    let dir = std::env::temp_dir().join(format!("cdpr-cli-sel-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let design = dir.join("fig3a.json");
+    std::fs::write(&design, &fig3a).unwrap();
+    let mut args = vec!["merge".to_string(), "--top".into(), "0".into()];
+    for i in 1..=2 {
+        let p = dir.join(format!("p{i}.json"));
+        std::fs::write(&p, run(&["--top", "0", "--shard", &format!("{i}/2")])).unwrap();
+        args.push(p.to_string_lossy().into_owned());
+    }
+    args.extend(["--distinct".into(), design.to_string_lossy().into_owned()]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let (code, merged, err) = cdpr(&args, b"");
+    assert_eq!((code, err.as_str()), (0, ""));
+    let distinct = run(&["--top", "0", "--distinct"]);
+    assert_eq!(merged, distinct);
+    assert!(gdi_gsi_wcw(&distinct).len() < all.len());
+    std::fs::remove_dir_all(&dir).unwrap();
+    // the core's message names no flag; the command line puts the argument first
+    let (code, _, err) = cdpr(
+        &[&base[..], &["--rank", "speed"]].concat(),
+        fig3a.as_bytes(),
+    );
+    assert_eq!(code, 2);
+    assert!(
+        err.starts_with("cdpr: --rank: 'speed' is not an index: give gdi")
+            && err.matches("--rank").count() == 1,
+        "{err}"
+    );
+}

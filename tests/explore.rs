@@ -414,7 +414,11 @@ fn rank_parsing() {
     );
     for bad in ["", "speed", "gdi=x", "gdi=0", "gdi=inf"] {
         let e = Rank::parse(bad).unwrap_err().to_string();
-        assert!(e.starts_with("--rank:"), "{bad}: {e}");
+        // the core names no flag (the command line adds `--rank: `, see tests/cli.rs)
+        assert!(
+            !e.contains("--rank") && e.contains(": give gdi"),
+            "{bad}: {e}"
+        );
     }
 }
 

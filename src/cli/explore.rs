@@ -7,44 +7,28 @@
 
 use super::args::{BenchExploreArgs, ExploreArgs, SelectionArgs};
 use super::{Failure, Io, Outcome, progress, read_design, usage, with_grid_flags, write_json};
-use crate::explore::{self, Candidate, Enumeration, Explorer, Filter, Index, Options, Rank};
+use crate::explore::{self, Candidate, Enumeration, Explorer, Filter, Options, Pareto, ParetoUse};
 use crate::presets;
 use serde::Serialize;
 use std::io::Write;
 use std::ops::Range;
 use std::time::Instant;
 
-/// Options that choose and order the candidates written.
-pub(super) struct Selection {
-    pub rank: Rank,
-    pub filter: Filter,
-    pub top: Option<usize>,
-    pub pareto: Option<(Index, Index)>,
-    pub csv: bool,
-}
-
-impl Selection {
-    /// The selection the options ask for.
-    pub fn of(a: &SelectionArgs) -> Selection {
-        Selection {
-            rank: a.rank.unwrap_or_default(),
-            filter: Filter {
-                min: [a.min_gdi, a.min_gsi, a.min_gsm, a.min_wcw],
-            },
-            top: (a.top > 0).then_some(a.top),
-            pareto: a.pareto,
-            csv: a.csv,
-        }
-    }
-
-    /// Keeps the Pareto front if asked, then filters, ranks and cuts to `top`.
-    pub fn apply(&self, mut all: Vec<Candidate>) -> Vec<Candidate> {
-        all.retain(|c| self.filter.accepts(&c.global));
-        if let Some((a, b)) = self.pareto {
-            let front = explore::pareto(&all, a, b);
-            all = front.into_iter().map(|i| all[i].clone()).collect();
-        }
-        explore::select(all, &self.rank, &Filter::default(), self.top)
+/// The selection the options ask for: [`explore::Selection`], the one pipeline of the core;
+/// `distinct` is `--distinct` (explore's flag, or merge's `--distinct DESIGN.json`).
+pub(super) fn selection_of(a: &SelectionArgs, distinct: bool) -> explore::Selection {
+    explore::Selection {
+        rank: a.rank.unwrap_or_default(),
+        filter: Filter {
+            min: [a.min_gdi, a.min_gsi, a.min_gsm, a.min_wcw],
+        },
+        distinct,
+        pareto: a.pareto.map(|(x, y)| Pareto {
+            x,
+            y,
+            use_: ParetoUse::Keep,
+        }),
+        top: (a.top > 0).then_some(a.top),
     }
 }
 
@@ -106,7 +90,7 @@ struct CountOut {
 
 /// `cdpr explore`.
 pub fn run(a: &ExploreArgs, io: &mut Io<'_>) -> Outcome {
-    let sel = Selection::of(&a.selection);
+    let sel = selection_of(&a.selection, a.distinct);
     let opts = Options {
         actuators: a.actuators,
         allow_unused: a.allow_unused,
@@ -133,11 +117,9 @@ pub fn run(a: &ExploreArgs, io: &mut Io<'_>) -> Outcome {
     let from_flags = a.nx.is_some() || a.ny.is_some();
     let explorer = Explorer::new(&design, &opts).map_err(|e| with_grid_flags(e, from_flags))?;
     let p = pool(a.threads)?;
-    let mut all = progress::evaluate(&explorer, range, &p, a.progress, io)?;
-    if a.distinct {
-        all = explore::distinct(all, explorer.cable_legs());
-    }
-    write_candidates(io.stdout, &sel.apply(all), sel.csv)
+    let all = progress::evaluate(&explorer, range, &p, a.progress, io)?;
+    let kept = sel.apply(all, explorer.cable_legs());
+    write_candidates(io.stdout, &kept.candidates, a.selection.csv)
 }
 
 /// Refuses at once a run of more candidates than `--max-candidates`.

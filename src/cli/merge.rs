@@ -10,9 +10,9 @@
 //! the design with the same anchors are interchangeable), as `cdpr explore --distinct` does.
 
 use super::args::MergeArgs;
-use super::explore::{Selection, write_candidates};
+use super::explore::{selection_of, write_candidates};
 use super::{Failure, Io, Outcome, Source, one_line, printable, read_capped, usage};
-use crate::explore::{self, Candidate, Filter};
+use crate::explore::{self, Candidate};
 use std::io::Read;
 
 /// Largest part read, bytes (a whole k = 12, m = 5 run with `--top 0` is about 250 MB).
@@ -57,16 +57,17 @@ pub fn run(args: &MergeArgs, io: &mut Io<'_>) -> Outcome {
             "arguments: - (standard input) given twice: give it at most once",
         ));
     }
-    let sel = Selection::of(&args.selection);
+    let sel = selection_of(&args.selection, args.distinct.is_some());
     let mut parts = Vec::with_capacity(args.parts.len());
     for p in &args.parts {
         parts.push(read_part(p, io.stdin)?);
     }
-    // everything of every part, deduplicated and checked; then the same selection as explore
-    let mut all = explore::merge(parts, &sel.rank, &Filter::default(), None)?;
+    // everything of every part, deduplicated and checked; then the one selection pipeline
+    let all = explore::merge_parts(parts)?;
+    let mut legs = Vec::new();
     if let Some(path) = &args.distinct {
         let design = super::read_design(path, io.stdin)?;
-        let legs = explore::legs_of(&design);
+        legs = explore::legs_of(&design);
         if let Some(c) = all.iter().find(|c| c.transmission[0].len() != legs.len()) {
             return Err(usage(format!(
                 "--distinct: '{}' has {} cables but candidate {} has {}: give the design the \
@@ -77,7 +78,7 @@ pub fn run(args: &MergeArgs, io: &mut Io<'_>) -> Outcome {
                 c.transmission[0].len()
             )));
         }
-        all = explore::distinct(all, &legs);
     }
-    write_candidates(io.stdout, &sel.apply(all), sel.csv)
+    let kept = sel.apply(all, &legs);
+    write_candidates(io.stdout, &kept.candidates, args.selection.csv)
 }

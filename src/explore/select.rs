@@ -110,7 +110,7 @@ impl Rank {
     pub fn parse(s: &str) -> Result<Rank> {
         let bad = |what: String| {
             Error::Usage(format!(
-                "--rank: {what}: give gdi, gsi, gsm or wcw, or weights such as gdi=1,wcw=0.5"
+                "{what}: give gdi, gsi, gsm or wcw, or weights such as gdi=1,wcw=0.5"
             ))
         };
         let mut weights = [0.0; 4];
