@@ -6,6 +6,7 @@
 //! - [`robot`]: a compiled design ([`Robot`]): indices and matrices at one pose.
 //! - [`closure`]: exact wrench-closure tests.
 //! - [`forces`]: tension bounds, capacity margin, wrench feasibility, tension distribution.
+//! - [`statics`]: the force analysis at one pose ([`statics::pose_forces`]).
 //! - [`grid`]: maps over the workspace grid and the global indices.
 //! - [`presets`]: the paper's designs and ours, and the paper's Table 1.
 #![warn(missing_docs)]
@@ -22,6 +23,7 @@ pub mod link;
 pub mod presets;
 pub mod render;
 pub mod robot;
+pub mod statics;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 

@@ -856,3 +856,380 @@ fn selection_flags_match_a_brute_force_reference() {
         "{err}"
     );
 }
+
+// ---------------------------------------------------------------- cdpr pose with forces
+
+/// A design's JSON with `forces` set to `forces`.
+fn with_forces(design: &str, forces: Value) -> String {
+    let mut v = json(design);
+    v["forces"] = forces;
+    v.to_string()
+}
+
+/// The square of side 1, one cable per corner, one actuator per cable.
+fn square(platform: &str, points: [[f64; 2]; 4]) -> String {
+    let cables: Vec<Value> = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]
+        .iter()
+        .zip(points)
+        .map(|(a, b)| match platform {
+            "point" => serde_json::json!({ "base": a }),
+            _ => serde_json::json!({ "base": a, "platform": b }),
+        })
+        .collect();
+    serde_json::json!({
+        "platform": platform,
+        "cables": cables,
+        "transmission": [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]],
+        "workspace": { "x": [0.1, 0.9], "y": [0.1, 0.9], "nx": 3, "ny": 3 },
+    })
+    .to_string()
+}
+
+fn pose_json(args: &[&str], design: &str) -> Value {
+    let (code, out, err) = cdpr(&[&["pose", "-"], args].concat(), design.as_bytes());
+    assert_eq!((code, err.as_str()), (0, ""), "{args:?}");
+    json(&out)
+}
+
+fn numbers(v: &Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(f).collect()
+}
+
+/// The output's wrench matrix A (n x m, the moment row in N m per N).
+fn wrench_matrix(v: &Value) -> Vec<Vec<f64>> {
+    v["wrench_matrix"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(numbers)
+        .collect()
+}
+
+/// An independent reference for m = n + 1 actuators: the tensions with A tau = w form the line
+/// tau0 + s v (tau0 = A^T (A A^T)^-1 w, v the null vector of A from its n x n minors), the
+/// bounds cut it to an interval of s, and |tau|^2 is a parabola in s: its minimum clamped to
+/// the interval. `None` when the interval is empty.
+fn min_norm_on_the_line(a: &[Vec<f64>], w: &[f64], lo: f64, hi: f64) -> Option<Vec<f64>> {
+    use nalgebra::{DMatrix, DVector};
+    let (n, m) = (a.len(), a[0].len());
+    assert_eq!(m, n + 1);
+    let am = DMatrix::from_fn(n, m, |r, c| a[r][c]);
+    let tau0 = am.transpose() * (&am * am.transpose()).try_inverse()? * DVector::from_row_slice(w);
+    let v: Vec<f64> = (0..m)
+        .map(|k| {
+            let minor = DMatrix::from_fn(n, n, |r, c| a[r][if c < k { c } else { c + 1 }]);
+            if k % 2 == 0 {
+                minor.determinant()
+            } else {
+                -minor.determinant()
+            }
+        })
+        .collect();
+    let (mut s_lo, mut s_hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    for i in 0..m {
+        if v[i].abs() < 1e-14 {
+            if tau0[i] < lo || tau0[i] > hi {
+                return None;
+            }
+            continue;
+        }
+        let (p, q) = ((lo - tau0[i]) / v[i], (hi - tau0[i]) / v[i]);
+        s_lo = s_lo.max(p.min(q));
+        s_hi = s_hi.min(p.max(q));
+    }
+    if s_lo > s_hi {
+        return None;
+    }
+    let vv: f64 = v.iter().map(|x| x * x).sum();
+    let s = (-(0..m).map(|i| tau0[i] * v[i]).sum::<f64>() / vv).clamp(s_lo, s_hi);
+    Some((0..m).map(|i| tau0[i] + s * v[i]).collect())
+}
+
+/// The centre of the symmetric square with a point platform: the unit vectors are the
+/// diagonals, so with bounds [5, 50] W is the square of half-width 2 x 22.5 = 45 N along each
+/// diagonal around 0, and the margin for the weight 49.05 N and a tolerance of 2 N each way
+/// is 45 - (49.05 + 2 + 2) / sqrt(2) = 7.487...; the tensions are 5, 5 (the lower cables, at
+/// their bound) and 5 + 49.05 / sqrt(2) (the upper ones), so the tension margin is 0. A
+/// design without `forces` prints exactly the fields it printed before.
+#[test]
+fn pose_forces_at_the_centre_of_the_square() {
+    let plain = square("point", [[0.0; 2]; 4]);
+    // the top-level keys in the order printed (two spaces in)
+    let keys = |design: &str, args: &[&str]| -> Vec<String> {
+        let (_, out, _) = cdpr(&[&["pose", "-"], args].concat(), design.as_bytes());
+        out.lines()
+            .filter_map(|l| l.strip_prefix("  \""))
+            .map(|l| l.split('"').next().unwrap().to_string())
+            .collect()
+    };
+    let before = [
+        "name",
+        "platform",
+        "pose",
+        "lengths",
+        "unit_vectors",
+        "total_lengths",
+        "wrench_matrix",
+        "jacobian",
+        "stiffness_matrix",
+        "dexterity",
+        "stiffness_index",
+        "stiffness_magnitude",
+        "wrench_closure",
+    ];
+    assert_eq!(keys(&plain, &["0.5", "0.5"]), before);
+    let design = with_forces(
+        &plain,
+        serde_json::json!({
+            "tension": { "min": 5.0, "max": 50.0 },
+            "load": { "force": [0.0, -49.05] },
+            "tolerance": { "force": [2.0, 2.0] },
+        }),
+    );
+    let v = pose_json(&["0.5", "0.5"], &design);
+    let mut after: Vec<&str> = before.to_vec();
+    after.extend([
+        "wrench_feasible",
+        "capacity_margin",
+        "tensions",
+        "tension_margin",
+    ]);
+    assert_eq!(keys(&design, &["0.5", "0.5"]), after);
+    let r2 = std::f64::consts::SQRT_2;
+    // a few roundings of numbers of size 50: 1e-12 is some 100 ulps
+    assert!(
+        (f(&v["capacity_margin"]) - (45.0 - 53.05 / r2)).abs() < 1e-12,
+        "{v}"
+    );
+    assert_eq!(v["wrench_feasible"], true);
+    let b = 5.0 + 49.05 / r2;
+    for (got, want) in numbers(&v["tensions"]).iter().zip([5.0, 5.0, b, b]) {
+        assert!((got - want).abs() < 1e-12, "{v}");
+    }
+    assert!(f(&v["tension_margin"]).abs() < 1e-12);
+    // 200 N is more than the square holds: margin 45 - 204 / sqrt(2) < 0, no tensions
+    let heavy = with_forces(
+        &plain,
+        serde_json::json!({
+            "tension": { "min": 5.0, "max": 50.0 },
+            "load": { "force": [0.0, -200.0] },
+            "tolerance": { "force": [2.0, 2.0] },
+        }),
+    );
+    let v = pose_json(&["0.5", "0.5"], &heavy);
+    assert!(
+        (f(&v["capacity_margin"]) - (45.0 - 204.0 / r2)).abs() < 1e-12,
+        "{v}"
+    );
+    assert_eq!(v["wrench_feasible"], false);
+    assert!(
+        v["tensions"].is_null() && v["tension_margin"].is_null(),
+        "{v}"
+    );
+    assert_eq!(keys(&heavy, &["0.5", "0.5"]), after);
+}
+
+/// A point triangle (m = n + 1) carrying 30 N at an unsymmetric pose: the tensions equal the
+/// reference on the line of solutions, hold the load, and the tension margin is theirs; the
+/// capacity margin is that of the output's own columns with the box built here.
+#[test]
+fn pose_forces_of_a_point_triangle() {
+    let design = serde_json::json!({
+        "platform": "point",
+        "cables": [{ "base": [0.0, 0.0] }, { "base": [1.0, 0.0] }, { "base": [0.4, 1.0] }],
+        "transmission": [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
+        "workspace": { "x": [0.2, 0.8], "y": [0.1, 0.6], "nx": 3, "ny": 3 },
+        "forces": {
+            "tension": { "min": 2.0, "max": 60.0 },
+            "load": { "force": [3.0, -30.0] },
+            "tolerance": { "force": [1.0, 0.5] },
+        },
+    })
+    .to_string();
+    let v = pose_json(&["0.45", "0.35"], &design);
+    let a = wrench_matrix(&v);
+    let w = [-3.0, 30.0];
+    let want = min_norm_on_the_line(&a, &w, 2.0, 60.0).unwrap();
+    let tau = numbers(&v["tensions"]);
+    // tensions of size 30 through two different 3 x 3 eliminations: 1e-10 is about 1e5 ulps
+    for (t, r) in tau.iter().zip(&want) {
+        assert!((t - r).abs() < 1e-10, "{tau:?} against {want:?}");
+    }
+    for (row, wr) in a.iter().zip(w) {
+        let s: f64 = row.iter().zip(&tau).map(|(x, t)| x * t).sum();
+        assert!((s - wr).abs() < 1e-10);
+    }
+    let tm = tau
+        .iter()
+        .map(|t| (t - 2.0).min(60.0 - t))
+        .fold(f64::INFINITY, f64::min);
+    assert!((f(&v["tension_margin"]) - tm).abs() < 1e-12);
+    assert!(tm > 0.0 || tau.iter().any(|&t| t == 2.0 || t == 60.0));
+    let cols: Vec<[f64; 2]> = (0..3).map(|i| [a[0][i], a[1][i]]).collect();
+    let margin =
+        cdpr::forces::capacity_margin_2d(&cols, &[2.0; 3], &[60.0; 3], w, [1.0, 0.5]).unwrap();
+    assert_eq!(f(&v["capacity_margin"]), margin);
+    assert_eq!(v["wrench_feasible"], margin >= 0.0);
+    assert!(margin > 0.0, "the test wants a feasible pose: {margin}");
+}
+
+/// rigid4x's geometry (crossed cables, m = n + 1 = 4) carrying 20 N down, applied at
+/// `at` = (0.03, 0) of the platform frame, at phi = 0.2: the moment about the reference point
+/// is (R(phi) at) x f = 0.03 cos(0.2) (-20) N m, and the tensions must hold it in the output's
+/// moment row (N m per N); they equal the reference on the line of solutions, and differ from
+/// those of the same load at the reference point (so the moment does enter). The capacity
+/// margin is that of the columns with the moment row over L and the box (0, 20, -M / L).
+#[test]
+fn pose_forces_of_a_rigid_platform_with_an_offset_load() {
+    let h = 0.05;
+    let plain = square("rigid", [[h, -h], [-h, -h], [-h, h], [h, h]]);
+    let forces = |at: [f64; 2]| {
+        serde_json::json!({
+            "tension": { "min": 1.0, "max": 100.0 },
+            "load": { "force": [0.0, -20.0], "at": at },
+        })
+    };
+    let phi = 0.2f64;
+    let moment = 0.03 * phi.cos() * -20.0 - 0.03 * phi.sin() * 0.0;
+    let v = pose_json(
+        &["0.4", "0.6", "0.2"],
+        &with_forces(&plain, forces([0.03, 0.0])),
+    );
+    let a = wrench_matrix(&v);
+    assert_eq!(a.len(), 3);
+    let w = [0.0, 20.0, -moment];
+    let tau = numbers(&v["tensions"]);
+    let want = min_norm_on_the_line(&a, &w, 1.0, 100.0).unwrap();
+    for (t, r) in tau.iter().zip(&want) {
+        assert!((t - r).abs() < 1e-9, "{tau:?} against {want:?}");
+    }
+    for (row, wr) in a.iter().zip(w) {
+        let s: f64 = row.iter().zip(&tau).map(|(x, t)| x * t).sum();
+        assert!((s - wr).abs() < 1e-9, "{s} against {wr}");
+    }
+    let at_reference = pose_json(
+        &["0.4", "0.6", "0.2"],
+        &with_forces(&plain, forces([0.0; 2])),
+    );
+    let t0 = numbers(&at_reference["tensions"]);
+    assert!(
+        tau.iter().zip(&t0).any(|(a, b)| (a - b).abs() > 0.1),
+        "{tau:?} {t0:?}"
+    );
+    let l = f(&v["characteristic_length"]);
+    assert!((l - h * std::f64::consts::SQRT_2).abs() < 1e-15);
+    let cols: Vec<[f64; 3]> = (0..4).map(|i| [a[0][i], a[1][i], a[2][i] / l]).collect();
+    let margin = cdpr::forces::capacity_margin_3d(
+        &cols,
+        &[1.0; 4],
+        &[100.0; 4],
+        [0.0, 20.0, -moment / l],
+        [0.0; 3],
+    )
+    .unwrap();
+    // the columns here are the output's moment row divided by L again: a rounding or two
+    assert!((f(&v["capacity_margin"]) - margin).abs() < 1e-12 * margin.abs().max(1.0));
+    assert_eq!(v["wrench_feasible"], true);
+    assert!(margin > 0.0);
+}
+
+/// Every cable of a rigid platform pointing through its reference point: the moment row of A
+/// is zero, rank A = 2 < 3, so the margin is undefined, the pose is not wrench-feasible and
+/// there are no tensions, whatever the load.
+#[test]
+fn pose_forces_when_rank_a_is_below_n() {
+    let h = 0.05;
+    let design = with_forces(
+        &square("rigid", [[-h, -h], [h, -h], [h, h], [-h, h]]),
+        serde_json::json!({ "tension": { "min": 1.0, "max": 100.0 } }),
+    );
+    let v = pose_json(&["0.5", "0.5", "0"], &design);
+    for m in &wrench_matrix(&v)[2] {
+        assert!(m.abs() < 1e-15);
+    }
+    assert!(
+        v["capacity_margin"].is_null() && v["tensions"].is_null(),
+        "{v}"
+    );
+    assert!(v["tension_margin"].is_null());
+    assert_eq!(v["wrench_feasible"], false);
+}
+
+/// Bad values of the `forces` section through `cdpr pose`: status 2, one line naming the
+/// field.
+#[test]
+fn pose_refuses_a_bad_forces_section() {
+    let point = square("point", [[0.0; 2]; 4]);
+    let rigid = square(
+        "rigid",
+        [[0.05, -0.05], [-0.05, -0.05], [-0.05, 0.05], [0.05, 0.05]],
+    );
+    let t = serde_json::json!({ "min": 5.0, "max": 50.0 });
+    for (design, forces, field) in [
+        (
+            &point,
+            serde_json::json!({ "tension": { "min": 60.0, "max": 50.0 } }),
+            "forces.tension.max",
+        ),
+        (
+            &point,
+            serde_json::json!({ "tension": { "min": -1.0, "max": 50.0 } }),
+            "forces.tension.min",
+        ),
+        (
+            &point,
+            serde_json::json!({ "tension": { "min": 1.0, "max": [50.0, 50.0] } }),
+            "forces.tension.max",
+        ),
+        (
+            &point,
+            serde_json::json!({ "tension": t, "load": { "at": [0.1, 0.0] } }),
+            "forces.load.at",
+        ),
+        (
+            &point,
+            serde_json::json!({ "tension": t, "load": { "moment": 1.0 } }),
+            "forces.load.moment",
+        ),
+        (
+            &point,
+            serde_json::json!({ "tension": t, "tolerance": { "force": [-1.0, 0.0] } }),
+            "forces.tolerance.force[0]",
+        ),
+        (
+            &rigid,
+            serde_json::json!({ "tension": t, "load": { "force": [0.0, 1e300] } }),
+            "forces.load.force[1]",
+        ),
+        (
+            &rigid,
+            serde_json::json!({ "tension": t, "tolerance": { "moment": -0.5 } }),
+            "forces.tolerance.moment",
+        ),
+        (
+            &rigid,
+            serde_json::json!({ "tension": t, "load": { "mass": 1.0 } }),
+            "mass",
+        ),
+        (
+            &rigid,
+            serde_json::json!({ "load": { "force": [0.0, -1.0] } }),
+            "tension",
+        ),
+    ] {
+        assert_bad(
+            &["pose", "-", "0.5", "0.5"],
+            with_forces(design, forces).as_bytes(),
+            field,
+        );
+    }
+    // a NaN cannot be written in JSON; a number beyond f64 is refused at the field too
+    let huge = with_forces(&point, serde_json::json!({ "tension": t }))
+        .replace("\"max\":50.0", "\"max\":1e999");
+    assert!(huge.contains("1e999"));
+    assert_bad(
+        &["pose", "-", "0.5", "0.5"],
+        huge.as_bytes(),
+        "forces.tension.max",
+    );
+}

@@ -1,9 +1,12 @@
-//! `cdpr pose DESIGN.json X Y [PHI]`: every matrix and index at one pose.
+//! `cdpr pose DESIGN.json X Y [PHI]`: every matrix and index at one pose, and with a `forces`
+//! section the force analysis there ([`crate::statics::pose_forces`]).
 
 use super::args::PoseArgs;
 use super::{Io, Outcome, read_design, usage, write_json};
 use crate::design::Platform;
+use crate::forces::ForceSpec;
 use crate::robot::Robot;
+use crate::statics::{PoseForces, pose_forces};
 use nalgebra::DMatrix;
 use serde::Serialize;
 
@@ -30,6 +33,10 @@ struct PoseOut<'a> {
     stiffness_index: Option<f64>,
     stiffness_magnitude: Option<f64>,
     wrench_closure: bool,
+    /// With a `forces` section: `wrench_feasible`, `capacity_margin`, `tensions`,
+    /// `tension_margin`.
+    #[serde(flatten)]
+    forces: Option<PoseForces>,
     #[serde(skip_serializing_if = "Option::is_none")]
     characteristic_length: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -57,6 +64,8 @@ pub fn run(args: &PoseArgs, io: &mut Io<'_>) -> Outcome {
     };
     let robot = Robot::new(&design)?;
     let a = robot.analyse(x, y, phi.unwrap_or(0.0))?;
+    let forces =
+        ForceSpec::new(&design)?.map(|spec| pose_forces(&robot, &spec, &a, phi.unwrap_or(0.0)));
     let rigid = design.platform == Platform::Rigid;
     let out = PoseOut {
         name: &design.name,
@@ -72,6 +81,7 @@ pub fn run(args: &PoseArgs, io: &mut Io<'_>) -> Outcome {
         stiffness_index: a.indices.stiffness_index,
         stiffness_magnitude: a.indices.stiffness_magnitude,
         wrench_closure: a.indices.wrench_closure,
+        forces,
         characteristic_length: a.characteristic_length,
         note: rigid.then_some(super::eval::RIGID_NOTE),
     };
