@@ -1233,3 +1233,117 @@ fn pose_refuses_a_bad_forces_section() {
         "forces.tension.max",
     );
 }
+
+// ---------------------------------------------------------------- explore and merge by forces
+
+/// `cdpr merge` ranks and filters hand-made parts by `wfw` and `capacity` and writes their
+/// columns (JSON and CSV) when the parts carry them; a design with forces gets the columns from
+/// `cdpr explore` too; selecting by them without forces is refused at the option.
+#[test]
+fn explore_and_merge_by_wfw_and_capacity() {
+    let cand = |i: u64, wcw: f64, wfw: f64, capacity: &str| {
+        format!(
+            r#"{{"index":{i},"transmission":[[1,0],[0,1]],"global":{{"gdi":0.5,"gsi":0.5,"gsm":1.0,"wcw":{wcw},"wfw":{wfw},"capacity":{capacity}}}}}"#
+        )
+    };
+    let part = format!(
+        "[{}]",
+        [
+            cand(0, 1.0, 0.2, "3.0"),
+            cand(1, 0.9, 0.6, "1.0"),
+            cand(2, 0.8, 0.6, "2.0"),
+            cand(3, 0.7, 0.0, "null"),
+            cand(4, 0.5, 0.9, "0.5"),
+        ]
+        .join(",")
+    );
+    let order = |extra: &[&str]| -> Vec<u64> {
+        let (code, out, err) = cdpr(
+            &[&["merge", "-", "--top", "0"], extra].concat(),
+            part.as_bytes(),
+        );
+        assert_eq!((code, err.as_str()), (0, ""), "{extra:?}");
+        json(&out)
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c["index"].as_u64().unwrap())
+            .collect()
+    };
+    assert_eq!(order(&["--rank", "wfw"]), vec![4, 1, 2, 0, 3]);
+    assert_eq!(order(&["--rank", "capacity"]), vec![0, 2, 1, 4, 3]);
+    assert_eq!(order(&["--rank", "wcw", "--min-wfw", "0.6"]), vec![1, 2, 4]);
+    assert_eq!(
+        order(&["--rank", "wfw", "--min-capacity", "1"]),
+        vec![1, 2, 0]
+    );
+    assert_eq!(
+        order(&["--rank", "capacity", "--pareto", "wfw,capacity"]),
+        vec![0, 2, 4]
+    );
+    let (_, out, _) = cdpr(
+        &["merge", "-", "--rank", "wfw", "--top", "2"],
+        part.as_bytes(),
+    );
+    assert_eq!(
+        out,
+        format!(
+            "[\n  {},\n  {}\n]\n",
+            cand(4, 0.5, 0.9, "0.5"),
+            cand(1, 0.9, 0.6, "1.0")
+        )
+    );
+    let (_, csv, _) = cdpr(&["merge", "-", "--rank", "wfw", "--csv"], part.as_bytes());
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines[0], "index,gdi,gsi,gsm,wcw,wfw,capacity,transmission");
+    assert_eq!(lines[1], "4,0.5,0.5,1,0.5,0.9,0.5,10 01");
+    assert_eq!(lines[5], "3,0.5,0.5,1,0.7,0,,10 01");
+    // a WFW ratio outside [0, 1] is not explore's output
+    let bad = part.replace("\"wfw\":0.9", "\"wfw\":1.5");
+    assert_bad(&["merge", "-"], bad.as_bytes(), "PART.json");
+
+    // explore: without forces, selecting by them is refused at the option; with forces the
+    // columns are there (null until the grid evaluates them, numbers after)
+    let fig3a = preset_json("fig3a");
+    let small = ["explore", "-", "--actuators", "3", "--nx", "4", "--ny", "4"];
+    for (extra, name) in [
+        (
+            vec!["--rank", "wfw"],
+            "--rank: wfw needs the force analysis",
+        ),
+        (vec!["--rank", "gdi+capacity"], "--rank: capacity"),
+        (vec!["--min-capacity", "1"], "--min-capacity: capacity"),
+        (vec!["--pareto", "gdi,wfw"], "--pareto: wfw"),
+        (vec!["--min-wfw", "x"], "--min-wfw"),
+    ] {
+        assert_bad(&[&small[..], &extra].concat(), fig3a.as_bytes(), name);
+    }
+    let (code, out, _) = cdpr(&["merge", "-", "--rank", "wfw"], b"[]");
+    assert_eq!((code, out.as_str()), (0, "[]\n"));
+    let plain = cdpr(&small, fig3a.as_bytes()).1;
+    assert_bad(
+        &["merge", "-", "--rank", "capacity"],
+        plain.as_bytes(),
+        "--rank: capacity",
+    );
+    let loaded = with_forces(
+        &fig3a,
+        serde_json::json!({ "tension": { "min": 1.0, "max": 100.0 }, "load": { "force": [0.0, -20.0] } }),
+    );
+    let (code, out, err) = cdpr(
+        &[&small[..], &["--rank", "wfw"]].concat(),
+        loaded.as_bytes(),
+    );
+    assert_eq!((code, err.as_str()), (0, ""));
+    let list = json(&out);
+    assert_eq!(list.as_array().unwrap().len(), 20);
+    for c in list.as_array().unwrap() {
+        let g = c["global"].as_object().unwrap();
+        assert!(g.contains_key("wfw") && g.contains_key("capacity"), "{c}");
+        assert!(g["wfw"].is_null() || (0.0..=1.0).contains(&f(&g["wfw"])));
+    }
+    let (_, csv, _) = cdpr(&[&small[..], &["--csv"]].concat(), loaded.as_bytes());
+    assert!(csv.starts_with("index,gdi,gsi,gsm,wcw,wfw,capacity,transmission\n"));
+    // and without forces nothing changed
+    assert!(!plain.contains("wfw"));
+}

@@ -195,6 +195,8 @@ fn per_pose_global(d: &Design) -> explore::Global {
         gsi: mean(1),
         gsm: mean(2),
         wcw: wcw as f64 / g.poses() as f64,
+        wfw: None,
+        capacity: None,
     }
 }
 
@@ -390,7 +392,7 @@ fn ranking_on_a_case_worked_by_hand() {
     );
     // a filter and top N
     let f = Filter {
-        min: [Some(0.5), None, None, None],
+        min: [Some(0.5), None, None, None, None, None],
     };
     let best: Vec<u64> = explore::select(all.clone(), &Rank::by(Index::Gsi), &f, Some(1))
         .iter()
@@ -406,11 +408,11 @@ fn rank_parsing() {
     assert_eq!(Rank::parse("gsi").unwrap(), Rank::by(Index::Gsi));
     assert_eq!(
         Rank::parse("gdi+wcw").unwrap().weights,
-        [1.0, 0.0, 0.0, 1.0]
+        [1.0, 0.0, 0.0, 1.0, 0.0, 0.0]
     );
     assert_eq!(
         Rank::parse("GDI=2, gsm=0.5").unwrap().weights,
-        [2.0, 0.0, 0.5, 0.0]
+        [2.0, 0.0, 0.5, 0.0, 0.0, 0.0]
     );
     for bad in ["", "speed", "gdi=x", "gdi=0", "gdi=inf"] {
         let e = Rank::parse(bad).unwrap_err().to_string();

@@ -184,7 +184,8 @@ pub struct UnlinkArgs {
 /// The options that choose and order the candidates written (`explore` and `merge`).
 #[derive(Debug, Args)]
 pub struct SelectionArgs {
-    /// Best first by: gdi, gsi, gsm, wcw, or weights such as gdi=1,wcw=0.5
+    /// Best first by: gdi, gsi, gsm, wcw, wfw, capacity (the last two need a forces section), or
+    /// weights such as gdi=1,wcw=0.5
     #[arg(long, value_name = "R", value_parser = rank)]
     pub rank: Option<Rank>,
     /// How many candidates to keep (0: all)
@@ -203,6 +204,12 @@ pub struct SelectionArgs {
     /// Keep only candidates with a WCW ratio at least X
     #[arg(long, value_name = "X", value_parser = bound)]
     pub min_wcw: Option<f64>,
+    /// Keep only candidates with a WFW ratio at least X (a design with forces)
+    #[arg(long, value_name = "X", value_parser = bound)]
+    pub min_wfw: Option<f64>,
+    /// Keep only candidates with a mean capacity margin at least X (N; a design with forces)
+    #[arg(long, value_name = "X", value_parser = bound)]
+    pub min_capacity: Option<f64>,
     /// Keep only the Pareto front of two indices, e.g. gdi,gsi
     #[arg(long, value_name = "A,B", value_parser = pareto)]
     pub pareto: Option<(Index, Index)>,

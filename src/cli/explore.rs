@@ -7,7 +7,9 @@
 
 use super::args::{BenchExploreArgs, ExploreArgs, SelectionArgs};
 use super::{Failure, Io, Outcome, progress, read_design, usage, with_grid_flags, write_json};
-use crate::explore::{self, Candidate, Enumeration, Explorer, Filter, Options, Pareto, ParetoUse};
+use crate::explore::{
+    Candidate, Enumeration, Explorer, Filter, Index, Options, Pareto, ParetoUse, Selection,
+};
 use crate::presets;
 use serde::Serialize;
 use std::io::Write;
@@ -16,11 +18,18 @@ use std::time::Instant;
 
 /// The selection the options ask for: [`explore::Selection`], the one pipeline of the core;
 /// `distinct` is `--distinct` (explore's flag, or merge's `--distinct DESIGN.json`).
-pub(super) fn selection_of(a: &SelectionArgs, distinct: bool) -> explore::Selection {
-    explore::Selection {
+pub(super) fn selection_of(a: &SelectionArgs, distinct: bool) -> Selection {
+    Selection {
         rank: a.rank.unwrap_or_default(),
         filter: Filter {
-            min: [a.min_gdi, a.min_gsi, a.min_gsm, a.min_wcw],
+            min: [
+                a.min_gdi,
+                a.min_gsi,
+                a.min_gsm,
+                a.min_wcw,
+                a.min_wfw,
+                a.min_capacity,
+            ],
         },
         distinct,
         pareto: a.pareto.map(|(x, y)| Pareto {
@@ -32,10 +41,81 @@ pub(super) fn selection_of(a: &SelectionArgs, distinct: bool) -> explore::Select
     }
 }
 
-/// Writes candidates as a JSON array with one candidate per line, or as CSV.
-pub(super) fn write_candidates(out: &mut dyn Write, list: &[Candidate], csv: bool) -> Outcome {
+/// Refuses a selection by `wfw` or `capacity` (`--rank`, `--min-*`, `--pareto`) when the
+/// candidates have no force analysis; `what` says where they come from and what to do.
+pub(super) fn refuse_forces_without_forces(sel: &Selection, what: &str) -> Outcome {
+    match sel.indices_used().into_iter().find(|i| i.needs_forces()) {
+        Some(i) => Err(usage(format!(
+            "{}: {} needs the force analysis but {what}",
+            flag_of(sel, i),
+            i.name()
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// The option that asks for index `i` in `sel`: `--rank`, `--min-*` or `--pareto`.
+fn flag_of(sel: &Selection, i: Index) -> String {
+    if sel.rank.weights[i as usize] != 0.0 {
+        "--rank".to_string()
+    } else if sel.filter.min[i as usize].is_some() {
+        format!("--min-{}", i.name())
+    } else {
+        "--pareto".to_string()
+    }
+}
+
+/// A candidate as written, with the force analysis's `wfw` and `capacity` (null where
+/// undefined) when the run has forces, without them otherwise (the output of a design without
+/// forces reads as it always has).
+#[derive(Serialize)]
+struct CandidateOut<'a> {
+    index: u64,
+    transmission: &'a [Vec<u8>],
+    global: GlobalOut,
+}
+
+#[derive(Serialize)]
+struct GlobalOut {
+    gdi: Option<f64>,
+    gsi: Option<f64>,
+    gsm: Option<f64>,
+    wcw: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    wfw: Option<Option<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    capacity: Option<Option<f64>>,
+}
+
+impl<'a> CandidateOut<'a> {
+    fn of(c: &'a Candidate, forces: bool) -> Self {
+        let g = &c.global;
+        CandidateOut {
+            index: c.index,
+            transmission: &c.transmission,
+            global: GlobalOut {
+                gdi: g.gdi,
+                gsi: g.gsi,
+                gsm: g.gsm,
+                wcw: g.wcw,
+                wfw: forces.then_some(g.wfw),
+                capacity: forces.then_some(g.capacity),
+            },
+        }
+    }
+}
+
+/// Writes candidates as a JSON array with one candidate per line, or as CSV; with `forces`
+/// (the design has a `forces` section) with the columns `wfw` and `capacity` after `wcw`.
+pub(super) fn write_candidates(
+    out: &mut dyn Write,
+    list: &[Candidate],
+    csv: bool,
+    forces: bool,
+) -> Outcome {
     if csv {
-        writeln!(out, "index,gdi,gsi,gsm,wcw,transmission")?;
+        let extra = if forces { "wfw,capacity," } else { "" };
+        writeln!(out, "index,gdi,gsi,gsm,wcw,{extra}transmission")?;
         let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
         for c in list {
             let rows: Vec<String> = c
@@ -43,14 +123,20 @@ pub(super) fn write_candidates(out: &mut dyn Write, list: &[Candidate], csv: boo
                 .iter()
                 .map(|r| r.iter().map(|v| v.to_string()).collect())
                 .collect();
+            let g = &c.global;
+            let extra = if forces {
+                format!("{},{},", opt(g.wfw), opt(g.capacity))
+            } else {
+                String::new()
+            };
             writeln!(
                 out,
-                "{},{},{},{},{},{}",
+                "{},{},{},{},{},{extra}{}",
                 c.index,
-                opt(c.global.gdi),
-                opt(c.global.gsi),
-                opt(c.global.gsm),
-                c.global.wcw,
+                opt(g.gdi),
+                opt(g.gsi),
+                opt(g.gsm),
+                g.wcw,
                 rows.join(" ")
             )?;
         }
@@ -62,8 +148,8 @@ pub(super) fn write_candidates(out: &mut dyn Write, list: &[Candidate], csv: boo
     }
     writeln!(out, "[")?;
     for (i, c) in list.iter().enumerate() {
-        let line =
-            serde_json::to_string(c).map_err(|e| Failure::Output(std::io::Error::other(e)))?;
+        let line = serde_json::to_string(&CandidateOut::of(c, forces))
+            .map_err(|e| Failure::Output(std::io::Error::other(e)))?;
         writeln!(out, "  {line}{}", if i + 1 < list.len() { "," } else { "" })?;
     }
     writeln!(out, "]")?;
@@ -99,6 +185,14 @@ pub fn run(a: &ExploreArgs, io: &mut Io<'_>) -> Outcome {
         over: a.over,
     };
     let design = read_design(&a.design, io.stdin)?;
+    let forces = design.forces.is_some();
+    if !forces {
+        refuse_forces_without_forces(
+            &sel,
+            "the design has no forces section: add one (tension bounds and the load), or \
+             select by gdi, gsi, gsm or wcw",
+        )?;
+    }
     let e = Enumeration::new(design.cable_count(), a.actuators, a.allow_unused)?;
     if a.count {
         let out = CountOut {
@@ -119,7 +213,7 @@ pub fn run(a: &ExploreArgs, io: &mut Io<'_>) -> Outcome {
     let p = pool(a.threads)?;
     let all = progress::evaluate(&explorer, range, &p, a.progress, io)?;
     let kept = sel.apply(all, explorer.cable_legs());
-    write_candidates(io.stdout, &kept.candidates, a.selection.csv)
+    write_candidates(io.stdout, &kept.candidates, a.selection.csv, forces)
 }
 
 /// Refuses at once a run of more candidates than `--max-candidates`.

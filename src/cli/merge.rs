@@ -10,7 +10,7 @@
 //! the design with the same anchors are interchangeable), as `cdpr explore --distinct` does.
 
 use super::args::MergeArgs;
-use super::explore::{selection_of, write_candidates};
+use super::explore::{refuse_forces_without_forces, selection_of, write_candidates};
 use super::{Failure, Io, Outcome, Source, one_line, printable, read_capped, usage};
 use crate::explore::{self, Candidate};
 use std::io::Read;
@@ -38,11 +38,13 @@ fn read_part(path: &str, stdin: &mut dyn Read) -> Result<Vec<Candidate>, Failure
             && c.transmission
                 .iter()
                 .all(|r| r.len() <= crate::design::limits::MAX_CABLES && r.iter().all(|&v| v <= 1))
-            && (0.0..=1.0).contains(&c.global.wcw);
+            && (0.0..=1.0).contains(&c.global.wcw)
+            && c.global.wfw.is_none_or(|v| (0.0..=1.0).contains(&v))
+            && c.global.capacity.is_none_or(f64::is_finite);
         if !ok {
             return Err(usage(format!(
-                "PART.json: candidate {} in {shown} is not a 0/1 transmission with a WCW ratio \
-                 in [0, 1]: give the unedited output of `cdpr explore`",
+                "PART.json: candidate {} in {shown} is not a 0/1 transmission with WCW (and \
+                 WFW) ratios in [0, 1]: give the unedited output of `cdpr explore`",
                 c.index
             )));
         }
@@ -79,6 +81,15 @@ pub fn run(args: &MergeArgs, io: &mut Io<'_>) -> Outcome {
             )));
         }
     }
+    // the parts of a design with forces carry wfw (a ratio, always defined there)
+    let forces = all.iter().any(|c| c.global.wfw.is_some());
+    if !forces && !all.is_empty() {
+        refuse_forces_without_forces(
+            &sel,
+            "no candidate of the parts has wfw: explore a design with a forces section, or \
+             select by gdi, gsi, gsm or wcw",
+        )?;
+    }
     let kept = sel.apply(all, &legs);
-    write_candidates(io.stdout, &kept.candidates, args.selection.csv)
+    write_candidates(io.stdout, &kept.candidates, args.selection.csv, forces)
 }

@@ -35,6 +35,15 @@
 //! pose, so the answers are those of [`Robot::indices_at`] summed over the grid to the bit
 //! (and those of [`crate::grid::global_indices`], which sums in SIMD lanes, to rounding).
 //!
+//! # Forces
+//!
+//! For a design with a `forces` section, each candidate's [`Global`] also has the WFW ratio and
+//! the mean capacity margin ([`Index::Wfw`], [`Index::Capacity`]), which [`Rank`], [`Filter`]
+//! and the Pareto step use like the others; they are `None` for a design without forces (and
+//! then absent from the JSON). The grid evaluation fills them through one call,
+//! [`Global::with_forces`]; until the explorer's kernel computes them per candidate they stay
+//! `None` (the command line still prints their columns, as null, for a design with forces).
+//!
 //! With `allow_unused`, a pose where a left-out cable has zero length still counts (the cable
 //! is not there); the zero-length threshold is that of the whole design, and a rigid
 //! platform's characteristic length L is that of the whole design, written into each

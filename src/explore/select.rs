@@ -10,6 +10,10 @@ use crate::grid::GlobalIndices;
 use serde::{Deserialize, Serialize};
 
 /// The global indices of a candidate, as written in the output.
+///
+/// `wfw` and `capacity` are the force analysis's (issue 9), `None` for a design without a
+/// `forces` section, and then left out of the JSON (which reads as before); they are filled in
+/// one place, [`Global::with_forces`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Global {
     /// GDI (eq. 12); null when no pose of the averaging set has it.
@@ -20,6 +24,26 @@ pub struct Global {
     pub gsm: Option<f64>,
     /// WCW ratio.
     pub wcw: f64,
+    /// WFW ratio: wrench-feasible poses over grid poses; `None` without a `forces` section.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wfw: Option<f64>,
+    /// Mean capacity margin over the wrench-feasible poses, N; `None` without a `forces`
+    /// section or without a wrench-feasible pose.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub capacity: Option<f64>,
+}
+
+impl Global {
+    /// The same with the force analysis's global indices: the WFW ratio and the mean capacity
+    /// margin (N, `None` when no pose is wrench-feasible). The one place where an evaluation
+    /// of a design with a `forces` section fills them.
+    pub fn with_forces(self, wfw: f64, capacity: Option<f64>) -> Global {
+        Global {
+            wfw: Some(wfw),
+            capacity,
+            ..self
+        }
+    }
 }
 
 impl From<&GlobalIndices> for Global {
@@ -29,6 +53,8 @@ impl From<&GlobalIndices> for Global {
             gsi: g.gsi,
             gsm: g.gsm,
             wcw: g.wcw,
+            wfw: None,
+            capacity: None,
         }
     }
 }
@@ -44,7 +70,7 @@ pub struct Candidate {
     pub global: Global,
 }
 
-/// The four global indices, by name.
+/// The global indices, by name: the paper's four, then the force analysis's two.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Index {
@@ -56,11 +82,22 @@ pub enum Index {
     Gsm,
     /// WCW ratio
     Wcw,
+    /// WFW ratio (forces)
+    Wfw,
+    /// Mean capacity margin, N (forces)
+    Capacity,
 }
 
 impl Index {
-    /// All four, in the paper's order.
-    pub const ALL: [Index; 4] = [Index::Gdi, Index::Gsi, Index::Gsm, Index::Wcw];
+    /// All of them: the paper's four in its order, then WFW and capacity.
+    pub const ALL: [Index; 6] = [
+        Index::Gdi,
+        Index::Gsi,
+        Index::Gsm,
+        Index::Wcw,
+        Index::Wfw,
+        Index::Capacity,
+    ];
 
     /// The name used on the command line and in JSON.
     pub fn name(self) -> &'static str {
@@ -69,6 +106,8 @@ impl Index {
             Index::Gsi => "gsi",
             Index::Gsm => "gsm",
             Index::Wcw => "wcw",
+            Index::Wfw => "wfw",
+            Index::Capacity => "capacity",
         }
     }
 
@@ -86,22 +125,29 @@ impl Index {
             Index::Gsi => g.gsi,
             Index::Gsm => g.gsm,
             Index::Wcw => Some(g.wcw),
+            Index::Wfw => g.wfw,
+            Index::Capacity => g.capacity,
         }
+    }
+
+    /// Whether it is one of the force analysis's (defined only for a design with `forces`).
+    pub fn needs_forces(self) -> bool {
+        matches!(self, Index::Wfw | Index::Capacity)
     }
 }
 
-/// What "best" means: a weighted sum of the global indices (GSM in N/m as it is, the others
-/// in [0, 1]). A candidate with an undefined weighted index ranks last.
+/// What "best" means: a weighted sum of the global indices (GSM in N/m and capacity in N as
+/// they are, the others in [0, 1]). A candidate with an undefined weighted index ranks last.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rank {
-    /// Weights of GDI, GSI, GSM, WCW.
-    pub weights: [f64; 4],
+    /// Weights of GDI, GSI, GSM, WCW, WFW, capacity (the order of [`Index::ALL`]).
+    pub weights: [f64; 6],
 }
 
 impl Rank {
     /// Rank by one index.
     pub fn by(index: Index) -> Rank {
-        let mut weights = [0.0; 4];
+        let mut weights = [0.0; 6];
         weights[index as usize] = 1.0;
         Rank { weights }
     }
@@ -110,10 +156,11 @@ impl Rank {
     pub fn parse(s: &str) -> Result<Rank> {
         let bad = |what: String| {
             Error::Usage(format!(
-                "{what}: give gdi, gsi, gsm or wcw, or weights such as gdi=1,wcw=0.5"
+                "{what}: give gdi, gsi, gsm, wcw, wfw or capacity, or weights such as \
+                 gdi=1,wcw=0.5"
             ))
         };
-        let mut weights = [0.0; 4];
+        let mut weights = [0.0; 6];
         let mut any = false;
         for term in s.split([',', '+']) {
             let (name, w) = match term.split_once('=') {
@@ -179,11 +226,18 @@ impl Default for Rank {
 /// undefined index fails its bound).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Filter {
-    /// Minimum GDI, GSI, GSM, WCW.
-    pub min: [Option<f64>; 4],
+    /// Minimum GDI, GSI, GSM, WCW, WFW, capacity (the order of [`Index::ALL`]).
+    pub min: [Option<f64>; 6],
 }
 
 impl Filter {
+    /// The filter with the one bound `index >= min`.
+    pub fn at_least(index: Index, min: f64) -> Filter {
+        let mut f = Filter::default();
+        f.min[index as usize] = Some(min);
+        f
+    }
+
     /// Whether a candidate passes.
     pub fn accepts(&self, g: &Global) -> bool {
         Index::ALL
@@ -469,6 +523,19 @@ impl Selection {
         }
     }
 
+    /// The indices the selection reads (ranks by with a non-zero weight, bounds, or takes the
+    /// Pareto front of), in the order of [`Index::ALL`].
+    pub fn indices_used(&self) -> Vec<Index> {
+        Index::ALL
+            .into_iter()
+            .filter(|&i| {
+                self.rank.weights[i as usize] != 0.0
+                    || self.filter.min[i as usize].is_some()
+                    || self.pareto.is_some_and(|p| p.x == i || p.y == i)
+            })
+            .collect()
+    }
+
     /// [`merge_parts`], then [`Selection::apply`].
     pub fn merge(&self, parts: Vec<Vec<Candidate>>, cable_legs: &[usize]) -> Result<Selected> {
         Ok(self.apply(merge_parts(parts)?, cable_legs))
@@ -489,6 +556,8 @@ mod tests {
                 gsi: Some(gsi),
                 gsm: Some(1.0),
                 wcw,
+                wfw: None,
+                capacity: None,
             },
         }
     }
@@ -588,7 +657,7 @@ mod tests {
     #[test]
     fn select_and_merge_are_the_pipeline() {
         let f = Filter {
-            min: [Some(0.3), None, None, None],
+            min: [Some(0.3), None, None, None, None, None],
         };
         let got: Vec<u64> = select(six(), &Rank::by(Index::Gsi), &f, Some(2))
             .iter()
@@ -616,5 +685,102 @@ mod tests {
                 .contains("candidate 1 appears with two different C"),
             "{e}"
         );
+    }
+
+    /// Five candidates of a design with forces, (WCW, WFW, capacity): 0 (1.0, 0.2, 3.0),
+    /// 1 (0.9, 0.6, 1.0), 2 (0.8, 0.6, 2.0), 3 (0.7, 0.0, none: no feasible pose),
+    /// 4 (0.5, 0.9, 0.5), and one of a design without forces, 5 (1.0, none, none).
+    fn with_forces() -> Vec<Candidate> {
+        [
+            (1.0, Some(0.2), Some(3.0)),
+            (0.9, Some(0.6), Some(1.0)),
+            (0.8, Some(0.6), Some(2.0)),
+            (0.7, Some(0.0), None),
+            (0.5, Some(0.9), Some(0.5)),
+            (1.0, None, None),
+        ]
+        .into_iter()
+        .enumerate()
+        .map(|(i, (wcw, wfw, capacity))| {
+            let mut c = cand(i as u64, Some(0.5), 0.5, wcw, vec![vec![1]]);
+            if let Some(w) = wfw {
+                c.global = c.global.with_forces(w, capacity);
+            }
+            c
+        })
+        .collect()
+    }
+
+    #[test]
+    fn rank_and_filter_by_wfw_and_capacity() {
+        let all = with_forces();
+        assert_eq!(all[3].global.wfw, Some(0.0));
+        assert_eq!(all[3].global.capacity, None);
+        let run = |sel: Selection| indices(&sel.apply(with_forces(), &[]));
+        let by = |i: Index| Selection {
+            rank: Rank::by(i),
+            ..Selection::default()
+        };
+        // WFW: 4, then the tie 1, 2 by index, 0, 3; 5 (undefined) last
+        assert_eq!(run(by(Index::Wfw)), vec![4, 1, 2, 0, 3, 5]);
+        // capacity: 0, 2, 1, 4; 3 and 5 undefined, by index
+        assert_eq!(run(by(Index::Capacity)), vec![0, 2, 1, 4, 3, 5]);
+        // wfw + capacity / 10: 0.5, 0.7, 0.8, -, 0.95
+        let mixed = Rank::parse("wfw=1, capacity=0.1").unwrap();
+        assert_eq!(mixed.weights, [0.0, 0.0, 0.0, 0.0, 1.0, 0.1]);
+        assert_eq!(
+            run(Selection {
+                rank: mixed,
+                ..Selection::default()
+            }),
+            vec![4, 2, 1, 0, 3, 5]
+        );
+        // bounds: an undefined index fails its bound
+        let min = |i: Index, v: f64| Selection {
+            rank: Rank::by(Index::Wcw),
+            filter: Filter::at_least(i, v),
+            ..Selection::default()
+        };
+        assert_eq!(run(min(Index::Wfw, 0.6)), vec![1, 2, 4]);
+        assert_eq!(run(min(Index::Wfw, 0.0)), vec![0, 1, 2, 3, 4]);
+        assert_eq!(run(min(Index::Capacity, 1.0)), vec![0, 1, 2]);
+        // the front of WFW and capacity: 0 (best capacity), 2 (beats 1), 4 (best WFW)
+        let front = Selection {
+            rank: Rank::by(Index::Capacity),
+            pareto: Some(Pareto {
+                x: Index::Wfw,
+                y: Index::Capacity,
+                use_: ParetoUse::Keep,
+            }),
+            ..Selection::default()
+        };
+        assert_eq!(run(front), vec![0, 2, 4]);
+        assert_eq!(front.indices_used(), vec![Index::Wfw, Index::Capacity]);
+        assert_eq!(
+            min(Index::Capacity, 1.0).indices_used(),
+            vec![Index::Wcw, Index::Capacity]
+        );
+        assert!(Index::parse("Capacity").is_some_and(Index::needs_forces));
+        assert!(!Index::Wcw.needs_forces());
+    }
+
+    /// Without forces the JSON of a candidate is what it always was; with them it carries wfw
+    /// and capacity, and reads back the same.
+    #[test]
+    fn forces_in_the_json_only_with_forces() {
+        let all = with_forces();
+        let plain = serde_json::to_string(&all[5].global).unwrap();
+        assert_eq!(plain, r#"{"gdi":0.5,"gsi":0.5,"gsm":1.0,"wcw":1.0}"#);
+        let f = serde_json::to_string(&all[0].global).unwrap();
+        assert_eq!(
+            f,
+            r#"{"gdi":0.5,"gsi":0.5,"gsm":1.0,"wcw":1.0,"wfw":0.2,"capacity":3.0}"#
+        );
+        for c in &all {
+            let back: Candidate = serde_json::from_str(&serde_json::to_string(c).unwrap()).unwrap();
+            assert_eq!(&back, c);
+        }
+        let e = Rank::parse("speed").unwrap_err().to_string();
+        assert!(e.contains("wfw or capacity") && !e.contains("--"), "{e}");
     }
 }
