@@ -349,18 +349,12 @@ fn extent(design: &Design) -> f64 {
 impl Interference {
     /// Validates and compiles a design (its cables' layers included).
     pub fn new(design: &Design) -> Result<Interference> {
-        let layers = vec![0u32; design.cables.len()];
-        Interference::with_layers(design, &layers)
-    }
-
-    /// As [`Interference::new`], with the cables' layers given apart (one per cable).
-    fn with_layers(design: &Design, layers: &[u32]) -> Result<Interference> {
         design.validate()?;
         let tol = TOUCH * extent(design);
         let tol2 = tol * tol;
         let (mut anchor, mut plat, mut layer, mut cables) = (vec![], vec![], vec![], vec![]);
         for (j, c) in design.cables.iter().enumerate() {
-            let (a, b, l) = (c.base, c.platform_point(), layers[j]);
+            let (a, b, l) = (c.base, c.platform_point(), c.layer);
             let found =
                 (0..anchor.len()).find(|&g| anchor[g] == a && plat[g] == b && layer[g] == l);
             let g = found.unwrap_or_else(|| {

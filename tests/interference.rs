@@ -305,6 +305,31 @@ fn report_is_cleared_and_agrees_with_free_at() {
     assert_eq!(r.pairs().count(), 0);
 }
 
+#[test]
+fn cables_on_different_layers_never_interfere() {
+    // the crossing of two_cables_crossing_at_a_known_point, on two layers
+    let mut d = rigid(&[([-1.0, 1.0], [0.5, 0.0]), ([1.0, 1.0], [-0.5, 0.0])]);
+    assert_eq!(compile(&d).pairs(0.0, 0.0, 0.0), vec![[1, 2]]);
+    d.cables[1].layer = 1;
+    assert_eq!(compile(&d).pairs(0.0, 0.0, 0.0), NO_PAIRS);
+    // rigid4x: at the centre cable 1 (from (0, 1) to (0.55, 0.55)) crosses cable 2 (from
+    // (1, 1) to (0.45, 0.55)), cable 3 crosses cable 4; cables 1 and 3 are parallel, and so are
+    // 2 and 4. With 1 and 3 on layer 1 the platform is free there.
+    let mut d = presets::get("rigid4x").unwrap();
+    let f = compile(&d);
+    assert_eq!(f.pairs(0.5, 0.5, 0.0), vec![[1, 2], [3, 4]]);
+    assert_eq!(f.platform_crossing(0.5, 0.5, 0.0), Vec::<usize>::new());
+    d.cables[0].layer = 1;
+    d.cables[2].layer = 1;
+    let f = compile(&d);
+    assert_eq!(f.pairs(0.5, 0.5, 0.0), NO_PAIRS);
+    assert!(f.free_at(0.5, 0.5, 0.0));
+    // a layer does not keep a cable from crossing the platform
+    let mut cs = rigid(&square_with([-1.0, -1.0]));
+    cs.cables[3].layer = 7;
+    assert_eq!(compile(&cs).platform_crossing(0.0, 0.0, 0.0), vec![4]);
+}
+
 // ---------------------------------------------------------------------------------------
 // an independent method on random designs
 
@@ -412,11 +437,24 @@ struct Random {
     design: Design,
     anchors: Vec<[f64; 2]>,
     plats: Vec<[f64; 2]>,
+    layers: Vec<u32>,
     rigid: bool,
 }
 
+/// A cable of a random design as JSON.
+fn cable_json(r_rigid: bool, a: [f64; 2], b: [f64; 2], layer: u32) -> serde_json::Value {
+    let mut c = json!({ "base": a });
+    if r_rigid {
+        c["platform"] = json!(b);
+    }
+    if layer != 0 {
+        c["layer"] = json!(layer);
+    }
+    c
+}
+
 /// Up to 8 cables; anchors and platform points are now and then reused, to make fans and
-/// parallelogram pairs.
+/// parallelogram pairs; one cable in five on layer 1.
 fn random_design(rng: &mut Rng) -> Random {
     let k = 2 + (rng.next() * 7.0) as usize;
     let rigid = rng.next() < 0.7;
@@ -434,16 +472,9 @@ fn random_design(rng: &mut Rng) -> Random {
         anchors.push(a);
         plats.push(b);
     }
-    let cables = anchors
-        .iter()
-        .zip(&plats)
-        .map(|(a, b)| {
-            if rigid {
-                json!({ "base": a, "platform": b })
-            } else {
-                json!({ "base": a })
-            }
-        })
+    let layers: Vec<u32> = (0..k).map(|_| (rng.next() < 0.2) as u32).collect();
+    let cables = (0..k)
+        .map(|j| cable_json(rigid, anchors[j], plats[j], layers[j]))
         .collect();
     let platform = if rigid { "rigid" } else { "point" };
     let design = design_json(platform, cables, [0.0, 1.0], [0.0, 1.0]);
@@ -451,6 +482,7 @@ fn random_design(rng: &mut Rng) -> Random {
         design,
         anchors,
         plats,
+        layers,
         rigid,
     }
 }
@@ -460,6 +492,9 @@ fn random_design(rng: &mut Rng) -> Random {
 fn brute_pair(r: &Random, seg: &[Seg], i: usize, j: usize, tol: f64) -> Option<bool> {
     let same_a = r.anchors[i] == r.anchors[j];
     let same_b = r.plats[i] == r.plats[j];
+    if r.layers[i] != r.layers[j] {
+        return Some(false);
+    }
     let d = match (same_a, same_b) {
         (true, true) => return Some(false),
         (false, false) => seg_dist(seg[i], 0.0, seg[j]),
@@ -612,14 +647,9 @@ fn remap(
     let cables = order
         .iter()
         .map(|&j| {
-            let a = point(r.anchors[j]);
             let b = r.plats[j];
             let b = if flip_b { [-b[0], b[1]] } else { b };
-            if r.rigid {
-                json!({ "base": a, "platform": b })
-            } else {
-                json!({ "base": a })
-            }
+            cable_json(r.rigid, point(r.anchors[j]), b, r.layers[j])
         })
         .collect();
     let (p0, p1) = (point([0.0, 0.0]), point([1.0, 1.0]));
