@@ -8,6 +8,7 @@
 //! - [`forces`]: tension bounds, capacity margin, wrench feasibility, tension distribution.
 //! - [`statics`]: the force analysis at one pose ([`statics::pose_forces`]).
 //! - [`grid`]: maps over the workspace grid and the global indices.
+//! - [`interference`]: cables touching each other or crossing the platform at a pose.
 //! - [`presets`]: the paper's designs and ours, and the paper's Table 1.
 #![warn(missing_docs)]
 
@@ -19,6 +20,7 @@ pub mod error;
 pub mod explore;
 pub mod forces;
 pub mod grid;
+pub mod interference;
 pub mod link;
 pub mod presets;
 pub mod render;
