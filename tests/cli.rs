@@ -950,7 +950,7 @@ fn min_norm_on_the_line(a: &[Vec<f64>], w: &[f64], lo: f64, hi: f64) -> Option<V
 /// diagonal around 0, and the margin for the weight 49.05 N and a tolerance of 2 N each way
 /// is 45 - (49.05 + 2 + 2) / sqrt(2) = 7.487...; the tensions are 5, 5 (the lower cables, at
 /// their bound) and 5 + 49.05 / sqrt(2) (the upper ones), so the tension margin is 0. A
-/// design without `forces` prints exactly the fields it printed before.
+/// design without `forces` prints the fields it printed before (and the contacts).
 #[test]
 fn pose_forces_at_the_centre_of_the_square() {
     let plain = square("point", [[0.0; 2]; 4]);
@@ -977,7 +977,12 @@ fn pose_forces_at_the_centre_of_the_square() {
         "stiffness_magnitude",
         "wrench_closure",
     ];
-    assert_eq!(keys(&plain, &["0.5", "0.5"]), before);
+    // every design then gets the cable contacts (issue 10); the forces come between
+    let contacts = ["interference", "platform_crossing"];
+    assert_eq!(
+        keys(&plain, &["0.5", "0.5"]),
+        [&before[..], &contacts[..]].concat()
+    );
     let design = with_forces(
         &plain,
         serde_json::json!({
@@ -994,6 +999,7 @@ fn pose_forces_at_the_centre_of_the_square() {
         "tensions",
         "tension_margin",
     ]);
+    after.extend(contacts);
     assert_eq!(keys(&design, &["0.5", "0.5"]), after);
     let r2 = std::f64::consts::SQRT_2;
     // a few roundings of numbers of size 50: 1e-12 is some 100 ulps
@@ -1346,4 +1352,63 @@ fn explore_and_merge_by_wfw_and_capacity() {
     assert!(csv.starts_with("index,gdi,gsi,gsm,wcw,wfw,capacity,transmission\n"));
     // and without forces nothing changed
     assert!(!plain.contains("wfw"));
+}
+
+/// The cable contacts at a pose, worked by hand on the unit square with the platform at its
+/// centre (h = 0.05):
+///
+/// - crossed cables (anchor (0, 0) to the platform's lower right corner (0.55, 0.45), (1, 0) to
+///   the lower left, (1, 1) to the upper left, (0, 1) to the upper right): cables 1 and 2 cross
+///   at (0.5, 0.409), 3 and 4 at the mirror image (0.5, 0.591); 1 and 4 (and 2 and 3) only on
+///   their lines' extensions; none enters the outline (each leaves its corner outwards);
+/// - the same with cable 2 on layer 1: only 3 and 4 are left;
+/// - cable 1 to the far corner (0.55, 0.55) runs along the diagonal through the middle of the
+///   platform: it crosses the platform; cable 3 comes to that corner from (1, 1), collinear but
+///   from the other side (no overlap: no interference). Turned a quarter turn, that corner is
+///   at (0.45, 0.55) and cable 1 leaves it outwards: no crossing; now cable 1, from (0, 0) to
+///   (0.45, 0.55), meets cable 4, from (0, 1) to (0.45, 0.45), at (0.409, 0.5); cable 2, from
+///   (1, 0) to (0.55, 0.55), and cable 3 would meet only beyond cable 2's end (at 1.09 of it);
+/// - a point platform with an anchor (0.25, 0.25) on cable 1's segment: a collinear overlap.
+#[test]
+fn pose_prints_interference_and_platform_crossing() {
+    let h = 0.05;
+    let contacts = |design: &str, args: &[&str]| {
+        let v = pose_json(args, design);
+        (v["interference"].clone(), v["platform_crossing"].clone())
+    };
+    let crossed = square("rigid", [[h, -h], [-h, -h], [-h, h], [h, h]]);
+    let (pairs, crossing) = contacts(&crossed, &["0.5", "0.5", "0"]);
+    assert_eq!(pairs, serde_json::json!([[1, 2], [3, 4]]));
+    assert_eq!(crossing, serde_json::json!([]));
+    let mut layered = json(&crossed);
+    layered["cables"][1]["layer"] = 1.into();
+    let (pairs, crossing) = contacts(&layered.to_string(), &["0.5", "0.5", "0"]);
+    assert_eq!(
+        (pairs, crossing),
+        (serde_json::json!([[3, 4]]), serde_json::json!([]))
+    );
+    let through = square("rigid", [[h, h], [h, -h], [h, h], [-h, h]]);
+    let (pairs, crossing) = contacts(&through, &["0.5", "0.5", "0"]);
+    assert_eq!(
+        (pairs, crossing),
+        (serde_json::json!([]), serde_json::json!([1]))
+    );
+    let (pairs, crossing) = contacts(&through, &["0.5", "0.5", "1.5707963267948966"]);
+    assert_eq!(
+        (pairs, crossing),
+        (serde_json::json!([[1, 4]]), serde_json::json!([]))
+    );
+    let mut point = json(&square("point", [[0.0; 2]; 4]));
+    point["cables"][1]["base"] = serde_json::json!([0.25, 0.25]);
+    let (pairs, crossing) = contacts(&point.to_string(), &["0.5", "0.5"]);
+    assert_eq!(
+        (pairs, crossing),
+        (serde_json::json!([[1, 2]]), serde_json::json!([]))
+    );
+    // the paper's point platform: every cable ends at the one platform point, none overlaps
+    let (pairs, crossing) = contacts(&preset_json("fig3a"), &["0.4", "0.6"]);
+    assert_eq!(
+        (pairs, crossing),
+        (serde_json::json!([]), serde_json::json!([]))
+    );
 }

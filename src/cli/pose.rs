@@ -1,10 +1,12 @@
 //! `cdpr pose DESIGN.json X Y [PHI]`: every matrix and index at one pose, and with a `forces`
-//! section the force analysis there ([`crate::statics::pose_forces`]).
+//! section the force analysis there ([`crate::statics::pose_forces`]); and for every design the
+//! cables that interfere or cross the platform ([`crate::interference`]).
 
 use super::args::PoseArgs;
 use super::{Io, Outcome, read_design, usage, write_json};
 use crate::design::Platform;
 use crate::forces::ForceSpec;
+use crate::interference::{Interference, Report};
 use crate::robot::Robot;
 use crate::statics::{PoseForces, pose_forces};
 use nalgebra::DMatrix;
@@ -37,6 +39,10 @@ struct PoseOut<'a> {
     /// `tension_margin`.
     #[serde(flatten)]
     forces: Option<PoseForces>,
+    /// The interfering pairs [i, j], cable numbers from 1, i < j.
+    interference: Vec<[usize; 2]>,
+    /// The cables (from 1) that cross the platform's outline (none on a point platform).
+    platform_crossing: Vec<usize>,
     #[serde(skip_serializing_if = "Option::is_none")]
     characteristic_length: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -66,6 +72,8 @@ pub fn run(args: &PoseArgs, io: &mut Io<'_>) -> Outcome {
     let a = robot.analyse(x, y, phi.unwrap_or(0.0))?;
     let forces =
         ForceSpec::new(&design)?.map(|spec| pose_forces(&robot, &spec, &a, phi.unwrap_or(0.0)));
+    let mut contacts = Report::new();
+    Interference::new(&design)?.at(x, y, phi.unwrap_or(0.0), &mut contacts);
     let rigid = design.platform == Platform::Rigid;
     let out = PoseOut {
         name: &design.name,
@@ -82,6 +90,8 @@ pub fn run(args: &PoseArgs, io: &mut Io<'_>) -> Outcome {
         stiffness_magnitude: a.indices.stiffness_magnitude,
         wrench_closure: a.indices.wrench_closure,
         forces,
+        interference: contacts.pairs().collect(),
+        platform_crossing: contacts.platform_crossing().collect(),
         characteristic_length: a.characteristic_length,
         note: rigid.then_some(super::eval::RIGID_NOTE),
     };
