@@ -6,7 +6,9 @@
 //! - [`robot`]: a compiled design ([`Robot`]): indices and matrices at one pose.
 //! - [`closure`]: exact wrench-closure tests.
 //! - [`forces`]: tension bounds, capacity margin, wrench feasibility, tension distribution.
+//! - [`statics`]: the force analysis at one pose ([`statics::pose_forces`]).
 //! - [`grid`]: maps over the workspace grid and the global indices.
+//! - [`interference`]: cables touching each other or crossing the platform at a pose.
 //! - [`presets`]: the paper's designs and ours, and the paper's Table 1.
 //! - [`session`]: the designer's state (edits, undo, compare, autosave, links) the page drives.
 //! - [`report`]: the texts shown about a design (summary, hover readout, inspector, CSV).
@@ -20,12 +22,14 @@ pub mod error;
 pub mod explore;
 pub mod forces;
 pub mod grid;
+pub mod interference;
 pub mod link;
 pub mod presets;
 pub mod render;
 pub mod report;
 pub mod robot;
 pub mod session;
+pub mod statics;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 

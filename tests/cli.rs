@@ -762,3 +762,653 @@ fn explore_prints_count_and_estimate() {
     assert!(lines.len() <= 5, "{err}");
     assert_eq!(json(&loud).as_array().unwrap().len(), 966);
 }
+
+/// `(index, gdi, gsi, wcw)` of each candidate of an explore or merge output.
+fn gdi_gsi_wcw(out: &str) -> Vec<(u64, Option<f64>, Option<f64>, f64)> {
+    json(out)
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| {
+            let g = &c["global"];
+            (
+                c["index"].as_u64().unwrap(),
+                g["gdi"].as_f64(),
+                g["gsi"].as_f64(),
+                f(&g["wcw"]),
+            )
+        })
+        .collect()
+}
+
+/// The selection flags of `cdpr explore` and `cdpr merge` against a brute-force reference on
+/// the whole run: `--min-wcw` then `--pareto gdi,gsi` (kept: no other passing candidate at least
+/// as good in both and better in one, checked pair by pair) then `--rank gsi` (ties by index)
+/// then `--top`; and `cdpr merge --distinct DESIGN.json` of two shards equals
+/// `cdpr explore --distinct`.
+#[test]
+fn selection_flags_match_a_brute_force_reference() {
+    let fig3a = preset_json("fig3a");
+    let base = ["explore", "-", "--actuators", "3", "--nx", "7", "--ny", "7"];
+    let run = |extra: &[&str]| {
+        let (code, out, err) = cdpr(&[&base[..], extra].concat(), fig3a.as_bytes());
+        assert_eq!((code, err.as_str()), (0, ""), "{extra:?}");
+        out
+    };
+    let all = gdi_gsi_wcw(&run(&["--top", "0"]));
+    assert_eq!(all.len(), 966);
+    let passed: Vec<_> = all.iter().filter(|c| c.3 >= 0.3).copied().collect();
+    let dominated = |a: &(u64, Option<f64>, Option<f64>, f64)| {
+        let (Some(x), Some(y)) = (a.1, a.2) else {
+            return true;
+        };
+        passed.iter().any(|b| match (b.1, b.2) {
+            (Some(bx), Some(by)) => bx >= x && by >= y && (bx > x || by > y),
+            _ => false,
+        })
+    };
+    let mut want: Vec<_> = passed.iter().filter(|c| !dominated(c)).copied().collect();
+    assert!(
+        want.len() >= 2,
+        "a front of one point tests little: {want:?}"
+    );
+    want.sort_by(|a, b| b.2.unwrap().total_cmp(&a.2.unwrap()).then(a.0.cmp(&b.0)));
+    want.truncate(3);
+    let got = gdi_gsi_wcw(&run(&[
+        "--min-wcw",
+        "0.3",
+        "--pareto",
+        "gdi,gsi",
+        "--rank",
+        "gsi",
+        "--top",
+        "3",
+    ]));
+    assert_eq!(got, want);
+    // merge --distinct of two shards = explore --distinct
+    let dir = std::env::temp_dir().join(format!("cdpr-cli-sel-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let design = dir.join("fig3a.json");
+    std::fs::write(&design, &fig3a).unwrap();
+    let mut args = vec!["merge".to_string(), "--top".into(), "0".into()];
+    for i in 1..=2 {
+        let p = dir.join(format!("p{i}.json"));
+        std::fs::write(&p, run(&["--top", "0", "--shard", &format!("{i}/2")])).unwrap();
+        args.push(p.to_string_lossy().into_owned());
+    }
+    args.extend(["--distinct".into(), design.to_string_lossy().into_owned()]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let (code, merged, err) = cdpr(&args, b"");
+    assert_eq!((code, err.as_str()), (0, ""));
+    let distinct = run(&["--top", "0", "--distinct"]);
+    assert_eq!(merged, distinct);
+    assert!(gdi_gsi_wcw(&distinct).len() < all.len());
+    std::fs::remove_dir_all(&dir).unwrap();
+    // the core's message names no flag; the command line puts the argument first
+    let (code, _, err) = cdpr(
+        &[&base[..], &["--rank", "speed"]].concat(),
+        fig3a.as_bytes(),
+    );
+    assert_eq!(code, 2);
+    assert!(
+        err.starts_with("cdpr: --rank: 'speed' is not an index: give gdi")
+            && err.matches("--rank").count() == 1,
+        "{err}"
+    );
+}
+
+// ---------------------------------------------------------------- cdpr pose with forces
+
+/// A design's JSON with `forces` set to `forces`.
+fn with_forces(design: &str, forces: Value) -> String {
+    let mut v = json(design);
+    v["forces"] = forces;
+    v.to_string()
+}
+
+/// The square of side 1, one cable per corner, one actuator per cable.
+fn square(platform: &str, points: [[f64; 2]; 4]) -> String {
+    let cables: Vec<Value> = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]
+        .iter()
+        .zip(points)
+        .map(|(a, b)| match platform {
+            "point" => serde_json::json!({ "base": a }),
+            _ => serde_json::json!({ "base": a, "platform": b }),
+        })
+        .collect();
+    serde_json::json!({
+        "platform": platform,
+        "cables": cables,
+        "transmission": [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]],
+        "workspace": { "x": [0.1, 0.9], "y": [0.1, 0.9], "nx": 3, "ny": 3 },
+    })
+    .to_string()
+}
+
+fn pose_json(args: &[&str], design: &str) -> Value {
+    let (code, out, err) = cdpr(&[&["pose", "-"], args].concat(), design.as_bytes());
+    assert_eq!((code, err.as_str()), (0, ""), "{args:?}");
+    json(&out)
+}
+
+fn numbers(v: &Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(f).collect()
+}
+
+/// The output's wrench matrix A (n x m, the moment row in N m per N).
+fn wrench_matrix(v: &Value) -> Vec<Vec<f64>> {
+    v["wrench_matrix"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(numbers)
+        .collect()
+}
+
+/// An independent reference for m = n + 1 actuators: the tensions with A tau = w form the line
+/// tau0 + s v (tau0 = A^T (A A^T)^-1 w, v the null vector of A from its n x n minors), the
+/// bounds cut it to an interval of s, and |tau|^2 is a parabola in s: its minimum clamped to
+/// the interval. `None` when the interval is empty.
+fn min_norm_on_the_line(a: &[Vec<f64>], w: &[f64], lo: f64, hi: f64) -> Option<Vec<f64>> {
+    use nalgebra::{DMatrix, DVector};
+    let (n, m) = (a.len(), a[0].len());
+    assert_eq!(m, n + 1);
+    let am = DMatrix::from_fn(n, m, |r, c| a[r][c]);
+    let tau0 = am.transpose() * (&am * am.transpose()).try_inverse()? * DVector::from_row_slice(w);
+    let v: Vec<f64> = (0..m)
+        .map(|k| {
+            let minor = DMatrix::from_fn(n, n, |r, c| a[r][if c < k { c } else { c + 1 }]);
+            if k % 2 == 0 {
+                minor.determinant()
+            } else {
+                -minor.determinant()
+            }
+        })
+        .collect();
+    let (mut s_lo, mut s_hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    for i in 0..m {
+        if v[i].abs() < 1e-14 {
+            if tau0[i] < lo || tau0[i] > hi {
+                return None;
+            }
+            continue;
+        }
+        let (p, q) = ((lo - tau0[i]) / v[i], (hi - tau0[i]) / v[i]);
+        s_lo = s_lo.max(p.min(q));
+        s_hi = s_hi.min(p.max(q));
+    }
+    if s_lo > s_hi {
+        return None;
+    }
+    let vv: f64 = v.iter().map(|x| x * x).sum();
+    let s = (-(0..m).map(|i| tau0[i] * v[i]).sum::<f64>() / vv).clamp(s_lo, s_hi);
+    Some((0..m).map(|i| tau0[i] + s * v[i]).collect())
+}
+
+/// The centre of the symmetric square with a point platform: the unit vectors are the
+/// diagonals, so with bounds [5, 50] W is the square of half-width 2 x 22.5 = 45 N along each
+/// diagonal around 0, and the margin for the weight 49.05 N and a tolerance of 2 N each way
+/// is 45 - (49.05 + 2 + 2) / sqrt(2) = 7.487...; the tensions are 5, 5 (the lower cables, at
+/// their bound) and 5 + 49.05 / sqrt(2) (the upper ones), so the tension margin is 0. A
+/// design without `forces` prints the fields it printed before (and the contacts).
+#[test]
+fn pose_forces_at_the_centre_of_the_square() {
+    let plain = square("point", [[0.0; 2]; 4]);
+    // the top-level keys in the order printed (two spaces in)
+    let keys = |design: &str, args: &[&str]| -> Vec<String> {
+        let (_, out, _) = cdpr(&[&["pose", "-"], args].concat(), design.as_bytes());
+        out.lines()
+            .filter_map(|l| l.strip_prefix("  \""))
+            .map(|l| l.split('"').next().unwrap().to_string())
+            .collect()
+    };
+    let before = [
+        "name",
+        "platform",
+        "pose",
+        "lengths",
+        "unit_vectors",
+        "total_lengths",
+        "wrench_matrix",
+        "jacobian",
+        "stiffness_matrix",
+        "dexterity",
+        "stiffness_index",
+        "stiffness_magnitude",
+        "wrench_closure",
+    ];
+    // every design then gets the cable contacts (issue 10); the forces come between
+    let contacts = ["interference", "platform_crossing"];
+    assert_eq!(
+        keys(&plain, &["0.5", "0.5"]),
+        [&before[..], &contacts[..]].concat()
+    );
+    let design = with_forces(
+        &plain,
+        serde_json::json!({
+            "tension": { "min": 5.0, "max": 50.0 },
+            "load": { "force": [0.0, -49.05] },
+            "tolerance": { "force": [2.0, 2.0] },
+        }),
+    );
+    let v = pose_json(&["0.5", "0.5"], &design);
+    let mut after: Vec<&str> = before.to_vec();
+    after.extend([
+        "wrench_feasible",
+        "capacity_margin",
+        "tensions",
+        "tension_margin",
+    ]);
+    after.extend(contacts);
+    assert_eq!(keys(&design, &["0.5", "0.5"]), after);
+    let r2 = std::f64::consts::SQRT_2;
+    // a few roundings of numbers of size 50: 1e-12 is some 100 ulps
+    assert!(
+        (f(&v["capacity_margin"]) - (45.0 - 53.05 / r2)).abs() < 1e-12,
+        "{v}"
+    );
+    assert_eq!(v["wrench_feasible"], true);
+    let b = 5.0 + 49.05 / r2;
+    for (got, want) in numbers(&v["tensions"]).iter().zip([5.0, 5.0, b, b]) {
+        assert!((got - want).abs() < 1e-12, "{v}");
+    }
+    assert!(f(&v["tension_margin"]).abs() < 1e-12);
+    // 200 N is more than the square holds: margin 45 - 204 / sqrt(2) < 0, no tensions
+    let heavy = with_forces(
+        &plain,
+        serde_json::json!({
+            "tension": { "min": 5.0, "max": 50.0 },
+            "load": { "force": [0.0, -200.0] },
+            "tolerance": { "force": [2.0, 2.0] },
+        }),
+    );
+    let v = pose_json(&["0.5", "0.5"], &heavy);
+    assert!(
+        (f(&v["capacity_margin"]) - (45.0 - 204.0 / r2)).abs() < 1e-12,
+        "{v}"
+    );
+    assert_eq!(v["wrench_feasible"], false);
+    assert!(
+        v["tensions"].is_null() && v["tension_margin"].is_null(),
+        "{v}"
+    );
+    assert_eq!(keys(&heavy, &["0.5", "0.5"]), after);
+}
+
+/// A point triangle (m = n + 1) carrying 30 N at an unsymmetric pose: the tensions equal the
+/// reference on the line of solutions, hold the load, and the tension margin is theirs; the
+/// capacity margin is that of the output's own columns with the box built here.
+#[test]
+fn pose_forces_of_a_point_triangle() {
+    let design = serde_json::json!({
+        "platform": "point",
+        "cables": [{ "base": [0.0, 0.0] }, { "base": [1.0, 0.0] }, { "base": [0.4, 1.0] }],
+        "transmission": [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
+        "workspace": { "x": [0.2, 0.8], "y": [0.1, 0.6], "nx": 3, "ny": 3 },
+        "forces": {
+            "tension": { "min": 2.0, "max": 60.0 },
+            "load": { "force": [3.0, -30.0] },
+            "tolerance": { "force": [1.0, 0.5] },
+        },
+    })
+    .to_string();
+    let v = pose_json(&["0.45", "0.35"], &design);
+    let a = wrench_matrix(&v);
+    let w = [-3.0, 30.0];
+    let want = min_norm_on_the_line(&a, &w, 2.0, 60.0).unwrap();
+    let tau = numbers(&v["tensions"]);
+    // tensions of size 30 through two different 3 x 3 eliminations: 1e-10 is about 1e5 ulps
+    for (t, r) in tau.iter().zip(&want) {
+        assert!((t - r).abs() < 1e-10, "{tau:?} against {want:?}");
+    }
+    for (row, wr) in a.iter().zip(w) {
+        let s: f64 = row.iter().zip(&tau).map(|(x, t)| x * t).sum();
+        assert!((s - wr).abs() < 1e-10);
+    }
+    let tm = tau
+        .iter()
+        .map(|t| (t - 2.0).min(60.0 - t))
+        .fold(f64::INFINITY, f64::min);
+    assert!((f(&v["tension_margin"]) - tm).abs() < 1e-12);
+    assert!(tm > 0.0 || tau.iter().any(|&t| t == 2.0 || t == 60.0));
+    let cols: Vec<[f64; 2]> = (0..3).map(|i| [a[0][i], a[1][i]]).collect();
+    let margin =
+        cdpr::forces::capacity_margin_2d(&cols, &[2.0; 3], &[60.0; 3], w, [1.0, 0.5]).unwrap();
+    assert_eq!(f(&v["capacity_margin"]), margin);
+    assert_eq!(v["wrench_feasible"], margin >= 0.0);
+    assert!(margin > 0.0, "the test wants a feasible pose: {margin}");
+}
+
+/// rigid4x's geometry (crossed cables, m = n + 1 = 4) carrying 20 N down, applied at
+/// `at` = (0.03, 0) of the platform frame, at phi = 0.2: the moment about the reference point
+/// is (R(phi) at) x f = 0.03 cos(0.2) (-20) N m, and the tensions must hold it in the output's
+/// moment row (N m per N); they equal the reference on the line of solutions, and differ from
+/// those of the same load at the reference point (so the moment does enter). The capacity
+/// margin is that of the columns with the moment row over L and the box (0, 20, -M / L).
+#[test]
+fn pose_forces_of_a_rigid_platform_with_an_offset_load() {
+    let h = 0.05;
+    let plain = square("rigid", [[h, -h], [-h, -h], [-h, h], [h, h]]);
+    let forces = |at: [f64; 2]| {
+        serde_json::json!({
+            "tension": { "min": 1.0, "max": 100.0 },
+            "load": { "force": [0.0, -20.0], "at": at },
+        })
+    };
+    let phi = 0.2f64;
+    let moment = 0.03 * phi.cos() * -20.0 - 0.03 * phi.sin() * 0.0;
+    let v = pose_json(
+        &["0.4", "0.6", "0.2"],
+        &with_forces(&plain, forces([0.03, 0.0])),
+    );
+    let a = wrench_matrix(&v);
+    assert_eq!(a.len(), 3);
+    let w = [0.0, 20.0, -moment];
+    let tau = numbers(&v["tensions"]);
+    let want = min_norm_on_the_line(&a, &w, 1.0, 100.0).unwrap();
+    for (t, r) in tau.iter().zip(&want) {
+        assert!((t - r).abs() < 1e-9, "{tau:?} against {want:?}");
+    }
+    for (row, wr) in a.iter().zip(w) {
+        let s: f64 = row.iter().zip(&tau).map(|(x, t)| x * t).sum();
+        assert!((s - wr).abs() < 1e-9, "{s} against {wr}");
+    }
+    let at_reference = pose_json(
+        &["0.4", "0.6", "0.2"],
+        &with_forces(&plain, forces([0.0; 2])),
+    );
+    let t0 = numbers(&at_reference["tensions"]);
+    assert!(
+        tau.iter().zip(&t0).any(|(a, b)| (a - b).abs() > 0.1),
+        "{tau:?} {t0:?}"
+    );
+    let l = f(&v["characteristic_length"]);
+    assert!((l - h * std::f64::consts::SQRT_2).abs() < 1e-15);
+    let cols: Vec<[f64; 3]> = (0..4).map(|i| [a[0][i], a[1][i], a[2][i] / l]).collect();
+    let margin = cdpr::forces::capacity_margin_3d(
+        &cols,
+        &[1.0; 4],
+        &[100.0; 4],
+        [0.0, 20.0, -moment / l],
+        [0.0; 3],
+    )
+    .unwrap();
+    // the columns here are the output's moment row divided by L again: a rounding or two
+    assert!((f(&v["capacity_margin"]) - margin).abs() < 1e-12 * margin.abs().max(1.0));
+    assert_eq!(v["wrench_feasible"], true);
+    assert!(margin > 0.0);
+}
+
+/// Every cable of a rigid platform pointing through its reference point: the moment row of A
+/// is zero, rank A = 2 < 3, so the margin is undefined, the pose is not wrench-feasible and
+/// there are no tensions, whatever the load.
+#[test]
+fn pose_forces_when_rank_a_is_below_n() {
+    let h = 0.05;
+    let design = with_forces(
+        &square("rigid", [[-h, -h], [h, -h], [h, h], [-h, h]]),
+        serde_json::json!({ "tension": { "min": 1.0, "max": 100.0 } }),
+    );
+    let v = pose_json(&["0.5", "0.5", "0"], &design);
+    for m in &wrench_matrix(&v)[2] {
+        assert!(m.abs() < 1e-15);
+    }
+    assert!(
+        v["capacity_margin"].is_null() && v["tensions"].is_null(),
+        "{v}"
+    );
+    assert!(v["tension_margin"].is_null());
+    assert_eq!(v["wrench_feasible"], false);
+}
+
+/// Bad values of the `forces` section through `cdpr pose`: status 2, one line naming the
+/// field.
+#[test]
+fn pose_refuses_a_bad_forces_section() {
+    let point = square("point", [[0.0; 2]; 4]);
+    let rigid = square(
+        "rigid",
+        [[0.05, -0.05], [-0.05, -0.05], [-0.05, 0.05], [0.05, 0.05]],
+    );
+    let t = serde_json::json!({ "min": 5.0, "max": 50.0 });
+    for (design, forces, field) in [
+        (
+            &point,
+            serde_json::json!({ "tension": { "min": 60.0, "max": 50.0 } }),
+            "forces.tension.max",
+        ),
+        (
+            &point,
+            serde_json::json!({ "tension": { "min": -1.0, "max": 50.0 } }),
+            "forces.tension.min",
+        ),
+        (
+            &point,
+            serde_json::json!({ "tension": { "min": 1.0, "max": [50.0, 50.0] } }),
+            "forces.tension.max",
+        ),
+        (
+            &point,
+            serde_json::json!({ "tension": t, "load": { "at": [0.1, 0.0] } }),
+            "forces.load.at",
+        ),
+        (
+            &point,
+            serde_json::json!({ "tension": t, "load": { "moment": 1.0 } }),
+            "forces.load.moment",
+        ),
+        (
+            &point,
+            serde_json::json!({ "tension": t, "tolerance": { "force": [-1.0, 0.0] } }),
+            "forces.tolerance.force[0]",
+        ),
+        (
+            &rigid,
+            serde_json::json!({ "tension": t, "load": { "force": [0.0, 1e300] } }),
+            "forces.load.force[1]",
+        ),
+        (
+            &rigid,
+            serde_json::json!({ "tension": t, "tolerance": { "moment": -0.5 } }),
+            "forces.tolerance.moment",
+        ),
+        (
+            &rigid,
+            serde_json::json!({ "tension": t, "load": { "mass": 1.0 } }),
+            "mass",
+        ),
+        (
+            &rigid,
+            serde_json::json!({ "load": { "force": [0.0, -1.0] } }),
+            "tension",
+        ),
+    ] {
+        assert_bad(
+            &["pose", "-", "0.5", "0.5"],
+            with_forces(design, forces).as_bytes(),
+            field,
+        );
+    }
+    // a NaN cannot be written in JSON; a number beyond f64 is refused at the field too
+    let huge = with_forces(&point, serde_json::json!({ "tension": t }))
+        .replace("\"max\":50.0", "\"max\":1e999");
+    assert!(huge.contains("1e999"));
+    assert_bad(
+        &["pose", "-", "0.5", "0.5"],
+        huge.as_bytes(),
+        "forces.tension.max",
+    );
+}
+
+// ---------------------------------------------------------------- explore and merge by forces
+
+/// `cdpr merge` ranks and filters hand-made parts by `wfw` and `capacity` and writes their
+/// columns (JSON and CSV) when the parts carry them; a design with forces gets the columns from
+/// `cdpr explore` too; selecting by them without forces is refused at the option.
+#[test]
+fn explore_and_merge_by_wfw_and_capacity() {
+    let cand = |i: u64, wcw: f64, wfw: f64, capacity: &str| {
+        format!(
+            r#"{{"index":{i},"transmission":[[1,0],[0,1]],"global":{{"gdi":0.5,"gsi":0.5,"gsm":1.0,"wcw":{wcw},"wfw":{wfw},"capacity":{capacity}}}}}"#
+        )
+    };
+    let part = format!(
+        "[{}]",
+        [
+            cand(0, 1.0, 0.2, "3.0"),
+            cand(1, 0.9, 0.6, "1.0"),
+            cand(2, 0.8, 0.6, "2.0"),
+            cand(3, 0.7, 0.0, "null"),
+            cand(4, 0.5, 0.9, "0.5"),
+        ]
+        .join(",")
+    );
+    let order = |extra: &[&str]| -> Vec<u64> {
+        let (code, out, err) = cdpr(
+            &[&["merge", "-", "--top", "0"], extra].concat(),
+            part.as_bytes(),
+        );
+        assert_eq!((code, err.as_str()), (0, ""), "{extra:?}");
+        json(&out)
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c["index"].as_u64().unwrap())
+            .collect()
+    };
+    assert_eq!(order(&["--rank", "wfw"]), vec![4, 1, 2, 0, 3]);
+    assert_eq!(order(&["--rank", "capacity"]), vec![0, 2, 1, 4, 3]);
+    assert_eq!(order(&["--rank", "wcw", "--min-wfw", "0.6"]), vec![1, 2, 4]);
+    assert_eq!(
+        order(&["--rank", "wfw", "--min-capacity", "1"]),
+        vec![1, 2, 0]
+    );
+    assert_eq!(
+        order(&["--rank", "capacity", "--pareto", "wfw,capacity"]),
+        vec![0, 2, 4]
+    );
+    let (_, out, _) = cdpr(
+        &["merge", "-", "--rank", "wfw", "--top", "2"],
+        part.as_bytes(),
+    );
+    assert_eq!(
+        out,
+        format!(
+            "[\n  {},\n  {}\n]\n",
+            cand(4, 0.5, 0.9, "0.5"),
+            cand(1, 0.9, 0.6, "1.0")
+        )
+    );
+    let (_, csv, _) = cdpr(&["merge", "-", "--rank", "wfw", "--csv"], part.as_bytes());
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines[0], "index,gdi,gsi,gsm,wcw,wfw,capacity,transmission");
+    assert_eq!(lines[1], "4,0.5,0.5,1,0.5,0.9,0.5,10 01");
+    assert_eq!(lines[5], "3,0.5,0.5,1,0.7,0,,10 01");
+    // a WFW ratio outside [0, 1] is not explore's output
+    let bad = part.replace("\"wfw\":0.9", "\"wfw\":1.5");
+    assert_bad(&["merge", "-"], bad.as_bytes(), "PART.json");
+
+    // explore: without forces, selecting by them is refused at the option; with forces the
+    // columns are there (null until the grid evaluates them, numbers after)
+    let fig3a = preset_json("fig3a");
+    let small = ["explore", "-", "--actuators", "3", "--nx", "4", "--ny", "4"];
+    for (extra, name) in [
+        (
+            vec!["--rank", "wfw"],
+            "--rank: wfw needs the force analysis",
+        ),
+        (vec!["--rank", "gdi+capacity"], "--rank: capacity"),
+        (vec!["--min-capacity", "1"], "--min-capacity: capacity"),
+        (vec!["--pareto", "gdi,wfw"], "--pareto: wfw"),
+        (vec!["--min-wfw", "x"], "--min-wfw"),
+    ] {
+        assert_bad(&[&small[..], &extra].concat(), fig3a.as_bytes(), name);
+    }
+    let (code, out, _) = cdpr(&["merge", "-", "--rank", "wfw"], b"[]");
+    assert_eq!((code, out.as_str()), (0, "[]\n"));
+    let plain = cdpr(&small, fig3a.as_bytes()).1;
+    assert_bad(
+        &["merge", "-", "--rank", "capacity"],
+        plain.as_bytes(),
+        "--rank: capacity",
+    );
+    let loaded = with_forces(
+        &fig3a,
+        serde_json::json!({ "tension": { "min": 1.0, "max": 100.0 }, "load": { "force": [0.0, -20.0] } }),
+    );
+    let (code, out, err) = cdpr(
+        &[&small[..], &["--rank", "wfw"]].concat(),
+        loaded.as_bytes(),
+    );
+    assert_eq!((code, err.as_str()), (0, ""));
+    let list = json(&out);
+    assert_eq!(list.as_array().unwrap().len(), 20);
+    for c in list.as_array().unwrap() {
+        let g = c["global"].as_object().unwrap();
+        assert!(g.contains_key("wfw") && g.contains_key("capacity"), "{c}");
+        assert!(g["wfw"].is_null() || (0.0..=1.0).contains(&f(&g["wfw"])));
+    }
+    let (_, csv, _) = cdpr(&[&small[..], &["--csv"]].concat(), loaded.as_bytes());
+    assert!(csv.starts_with("index,gdi,gsi,gsm,wcw,wfw,capacity,transmission\n"));
+    // and without forces nothing changed
+    assert!(!plain.contains("wfw"));
+}
+
+/// The cable contacts at a pose, worked by hand on the unit square with the platform at its
+/// centre (h = 0.05):
+///
+/// - crossed cables (anchor (0, 0) to the platform's lower right corner (0.55, 0.45), (1, 0) to
+///   the lower left, (1, 1) to the upper left, (0, 1) to the upper right): cables 1 and 2 cross
+///   at (0.5, 0.409), 3 and 4 at the mirror image (0.5, 0.591); 1 and 4 (and 2 and 3) only on
+///   their lines' extensions; none enters the outline (each leaves its corner outwards);
+/// - the same with cable 2 on layer 1: only 3 and 4 are left;
+/// - cable 1 to the far corner (0.55, 0.55) runs along the diagonal through the middle of the
+///   platform: it crosses the platform; cable 3 comes to that corner from (1, 1), collinear but
+///   from the other side (no overlap: no interference). Turned a quarter turn, that corner is
+///   at (0.45, 0.55) and cable 1 leaves it outwards: no crossing; now cable 1, from (0, 0) to
+///   (0.45, 0.55), meets cable 4, from (0, 1) to (0.45, 0.45), at (0.409, 0.5); cable 2, from
+///   (1, 0) to (0.55, 0.55), and cable 3 would meet only beyond cable 2's end (at 1.09 of it);
+/// - a point platform with an anchor (0.25, 0.25) on cable 1's segment: a collinear overlap.
+#[test]
+fn pose_prints_interference_and_platform_crossing() {
+    let h = 0.05;
+    let contacts = |design: &str, args: &[&str]| {
+        let v = pose_json(args, design);
+        (v["interference"].clone(), v["platform_crossing"].clone())
+    };
+    let crossed = square("rigid", [[h, -h], [-h, -h], [-h, h], [h, h]]);
+    let (pairs, crossing) = contacts(&crossed, &["0.5", "0.5", "0"]);
+    assert_eq!(pairs, serde_json::json!([[1, 2], [3, 4]]));
+    assert_eq!(crossing, serde_json::json!([]));
+    let mut layered = json(&crossed);
+    layered["cables"][1]["layer"] = 1.into();
+    let (pairs, crossing) = contacts(&layered.to_string(), &["0.5", "0.5", "0"]);
+    assert_eq!(
+        (pairs, crossing),
+        (serde_json::json!([[3, 4]]), serde_json::json!([]))
+    );
+    let through = square("rigid", [[h, h], [h, -h], [h, h], [-h, h]]);
+    let (pairs, crossing) = contacts(&through, &["0.5", "0.5", "0"]);
+    assert_eq!(
+        (pairs, crossing),
+        (serde_json::json!([]), serde_json::json!([1]))
+    );
+    let (pairs, crossing) = contacts(&through, &["0.5", "0.5", "1.5707963267948966"]);
+    assert_eq!(
+        (pairs, crossing),
+        (serde_json::json!([[1, 4]]), serde_json::json!([]))
+    );
+    let mut point = json(&square("point", [[0.0; 2]; 4]));
+    point["cables"][1]["base"] = serde_json::json!([0.25, 0.25]);
+    let (pairs, crossing) = contacts(&point.to_string(), &["0.5", "0.5"]);
+    assert_eq!(
+        (pairs, crossing),
+        (serde_json::json!([[1, 2]]), serde_json::json!([]))
+    );
+    // the paper's point platform: every cable ends at the one platform point, none overlaps
+    let (pairs, crossing) = contacts(&preset_json("fig3a"), &["0.4", "0.6"]);
+    assert_eq!(
+        (pairs, crossing),
+        (serde_json::json!([]), serde_json::json!([]))
+    );
+}

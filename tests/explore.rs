@@ -195,6 +195,8 @@ fn per_pose_global(d: &Design) -> explore::Global {
         gsi: mean(1),
         gsm: mean(2),
         wcw: wcw as f64 / g.poses() as f64,
+        wfw: None,
+        capacity: None,
     }
 }
 
@@ -390,7 +392,7 @@ fn ranking_on_a_case_worked_by_hand() {
     );
     // a filter and top N
     let f = Filter {
-        min: [Some(0.5), None, None, None],
+        min: [Some(0.5), None, None, None, None, None],
     };
     let best: Vec<u64> = explore::select(all.clone(), &Rank::by(Index::Gsi), &f, Some(1))
         .iter()
@@ -406,15 +408,19 @@ fn rank_parsing() {
     assert_eq!(Rank::parse("gsi").unwrap(), Rank::by(Index::Gsi));
     assert_eq!(
         Rank::parse("gdi+wcw").unwrap().weights,
-        [1.0, 0.0, 0.0, 1.0]
+        [1.0, 0.0, 0.0, 1.0, 0.0, 0.0]
     );
     assert_eq!(
         Rank::parse("GDI=2, gsm=0.5").unwrap().weights,
-        [2.0, 0.0, 0.5, 0.0]
+        [2.0, 0.0, 0.5, 0.0, 0.0, 0.0]
     );
     for bad in ["", "speed", "gdi=x", "gdi=0", "gdi=inf"] {
         let e = Rank::parse(bad).unwrap_err().to_string();
-        assert!(e.starts_with("--rank:"), "{bad}: {e}");
+        // the core names no flag (the command line adds `--rank: `, see tests/cli.rs)
+        assert!(
+            !e.contains("--rank") && e.contains(": give gdi"),
+            "{bad}: {e}"
+        );
     }
 }
 
@@ -684,4 +690,29 @@ fn bench_explore_prints_its_figures() {
     assert_eq!(v[0]["candidates"], 966);
     assert_eq!(v[0]["threads"], 1);
     assert!(v[0]["total_seconds"].as_f64().unwrap() > 0.0);
+}
+
+/// Not a timed test (it asserts nothing about time): a benchmark that prints the explorer's
+/// time on one thread for rigid8p's cables (4 actuators, 64 x 64, 1,701 candidates) and for
+/// fig3a's. Run it with
+/// `cargo test --release --test explore -- --ignored --nocapture explorer_benchmark`.
+#[test]
+#[ignore]
+fn explorer_benchmark() {
+    for (id, d) in [
+        ("rigid8p", presets::rigid_parallelogram()),
+        ("fig3a", presets::fig3a()),
+    ] {
+        let d = with_grid(d, 64);
+        let mut best = f64::INFINITY;
+        let mut n = 0;
+        for _ in 0..3 {
+            let t = std::time::Instant::now();
+            let ex = Explorer::new(&d, &Options::new(4)).unwrap();
+            n = ex.evaluate_range(0..ex.count()).len();
+            best = best.min(t.elapsed().as_secs_f64());
+        }
+        assert_eq!(n, 1701);
+        println!("explorer {id}: 1701 candidates on 64 x 64, one thread: {best:.3} s");
+    }
 }

@@ -320,6 +320,8 @@ pub fn axis_label(i: Index) -> &'static str {
         Index::Gsi => "GSI (mean 1/κ(K))",
         Index::Gsm => "GSM (mean M, N/m)",
         Index::Wcw => "WCW ratio",
+        Index::Wfw => "WFW ratio",
+        Index::Capacity => "capacity margin (mean, N)",
     }
 }
 
