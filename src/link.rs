@@ -1,14 +1,17 @@
 //! Share links: the whole state of the page (a design and how it is viewed) in a URL fragment.
 //!
-//! Entry points: [`encode`] gives the fragment text `v1.<base64url>`, [`decode`] reads one back
-//! (with or without the leading `#`, or a whole URL) and validates the design with
-//! [`Design::validate`]. [`LinkState`] and [`View`] are what a link holds.
+//! Entry points: [`encode`] gives the fragment text `v1.<base64url>` or `v2.<base64url>`,
+//! [`decode`] reads one back (with or without the leading `#`, or a whole URL) and validates
+//! the design with [`Design::validate`]. [`LinkState`] and [`View`] are what a link holds.
 //!
 //! # Versions
 //!
 //! The text before the first `.` names the format. Each version has its own decoder module
-//! (`v1` today) that is never changed once links of it exist, so a v1 link keeps opening after
-//! a v2 is added: [`decode`] dispatches on the prefix, [`encode`] writes the newest.
+//! (`v1`, `v2`) whose format is never changed once links of it exist, so a v1 link keeps
+//! opening after v2 was added: [`decode`] dispatches on the prefix. [`encode`] writes v1 when
+//! the state's designs use none of the fields v1 cannot hold (layers, orientation range,
+//! forces), else v2: the links of existing designs stay exactly what they were (and keep
+//! opening in a page that reads v1 only), and no design pays for fields it does not use.
 //!
 //! # Format v1
 //!
@@ -29,6 +32,23 @@
 //!   map, [`MapKind::ALL`] order), 2 compare preset id, 3 compare design, 4 pose (x, y), 5 phi,
 //!   6 embed flags (bit 0 embed, 1 editors, 2 editable). A default view writes no records.
 //!
+//! # Format v2
+//!
+//! `v2.` then the same blob as v1 (mode byte, body; the same numbers, varints and view
+//! records), except that every design (the edited one, and a compare design in record 3) is
+//! the v1 design followed by an extension:
+//!
+//! - a flags byte: bit 0 layers, 1 `phi_range`, 2 `nphi`, 3 `forces`;
+//! - [k layers (varints)], [phi_range lo, hi], [nphi (varint)], [forces];
+//! - forces: a flags byte (bit 0 `tension.min` is a list, 1 `tension.max` is a list, 2 a load
+//!   force other than +0, 3 `load.at`, 4 `load.moment`, 5 a tolerance force other than +0,
+//!   6 `tolerance.moment`), then `tension.min` and `tension.max` (one number, or a count and the
+//!   numbers), [load force x, y], [at x, y], [moment], [tolerance force x, y], [tolerance
+//!   moment].
+//!
+//! Unknown flag bits are refused ("uses features this version does not know"), as in v1. A
+//! design without the new fields costs one byte more in v2 than in v1 (the extension's flags).
+//!
 //! # Hostile input
 //!
 //! [`decode`] never panics and never allocates more than a few tens of kilobytes: the text, the
@@ -46,8 +66,8 @@ pub const MAX_LINK_CHARS: usize = 32 * 1024;
 pub const MAX_BODY_BYTES: usize = 64 * 1024;
 /// Longest compare preset id, in bytes.
 pub const MAX_PRESET_ID: usize = 32;
-/// The version [`encode`] writes.
-pub const CURRENT_VERSION: &str = "v1";
+/// The newest version [`encode`] writes (it writes v1 for designs that v1 can hold).
+pub const CURRENT_VERSION: &str = "v2";
 
 /// Everything a link restores: the design and how it is viewed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -120,9 +140,19 @@ impl LinkState {
     }
 }
 
-/// The fragment text (without `#`) for a state, in the newest format.
+/// The fragment text (without `#`) for a state: v1 when its designs use nothing that v1
+/// cannot hold (so links of such designs stay exactly as they were, and open in older pages),
+/// else v2.
 pub fn encode(state: &LinkState) -> String {
-    v1::encode(state)
+    let compare_needs = match &state.view.compare {
+        Some(Compare::Design(d)) => v2::needs(d),
+        _ => false,
+    };
+    if v2::needs(&state.design) || compare_needs {
+        v2::encode(state)
+    } else {
+        v1::encode(state)
+    }
 }
 
 /// Reads a link: the fragment text with or without its `#`, or a whole URL. The design (and a
@@ -146,10 +176,11 @@ pub fn decode(text: &str) -> Result<LinkState> {
     };
     match version {
         "v1" => v1::decode(payload),
+        "v2" => v2::decode(payload),
         v if v.len() <= 8 && v.starts_with('v') && v[1..].bytes().all(|b| b.is_ascii_digit()) => {
             Err(Error::Parse(format!(
-                "link: it is a {v} link, newer than this version of the tool (it reads v1): \
-                 reload the page to update the tool, or ask the sender for a v1 link"
+                "link: it is a {v} link, newer than this version of the tool (it reads v1 and \
+                 v2): reload the page to update the tool, or ask the sender for a v2 link"
             )))
         }
         _ => Err(link_error(
@@ -162,7 +193,9 @@ fn link_error(what: String) -> Error {
     Error::Parse(format!("link: {what} — ask the sender for a new link"))
 }
 
-/// The v1 format. Frozen: change it only by adding a `v2` module beside it.
+/// The v1 format. Frozen: change it only by adding a module beside it. v2 is v1 with an
+/// extension after each design, and uses this module's pieces (numbers, varints, the view
+/// records, the packing), which are therefore frozen for both.
 mod v1 {
     use super::*;
     use base64::Engine as _;
@@ -191,10 +224,10 @@ mod v1 {
         1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14,
     ];
 
-    struct Writer(Vec<u8>);
+    pub(super) struct Writer(pub(super) Vec<u8>);
 
     impl Writer {
-        fn varint(&mut self, mut v: u64) {
+        pub(super) fn varint(&mut self, mut v: u64) {
             while v >= 0x80 {
                 self.0.push((v as u8) | 0x80);
                 v >>= 7;
@@ -202,7 +235,7 @@ mod v1 {
             self.0.push(v as u8);
         }
 
-        fn number(&mut self, v: f64) {
+        pub(super) fn number(&mut self, v: f64) {
             const LIMIT: f64 = (1u64 << 53) as f64;
             for (e, p) in POW10.iter().enumerate() {
                 let scaled = (v * p).round();
@@ -248,7 +281,7 @@ mod v1 {
         }
     }
 
-    fn write_design(w: &mut Writer, d: &Design) {
+    pub(super) fn write_design(w: &mut Writer, d: &Design) {
         let k = d.cables.len();
         let m = d.transmission.len();
         let has_platform = d.cables.iter().any(|c| c.platform.is_some());
@@ -316,7 +349,8 @@ mod v1 {
         }
     }
 
-    fn write_view(w: &mut Writer, v: &View) {
+    /// The view records; a compare design is written by `design` (the version's own).
+    pub(super) fn write_view(w: &mut Writer, v: &View, design: fn(&mut Writer, &Design)) {
         let default = View::default();
         if v.maps != default.maps {
             let mut p = Writer(Vec::new());
@@ -331,7 +365,7 @@ mod v1 {
             Some(Compare::Preset(id)) => w.record(T_COMPARE_PRESET, &Writer(id.as_bytes().into())),
             Some(Compare::Design(d)) => {
                 let mut p = Writer(Vec::new());
-                write_design(&mut p, d);
+                design(&mut p, d);
                 w.record(T_COMPARE_DESIGN, &p);
             }
         }
@@ -356,36 +390,42 @@ mod v1 {
     pub fn encode(state: &LinkState) -> String {
         let mut body = Writer(Vec::new());
         write_design(&mut body, &state.design);
-        write_view(&mut body, &state.view);
-        let deflated = miniz_oxide::deflate::compress_to_vec(&body.0, 10);
-        let mut blob = Vec::with_capacity(1 + body.0.len());
-        if deflated.len() < body.0.len() {
+        write_view(&mut body, &state.view, write_design);
+        pack("v1", &body.0)
+    }
+
+    /// `version.` and the blob of a body: the mode byte (stored or raw deflate, whichever is
+    /// shorter) and the body, base64url without padding.
+    pub(super) fn pack(version: &str, body: &[u8]) -> String {
+        let deflated = miniz_oxide::deflate::compress_to_vec(body, 10);
+        let mut blob = Vec::with_capacity(1 + body.len());
+        if deflated.len() < body.len() {
             blob.push(MODE_DEFLATE);
             blob.extend_from_slice(&deflated);
         } else {
             blob.push(MODE_STORED);
-            blob.extend_from_slice(&body.0);
+            blob.extend_from_slice(body);
         }
-        format!("v1.{}", B64.encode(&blob))
+        format!("{version}.{}", B64.encode(&blob))
     }
 
-    struct Reader<'a> {
-        data: &'a [u8],
-        pos: usize,
+    pub(super) struct Reader<'a> {
+        pub(super) data: &'a [u8],
+        pub(super) pos: usize,
     }
 
-    type R<T> = std::result::Result<T, String>;
+    pub(super) type R<T> = std::result::Result<T, String>;
 
     const CUT: &str = "it ends too early (was it cut short?)";
 
     impl<'a> Reader<'a> {
-        fn byte(&mut self) -> R<u8> {
+        pub(super) fn byte(&mut self) -> R<u8> {
             let b = *self.data.get(self.pos).ok_or(CUT)?;
             self.pos += 1;
             Ok(b)
         }
 
-        fn varint(&mut self) -> R<u64> {
+        pub(super) fn varint(&mut self) -> R<u64> {
             let mut v = 0u64;
             for shift in (0..64).step_by(7) {
                 let b = self.byte()?;
@@ -402,7 +442,7 @@ mod v1 {
         }
 
         /// A count, checked against `cap` before anything is allocated for it.
-        fn count(&mut self, what: &str, cap: usize) -> R<usize> {
+        pub(super) fn count(&mut self, what: &str, cap: usize) -> R<usize> {
             let v = self.varint()?;
             if v > cap as u64 {
                 return Err(format!("it has {v} {what}, more than the cap of {cap}"));
@@ -417,7 +457,7 @@ mod v1 {
             Ok(s)
         }
 
-        fn number(&mut self) -> R<f64> {
+        pub(super) fn number(&mut self) -> R<f64> {
             let z = self.varint()?;
             let e = z & 15;
             if e == RAW {
@@ -445,12 +485,12 @@ mod v1 {
             String::from_utf8(b.to_vec()).map_err(|_| format!("its {what} is not valid UTF-8"))
         }
 
-        fn done(&self) -> bool {
+        pub(super) fn done(&self) -> bool {
             self.pos >= self.data.len()
         }
     }
 
-    fn read_design(r: &mut Reader<'_>) -> R<Design> {
+    pub(super) fn read_design(r: &mut Reader<'_>) -> R<Design> {
         let flags = r.byte()?;
         if flags & !F_KNOWN != 0 {
             return Err("its design uses features this version does not know".into());
@@ -527,14 +567,18 @@ mod v1 {
         })
     }
 
-    fn check_number(what: &str, v: f64, cap: f64) -> R<()> {
+    pub(super) fn check_number(what: &str, v: f64, cap: f64) -> R<()> {
         if !v.is_finite() || v.abs() > cap {
             return Err(format!("its {what} is not a usable number"));
         }
         Ok(())
     }
 
-    fn read_view(r: &mut Reader<'_>) -> R<View> {
+    /// The view records; a compare design is read by `design` (the version's own).
+    pub(super) fn read_view(
+        r: &mut Reader<'_>,
+        design: fn(&mut Reader<'_>) -> R<Design>,
+    ) -> R<View> {
         let mut view = View::default();
         while !r.done() {
             let tag = r.varint()?;
@@ -568,7 +612,7 @@ mod v1 {
                     ));
                 }
                 T_COMPARE_DESIGN => {
-                    let d = read_design(&mut p)?;
+                    let d = design(&mut p)?;
                     if !p.done() {
                         return Err("its compare design has trailing bytes".into());
                     }
@@ -602,24 +646,24 @@ mod v1 {
         Ok(view)
     }
 
-    pub fn decode(payload: &str) -> Result<LinkState> {
+    /// The body of a link's payload (after `version.`), inflated and capped.
+    pub(super) fn unpack(payload: &str) -> Result<Vec<u8>> {
         let blob = B64
             .decode(payload)
             .map_err(|_| link_error("it holds characters that are not base64url".into()))?;
         let Some((&mode, data)) = blob.split_first() else {
             return Err(link_error("it is empty".into()));
         };
-        let inflated;
-        let body: &[u8] = match mode {
-            MODE_STORED => data,
+        let body = match mode {
+            MODE_STORED => data.to_vec(),
             MODE_DEFLATE => {
-                inflated = miniz_oxide::inflate::decompress_to_vec_with_limit(data, MAX_BODY_BYTES)
-                    .map_err(|_| {
+                miniz_oxide::inflate::decompress_to_vec_with_limit(data, MAX_BODY_BYTES).map_err(
+                    |_| {
                         link_error(format!(
                             "its compressed data is damaged or expands past {MAX_BODY_BYTES} bytes"
                         ))
-                    })?;
-                &inflated
+                    },
+                )?
             }
             _ => return Err(link_error("its storage mode is unknown".into())),
         };
@@ -628,14 +672,219 @@ mod v1 {
                 "it holds more than {MAX_BODY_BYTES} bytes"
             )));
         }
+        Ok(body)
+    }
+
+    pub fn decode(payload: &str) -> Result<LinkState> {
+        read_state(&unpack(payload)?, read_design)
+    }
+
+    /// A body: the design (read by `design`), validated, then the view records.
+    pub(super) fn read_state(
+        body: &[u8],
+        design: fn(&mut Reader<'_>) -> R<Design>,
+    ) -> Result<LinkState> {
         let mut r = Reader { data: body, pos: 0 };
-        let design = read_design(&mut r).map_err(link_error)?;
-        design.validate().map_err(|e| {
+        let d = design(&mut r).map_err(link_error)?;
+        d.validate().map_err(|e| {
             link_error(format!(
                 "the design in it is not valid ({e}); it cannot be opened"
             ))
         })?;
-        let view = read_view(&mut r).map_err(link_error)?;
-        Ok(LinkState { design, view })
+        let view = read_view(&mut r, design).map_err(link_error)?;
+        Ok(LinkState { design: d, view })
+    }
+}
+
+/// The v2 format: v1's body with an extension after each design (the edited one and a compare
+/// design) for the fields added with the force analysis and rigid-platform work. Frozen once
+/// links of it exist: change it only by adding a `v3` module beside it.
+mod v2 {
+    use super::v1::{self, R, Reader, Writer};
+    use super::*;
+    use crate::design::{Forces, Load, PerActuator, TensionBounds, Tolerance};
+
+    // extension flags
+    const X_LAYERS: u8 = 1;
+    const X_PHI_RANGE: u8 = 2;
+    const X_NPHI: u8 = 4;
+    const X_FORCES: u8 = 8;
+    const X_KNOWN: u8 = 15;
+
+    // forces flags
+    const F_MIN_LIST: u8 = 1;
+    const F_MAX_LIST: u8 = 2;
+    const F_LOAD_FORCE: u8 = 4;
+    const F_LOAD_AT: u8 = 8;
+    const F_LOAD_MOMENT: u8 = 16;
+    const F_TOL_FORCE: u8 = 32;
+    const F_TOL_MOMENT: u8 = 64;
+    const F_KNOWN: u8 = 127;
+
+    /// Whether `d` uses a field that v1 cannot hold.
+    pub fn needs(d: &Design) -> bool {
+        d.cables.iter().any(|c| c.layer != 0)
+            || d.workspace.phi_range.is_some()
+            || d.workspace.nphi.is_some()
+            || d.forces.is_some()
+    }
+
+    pub fn encode(state: &LinkState) -> String {
+        let mut body = Writer(Vec::new());
+        write_design(&mut body, &state.design);
+        v1::write_view(&mut body, &state.view, write_design);
+        v1::pack("v2", &body.0)
+    }
+
+    pub fn decode(payload: &str) -> Result<LinkState> {
+        v1::read_state(&v1::unpack(payload)?, read_design)
+    }
+
+    /// Bit-exact "is not +0.0 and +0.0" (so that -0.0 survives).
+    fn nonzero2(v: [f64; 2]) -> bool {
+        v[0].to_bits() != 0 || v[1].to_bits() != 0
+    }
+
+    fn write_design(w: &mut Writer, d: &Design) {
+        v1::write_design(w, d);
+        let ws = &d.workspace;
+        let layers = d.cables.iter().any(|c| c.layer != 0);
+        let flags = (layers as u8 * X_LAYERS)
+            | (ws.phi_range.is_some() as u8 * X_PHI_RANGE)
+            | (ws.nphi.is_some() as u8 * X_NPHI)
+            | (d.forces.is_some() as u8 * X_FORCES);
+        w.0.push(flags);
+        if layers {
+            for c in &d.cables {
+                w.varint(c.layer as u64);
+            }
+        }
+        if let Some([lo, hi]) = ws.phi_range {
+            w.number(lo);
+            w.number(hi);
+        }
+        if let Some(n) = ws.nphi {
+            w.varint(n as u64);
+        }
+        if let Some(f) = &d.forces {
+            write_forces(w, f);
+        }
+    }
+
+    fn write_per_actuator(w: &mut Writer, v: &PerActuator) {
+        match v {
+            PerActuator::Uniform(x) => w.number(*x),
+            PerActuator::List(xs) => {
+                w.varint(xs.len() as u64);
+                for x in xs {
+                    w.number(*x);
+                }
+            }
+        }
+    }
+
+    fn write_forces(w: &mut Writer, f: &Forces) {
+        let (t, l, tol) = (&f.tension, &f.load, &f.tolerance);
+        let flags = (matches!(t.min, PerActuator::List(_)) as u8 * F_MIN_LIST)
+            | (matches!(t.max, PerActuator::List(_)) as u8 * F_MAX_LIST)
+            | (nonzero2(l.force) as u8 * F_LOAD_FORCE)
+            | (l.at.is_some() as u8 * F_LOAD_AT)
+            | (l.moment.is_some() as u8 * F_LOAD_MOMENT)
+            | (nonzero2(tol.force) as u8 * F_TOL_FORCE)
+            | (tol.moment.is_some() as u8 * F_TOL_MOMENT);
+        w.0.push(flags);
+        write_per_actuator(w, &t.min);
+        write_per_actuator(w, &t.max);
+        let force = Some(l.force).filter(|&v| nonzero2(v));
+        let tol_force = Some(tol.force).filter(|&v| nonzero2(v));
+        for [a, b] in [force, l.at].into_iter().flatten() {
+            w.number(a);
+            w.number(b);
+        }
+        if let Some(m) = l.moment {
+            w.number(m);
+        }
+        if let Some([a, b]) = tol_force {
+            w.number(a);
+            w.number(b);
+        }
+        if let Some(m) = tol.moment {
+            w.number(m);
+        }
+    }
+
+    fn read_design(r: &mut Reader<'_>) -> R<Design> {
+        let mut d = v1::read_design(r)?;
+        let flags = r.byte()?;
+        if flags & !X_KNOWN != 0 {
+            return Err("its design uses features this version does not know".into());
+        }
+        if flags & X_LAYERS != 0 {
+            for c in &mut d.cables {
+                let v = r.varint()?;
+                c.layer = u32::try_from(v).map_err(|_| format!("it has a layer of {v}"))?;
+            }
+        }
+        if flags & X_PHI_RANGE != 0 {
+            d.workspace.phi_range = Some([r.number()?, r.number()?]);
+        }
+        if flags & X_NPHI != 0 {
+            d.workspace.nphi = Some(r.count("orientations", limits::MAX_GRID_POSES)?);
+        }
+        if flags & X_FORCES != 0 {
+            d.forces = Some(read_forces(r)?);
+        }
+        Ok(d)
+    }
+
+    fn read_per_actuator(r: &mut Reader<'_>, list: bool, what: &str) -> R<PerActuator> {
+        if !list {
+            return Ok(PerActuator::Uniform(r.number()?));
+        }
+        let n = r.count(what, limits::MAX_ACTUATORS)?;
+        let mut xs = Vec::with_capacity(n);
+        for _ in 0..n {
+            xs.push(r.number()?);
+        }
+        Ok(PerActuator::List(xs))
+    }
+
+    /// Two numbers if `flag` is set in `flags`.
+    fn read_pair(r: &mut Reader<'_>, flags: u8, flag: u8) -> R<Option<[f64; 2]>> {
+        if flags & flag == 0 {
+            return Ok(None);
+        }
+        Ok(Some([r.number()?, r.number()?]))
+    }
+
+    /// A number if `flag` is set in `flags`.
+    fn read_one(r: &mut Reader<'_>, flags: u8, flag: u8) -> R<Option<f64>> {
+        if flags & flag == 0 {
+            return Ok(None);
+        }
+        Ok(Some(r.number()?))
+    }
+
+    /// The forces section; its values are checked by [`Design::validate`] afterwards.
+    fn read_forces(r: &mut Reader<'_>) -> R<Forces> {
+        let flags = r.byte()?;
+        if flags & !F_KNOWN != 0 {
+            return Err("its forces use features this version does not know".into());
+        }
+        let min = read_per_actuator(r, flags & F_MIN_LIST != 0, "minimum tensions")?;
+        let max = read_per_actuator(r, flags & F_MAX_LIST != 0, "maximum tensions")?;
+        let force = read_pair(r, flags, F_LOAD_FORCE)?.unwrap_or_default();
+        let at = read_pair(r, flags, F_LOAD_AT)?;
+        let moment = read_one(r, flags, F_LOAD_MOMENT)?;
+        let tol_force = read_pair(r, flags, F_TOL_FORCE)?.unwrap_or_default();
+        let tol_moment = read_one(r, flags, F_TOL_MOMENT)?;
+        Ok(Forces {
+            tension: TensionBounds { min, max },
+            load: Load { force, at, moment },
+            tolerance: Tolerance {
+                force: tol_force,
+                moment: tol_moment,
+            },
+        })
     }
 }

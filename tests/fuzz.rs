@@ -2,11 +2,14 @@
 //! file parser. A deterministic mutation loop (xorshift, fixed seed) over a corpus of the
 //! presets' links and design files: bit flips, byte insertions, deletions, duplications,
 //! truncations, splices between inputs and "interesting" numbers and tokens. Link mutations are
-//! made both on the text and on the decoded body (re-packed stored or deflated), so that they
-//! reach the binary reader behind the base64 and the compression.
+//! made both on the text and on the decoded body (re-packed stored or deflated, under its own
+//! version or now and then the other one), so that they reach the binary reader behind the
+//! base64 and the compression. The corpus holds v1 links (the presets) and v2 links (designs
+//! with a forces section, layers and an orientation range), and design files with them.
 //!
 //! Checked on every input: no panic; an accepted input gives a design that passes
-//! `validate`, that compiles into a `Robot` and evaluates at a pose without panicking, and that
+//! `validate`, that compiles into a `Robot` and an `Interference` and evaluates at a pose
+//! (and at the ends of its orientation range) without panicking, and that
 //! round-trips (link -> state -> link -> same state; JSON -> design -> JSON -> same design).
 //!
 //! Cases per target: `CDPR_FUZZ_CASES` (default 20,000 so that CI stays fast). For a long run:
@@ -17,6 +20,8 @@
 
 use base64::Engine as _;
 use base64::engine::general_purpose::URL_SAFE_NO_PAD as B64;
+use cdpr::design::{Forces, Load, PerActuator, TensionBounds, Tolerance};
+use cdpr::interference::{Interference, Report};
 use cdpr::link::{self, Compare, Embed, LinkState, View};
 use cdpr::{Design, MapKind, Robot, presets};
 use std::time::Instant;
@@ -110,17 +115,77 @@ fn check_design(d: &Design) {
     let (x, y) = (0.5 * (w.x[0] + w.x[1]), 0.5 * (w.y[0] + w.y[1]));
     let _ = robot.indices_at(x, y, w.phi);
     let _ = robot.analyse(x, y, w.phi);
+    let contacts = Interference::new(d).expect("accepted design has no interference model");
+    let mut report = Report::new();
+    let ends = w.phi_range.unwrap_or([w.phi, w.phi]);
+    for phi in [w.phi, ends[0], ends[1]] {
+        contacts.at(x, y, phi, &mut report);
+        assert_eq!(contacts.free_at(x, y, phi), report.is_free());
+        let _ = contacts.pairs(w.x[0], w.y[1], phi);
+    }
+}
+
+/// Designs with every field link v1 cannot hold: a payload on fig3b (one bound for all,
+/// a load, a tolerance box), rigid8p with per-actuator bounds, a load off its reference
+/// point, moments and layers, and rigid4x on two layers with an orientation range.
+fn v2_designs() -> Vec<Design> {
+    let mut payload = presets::fig3b();
+    payload.forces = Some(Forces {
+        tension: TensionBounds {
+            min: PerActuator::Uniform(5.0),
+            max: PerActuator::Uniform(80.0),
+        },
+        load: Load {
+            force: [0.0, -49.05],
+            at: None,
+            moment: None,
+        },
+        tolerance: Tolerance {
+            force: [2.0, 2.0],
+            moment: None,
+        },
+    });
+    let mut rigid = presets::rigid_parallelogram();
+    rigid.forces = Some(Forces {
+        tension: TensionBounds {
+            min: PerActuator::List(vec![5.0, 4.0, 2.5, 0.0]),
+            max: PerActuator::List(vec![50.0, 60.0, 50.0, 40.0]),
+        },
+        load: Load {
+            force: [1.5, -49.05],
+            at: Some([0.04, -0.01]),
+            moment: Some(-0.25),
+        },
+        tolerance: Tolerance {
+            force: [2.0, 0.5],
+            moment: Some(0.5),
+        },
+    });
+    rigid.cables[1].layer = 2;
+    let mut layered = presets::rigid_traditional();
+    layered.cables[0].layer = 1;
+    layered.cables[2].layer = 1;
+    layered.workspace.phi_range = Some([-0.5, 0.5]);
+    layered.workspace.nphi = Some(21);
+    vec![payload, rigid, layered]
 }
 
 fn link_corpus() -> Vec<LinkState> {
     let mut out = Vec::new();
-    for p in presets::all() {
-        out.push(LinkState::of(p.design.clone()));
+    let designs = presets::all().into_iter().map(|p| p.design);
+    for (i, design) in designs.chain(v2_designs()).enumerate() {
+        // compare with a preset, or with a design of v2
+        let compare = if i % 2 == 0 {
+            presets::fig4a()
+        } else {
+            v2_designs()[i % 3].clone()
+        };
+        out.push(LinkState::of(design.clone()));
         out.push(LinkState {
-            design: p.design.clone(),
+            design,
             view: View {
                 maps: vec![MapKind::StiffnessIndex, MapKind::WrenchClosure],
-                compare: Some(Compare::Design(Box::new(presets::fig4a()))),
+                compare: Some(Compare::Design(Box::new(compare))),
                 pose: Some([0.3, 0.6]),
                 phi: Some(0.2),
                 embed: Embed {
@@ -135,7 +200,7 @@ fn link_corpus() -> Vec<LinkState> {
 }
 
 fn body_of(text: &str) -> Vec<u8> {
-    let blob = B64.decode(text.trim_start_matches("v1.")).unwrap();
+    let blob = B64.decode(text.split_once('.').unwrap().1).unwrap();
     match blob[0] {
         0 => blob[1..].to_vec(),
         _ => miniz_oxide::inflate::decompress_to_vec(&blob[1..]).unwrap(),
@@ -148,9 +213,11 @@ fn fuzz_link_decoder() {
     let corpus = link_corpus();
     let texts: Vec<String> = corpus.iter().map(link::encode).collect();
     let bodies: Vec<Vec<u8>> = texts.iter().map(|t| body_of(t)).collect();
+    let versions: Vec<&str> = texts.iter().map(|t| t.split_once('.').unwrap().0).collect();
+    assert!(versions.contains(&"v1") && versions.contains(&"v2"));
     let tokens: [&[u8]; 6] = [b"v1.", b"#", b"v2.", b"AAAA", b"_-_-", b"=="];
     let mut rng = Rng(0x5eed_1234_abcd_0001);
-    let (mut accepted, mut refused) = (0u64, 0u64);
+    let (mut accepted, mut refused, mut accepted_v2) = (0u64, 0u64, 0u64);
     let start = Instant::now();
     for case in 0..n {
         let pick = rng.below(texts.len());
@@ -180,7 +247,12 @@ fn fuzz_link_decoder() {
                     blob[i] ^= 1 << rng.below(8);
                 }
             }
-            format!("v1.{}", B64.encode(blob))
+            // its own version, or one time in eight the other one
+            let version = match (versions[pick], rng.below(8) == 0) {
+                ("v1", true) | ("v2", false) => "v2",
+                _ => "v1",
+            };
+            format!("{version}.{}", B64.encode(blob))
         };
         let result = std::panic::catch_unwind(|| match link::decode(&input) {
             Ok(state) => {
@@ -200,20 +272,23 @@ fn fuzz_link_decoder() {
             }
         });
         match result {
-            Ok(true) => accepted += 1,
+            Ok(true) => {
+                accepted += 1;
+                accepted_v2 += input.contains("v2.") as u64;
+            }
             Ok(false) => refused += 1,
             Err(_) => panic!("case {case}: decoder panicked on {input:?}"),
         }
     }
     println!(
-        "fuzz link decoder: {n} inputs in {:.2} s, {accepted} accepted, {refused} refused, \
-         0 panics",
+        "fuzz link decoder: {n} inputs in {:.2} s, {accepted} accepted ({accepted_v2} of v2), \
+         {refused} refused, 0 panics",
         start.elapsed().as_secs_f64()
     );
     assert_eq!(accepted + refused, n);
-    // the corpus mutates into both valid and invalid links
+    // the corpus mutates into both valid and invalid links, of both versions
     if n >= 1000 {
-        assert!(accepted > 0 && refused > 0);
+        assert!(accepted > 0 && refused > 0 && accepted_v2 > 0);
     }
 }
 
@@ -312,12 +387,47 @@ fn mutate_value(rng: &mut Rng, v: &mut serde_json::Value) {
     }
 }
 
+/// Tokens spliced into design files: extreme numbers, wrong types, the new fields.
+const DESIGN_TOKENS: [&[u8]; 30] = [
+    b",\"layer\":1",
+    b",\"layer\":65",
+    b",\"phi_range\":[-0.5,0.5],\"nphi\":3",
+    b",\"nphi\":1000000",
+    b",\"forces\":{\"tension\":{\"min\":1,\"max\":2}}",
+    b"\"load\":{\"force\":[0,-10],\"at\":[0.1,0],\"moment\":1}",
+    b"\"tolerance\":{\"force\":[-1,1]}",
+    b"\"min\":[1,2,3]",
+    b"1e308",
+    b"-1e308",
+    b"1e999",
+    b"NaN",
+    b"-0",
+    b"0.0",
+    b"4294967297",
+    b"18446744073709551616",
+    b"null",
+    b"true",
+    b"[]",
+    b"{}",
+    b"\"\"",
+    b"[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[",
+    b"\"rigid\"",
+    b"\"platform\":[0.1,0.2]",
+    b",\"name\":\"x\"",
+    b",\"characteristic_length\":0",
+    b"\"nx\":2048,\"ny\":2048",
+    b"\\u0000",
+    b"\xf0\x9f\x92\xa9",
+    b"\"\\ud800\"",
+];
+
 #[test]
 fn fuzz_design_parser() {
     let n = cases();
     let mut corpus: Vec<Vec<u8>> = presets::all()
         .iter()
         .map(|p| p.design.to_json().into_bytes())
+        .chain(v2_designs().iter().map(|d| d.to_json().into_bytes()))
         .collect();
     // compact forms and the short spellings (single E S, omitted platform points)
     corpus.extend(
@@ -331,30 +441,7 @@ fn fuzz_design_parser() {
         "workspace":{"x":[0,1],"y":[0,1],"nx":5,"ny":5}}"#
             .to_vec(),
     );
-    let tokens: [&[u8]; 22] = [
-        b"1e308",
-        b"-1e308",
-        b"1e999",
-        b"NaN",
-        b"-0",
-        b"0.0",
-        b"4294967297",
-        b"18446744073709551616",
-        b"null",
-        b"true",
-        b"[]",
-        b"{}",
-        b"\"\"",
-        b"[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[",
-        b"\"rigid\"",
-        b"\"platform\":[0.1,0.2]",
-        b",\"name\":\"x\"",
-        b",\"characteristic_length\":0",
-        b"\"nx\":2048,\"ny\":2048",
-        b"\\u0000",
-        b"\xf0\x9f\x92\xa9",
-        b"\"\\ud800\"",
-    ];
+    let tokens = DESIGN_TOKENS;
     let mut rng = Rng(0x5eed_5678_ef01_0002);
     let (mut accepted, mut refused) = (0u64, 0u64);
     let start = Instant::now();

@@ -1,11 +1,12 @@
-//! Share links: round trips (every preset, random designs), the frozen v1 format, version
-//! dispatch and hostile input.
+//! Share links: round trips (every preset, random designs), the frozen v1 and v2 formats,
+//! version dispatch and hostile input.
 // native only: proptest and the bitmap backend do not build for wasm32, and `wasm-pack test`
 // builds every file in tests/ for the browser
 #![cfg(not(target_arch = "wasm32"))]
 
 use base64::Engine as _;
 use base64::engine::general_purpose::URL_SAFE_NO_PAD as B64;
+use cdpr::design::{Forces, Load, PerActuator, TensionBounds, Tolerance};
 use cdpr::link::{self, Compare, Embed, LinkState, View};
 use cdpr::{AxialStiffness, Cable, Design, MapKind, Platform, Workspace, presets};
 use proptest::prelude::*;
@@ -24,6 +25,27 @@ fn full_view() -> View {
     }
 }
 
+/// Whether a design uses a field that only link v2 holds.
+fn needs_v2(d: &Design) -> bool {
+    d.forces.is_some()
+        || d.cables.iter().any(|c| c.layer != 0)
+        || d.workspace.phi_range.is_some()
+        || d.workspace.nphi.is_some()
+}
+
+/// The version a link of `state` must have: v1 unless a design in it needs v2.
+fn version_of(state: &LinkState) -> &'static str {
+    let compare = match &state.view.compare {
+        Some(Compare::Design(d)) => needs_v2(d),
+        _ => false,
+    };
+    if needs_v2(&state.design) || compare {
+        "v2."
+    } else {
+        "v1."
+    }
+}
+
 #[test]
 fn every_preset_round_trips_and_stays_under_300_characters() {
     for p in presets::all() {
@@ -34,7 +56,7 @@ fn every_preset_round_trips_and_stays_under_300_characters() {
             };
             let text = link::encode(&state);
             println!("{:8} {} characters: #{text}", p.id, text.len() + 1);
-            assert!(text.starts_with("v1."), "{text}");
+            assert!(text.starts_with(version_of(&state)), "{text}");
             // the `#` counts too
             assert!(
                 text.len() + 1 < 300,
@@ -93,8 +115,9 @@ fn the_encoder_still_writes_the_frozen_text() {
 
 #[test]
 fn newer_and_unknown_versions_say_so() {
-    let e = link::decode("#v2.AAAA").unwrap_err().to_string();
-    assert!(e.contains("v2 link") && e.contains("newer"), "{e}");
+    // (v2 became a version this tool reads: v3 is the newer one now)
+    let e = link::decode("#v3.AAAA").unwrap_err().to_string();
+    assert!(e.contains("v3 link") && e.contains("newer"), "{e}");
     for bad in ["", "#", "hello", "x1.AAAA", "#v1", "v.AA"] {
         let e = link::decode(bad).unwrap_err().to_string();
         assert!(e.starts_with("link: "), "{bad}: {e}");
@@ -104,7 +127,7 @@ fn newer_and_unknown_versions_say_so() {
 
 /// Unpacks a link into its body (inflating it if needed).
 fn body_of(text: &str) -> Vec<u8> {
-    let blob = B64.decode(text.trim_start_matches("v1.")).unwrap();
+    let blob = B64.decode(text.split_once('.').unwrap().1).unwrap();
     match blob[0] {
         0 => blob[1..].to_vec(),
         1 => miniz_oxide::inflate::decompress_to_vec(&blob[1..]).unwrap(),
@@ -343,6 +366,370 @@ proptest! {
     }
 }
 
+// ---------------------------------------------------------------------------------------
+// v2: the forces section, layers and the orientation range
+
+/// `d` in a vertical plane with 5 kg on it: tensions 5..80 N, a +-2 N tolerance box.
+fn payload(mut d: Design) -> Design {
+    d.forces = Some(Forces {
+        tension: TensionBounds {
+            min: PerActuator::Uniform(5.0),
+            max: PerActuator::Uniform(80.0),
+        },
+        load: Load {
+            force: [0.0, -9.81 * 5.0],
+            at: None,
+            moment: None,
+        },
+        tolerance: Tolerance {
+            force: [2.0, 2.0],
+            moment: None,
+        },
+    });
+    d
+}
+
+/// rigid8p with everything the forces section holds: per-actuator bounds, a load acting off
+/// the reference point, a pure moment, a tolerance box with a moment.
+fn rigid_load() -> Design {
+    let mut d = presets::rigid_parallelogram();
+    d.forces = Some(Forces {
+        tension: TensionBounds {
+            min: PerActuator::List(vec![5.0, 5.0, 2.5, 0.0]),
+            max: PerActuator::Uniform(50.0),
+        },
+        load: Load {
+            force: [1.5, -49.05],
+            at: Some([0.04, -0.01]),
+            moment: Some(-0.25),
+        },
+        tolerance: Tolerance {
+            force: [2.0, 0.5],
+            moment: Some(0.5),
+        },
+    });
+    d
+}
+
+/// rigid4x with its crossing cables on two layers and an orientation range.
+fn layered_rigid() -> Design {
+    let mut d = presets::rigid_traditional();
+    d.cables[0].layer = 1;
+    d.cables[2].layer = 1;
+    d.workspace.phi_range = Some([-0.5, 0.5]);
+    d.workspace.nphi = Some(21);
+    d
+}
+
+#[test]
+fn designs_with_new_fields_round_trip_as_v2_and_stay_short() {
+    let mut with_forces = presets::rigid_parallelogram();
+    with_forces.forces = rigid_load().forces;
+    let designs = [
+        ("fig3a + load", payload(presets::fig3a())),
+        ("fig3b + load", payload(presets::fig3b())),
+        ("fig4b + load", payload(presets::fig4b())),
+        ("rigid8p + load", rigid_load()),
+        ("rigid4x layers", layered_rigid()),
+    ];
+    for (what, design) in designs {
+        for view in [View::default(), full_view()] {
+            let state = LinkState {
+                design: design.clone(),
+                view,
+            };
+            let text = link::encode(&state);
+            println!("{what:15} {} characters: #{text}", text.len() + 1);
+            assert!(text.starts_with("v2."), "{text}");
+            assert!(
+                text.len() + 1 < 300,
+                "{what}: {} characters",
+                text.len() + 1
+            );
+            assert_eq!(link::decode(&text).unwrap(), state, "{what}");
+        }
+    }
+    // the preset's own link is unchanged: v1
+    let plain = link::encode(&LinkState::of(presets::rigid_parallelogram()));
+    assert!(plain.starts_with("v1."), "{plain}");
+}
+
+#[test]
+fn a_compare_design_with_forces_makes_the_link_v2() {
+    let state = LinkState {
+        design: presets::fig3a(),
+        view: View {
+            compare: Some(Compare::Design(Box::new(rigid_load()))),
+            ..View::default()
+        },
+    };
+    let text = link::encode(&state);
+    assert!(text.starts_with("v2."), "{text}");
+    assert_eq!(link::decode(&text).unwrap(), state);
+}
+
+/// The v2 link of a design with no new field: the v1 body with one zero byte (the extension's
+/// flags) after the design.
+fn v2_of_plain(d: &Design) -> Vec<u8> {
+    let v1 = body_of(&link::encode(&LinkState::of(d.clone())));
+    let mut body = v1.clone();
+    body.push(0);
+    body
+}
+
+fn stored_v2(body: &[u8]) -> String {
+    let mut blob = vec![0u8];
+    blob.extend_from_slice(body);
+    format!("v2.{}", B64.encode(blob))
+}
+
+#[test]
+fn v2_costs_one_byte_for_a_design_without_new_fields() {
+    for p in presets::all() {
+        let body = v2_of_plain(&p.design);
+        let state = link::decode(&stored_v2(&body)).unwrap();
+        assert_eq!(state, LinkState::of(p.design.clone()), "{}", p.id);
+        // the encoder keeps writing v1 for it, which is shorter by that byte
+        let v1 = link::encode(&LinkState::of(p.design.clone()));
+        assert!(v1.starts_with("v1."));
+        // the v2 body is never deflated here; stored v1 and v2 differ by at most 2 characters
+        if body_of(&v1).len() + 1 == B64.decode(&v1[3..]).unwrap().len() {
+            assert!(stored_v2(&body).len() <= v1.len() + 2, "{}", p.id);
+        }
+    }
+}
+
+/// A link made by this encoder when v2 was frozen: rigid4x without its name, per-actuator
+/// minimum tensions [5, 4, 2.5, 0], maximum 50, load [1.5, -49.05] at [0.04, -0.01] with a
+/// moment of -0.25, tolerance [2, 0.5] and 0.5, cables 2 and 3 on layers 1 and 3, phi range
+/// [-0.5, 0.5] in 21 steps; pose (0.5, 0.25). It must keep opening, whatever later versions
+/// add.
+const FROZEN_V2: &str = "v2.ASWJwQmAMBAEd80REISg4D_pxGZShiBiA6YCL5X4tgs78TDLznxmFEG0AQiVleWnOR0xaWfPOYAOJ5XzKhc3qsc9vK48_c6p-EUtiSir_wA";
+
+fn frozen_v2_state() -> LinkState {
+    let mut d = presets::rigid_traditional();
+    d.name.clear();
+    d.forces = rigid_load().forces;
+    if let Some(f) = &mut d.forces {
+        f.tension.min = PerActuator::List(vec![5.0, 4.0, 2.5, 0.0]);
+    }
+    d.cables[1].layer = 1;
+    d.cables[2].layer = 3;
+    d.workspace.phi_range = Some([-0.5, 0.5]);
+    d.workspace.nphi = Some(21);
+    LinkState {
+        design: d,
+        view: View {
+            pose: Some([0.5, 0.25]),
+            ..View::default()
+        },
+    }
+}
+
+#[test]
+fn frozen_v2_link_still_opens() {
+    let state = link::decode(FROZEN_V2).unwrap();
+    assert_eq!(state, frozen_v2_state());
+    // the fields, one by one, as a reader of the format would check them
+    let f = state.design.forces.as_ref().unwrap();
+    assert_eq!(f.tension.min, PerActuator::List(vec![5.0, 4.0, 2.5, 0.0]));
+    assert_eq!(f.load.at, Some([0.04, -0.01]));
+    let layers: Vec<u32> = state.design.cables.iter().map(|c| c.layer).collect();
+    assert_eq!(layers, [0, 1, 3, 0]);
+}
+
+#[test]
+fn the_encoder_still_writes_the_frozen_v2_body() {
+    // The frozen link is deflated (rigid4x's repeated coordinates compress by 2 bytes), so
+    // its text depends on the compressor's version; its body must not change.
+    let text = link::encode(&frozen_v2_state());
+    assert!(text.starts_with("v2."));
+    assert_eq!(body_of(&text), body_of(FROZEN_V2));
+    assert_eq!(body_of(FROZEN_V2).len(), 81);
+}
+
+#[test]
+fn hostile_v2_extensions_are_refused() {
+    let plain = v2_of_plain(&presets::rigid_parallelogram());
+    let with = |ext: &[u8]| {
+        let mut b = plain[..plain.len() - 1].to_vec();
+        b.extend_from_slice(ext);
+        link::decode(&stored_v2(&b)).unwrap_err().to_string()
+    };
+    // an extension flag from the future
+    let e = with(&[16]);
+    assert!(
+        e.contains("does not know") && e.contains("ask the sender"),
+        "{e}"
+    );
+    // forces: a forces flag from the future; 10^9 minimum tensions; a cut-short section
+    let e = with(&[8, 128]);
+    assert!(e.contains("does not know"), "{e}");
+    let e = with(&[8, 1, 0x80, 0x94, 0xeb, 0xdc, 0x03]);
+    assert!(
+        e.contains("minimum tensions") && e.contains("cap of 32"),
+        "{e}"
+    );
+    let e = with(&[8, 0, 0x50]);
+    assert!(e.contains("ends too early"), "{e}");
+    // 2^40 orientations; a layer of 2^40; a layer of 65 (above the cap: validation names it)
+    let e = with(&[4, 0x80, 0x80, 0x80, 0x80, 0x80, 0x20]);
+    assert!(e.contains("orientations") && e.contains("cap"), "{e}");
+    let mut layers = vec![1u8];
+    layers.extend_from_slice(&[0x80, 0x80, 0x80, 0x80, 0x80, 0x20]);
+    layers.extend_from_slice(&[0; 7]);
+    let e = with(&layers);
+    assert!(e.contains("layer"), "{e}");
+    let mut layers = vec![1u8, 65];
+    layers.extend_from_slice(&[0; 7]);
+    let e = with(&layers);
+    assert!(e.contains("cables[0].layer"), "{e}");
+    // a NaN tension bound (raw f64) reaches validation, which names the field
+    let mut nan = vec![8u8, 0, 15];
+    nan.extend_from_slice(&f64::NAN.to_le_bytes());
+    nan.push(0x20);
+    let e = with(&nan);
+    assert!(e.contains("forces.tension.min"), "{e}");
+    // load.at on a point platform: refused by validation, at the field
+    let plain = v2_of_plain(&presets::fig3a());
+    let mut b = plain[..plain.len() - 1].to_vec();
+    // forces flags: load.at; min 5 (zigzag 10, exponent 0: varint 160), max 50, at [1, 1]
+    b.extend_from_slice(&[8, 8, 0xa0, 0x01, 0xc0, 0x0c, 0x20, 0x20]);
+    let e = link::decode(&stored_v2(&b)).unwrap_err().to_string();
+    assert!(e.contains("forces.load.at"), "{e}");
+}
+
+#[test]
+fn every_prefix_and_every_flipped_byte_of_a_v2_link_is_handled() {
+    let state = LinkState {
+        design: rigid_load(),
+        view: View {
+            compare: Some(Compare::Design(Box::new(layered_rigid()))),
+            ..full_view()
+        },
+    };
+    let text = link::encode(&state);
+    assert!(text.starts_with("v2."));
+    for n in 0..text.len() {
+        let _ = link::decode(&text[..n]);
+    }
+    let body = body_of(&text);
+    let (mut refused, mut accepted) = (0, 0);
+    for i in 0..body.len() {
+        for bit in 0..8 {
+            let mut b = body.clone();
+            b[i] ^= 1 << bit;
+            match link::decode(&stored_v2(&b)) {
+                Ok(s) => {
+                    accepted += 1;
+                    assert_eq!(link::decode(&link::encode(&s)).unwrap(), s);
+                }
+                Err(_) => refused += 1,
+            }
+        }
+    }
+    assert!(refused > 0 && accepted > 0, "{refused} {accepted}");
+}
+
+/// Raw material for a forces section, fitted to a design by [`fit_forces`].
+type RawForces = (
+    Vec<f64>,
+    Vec<f64>,
+    (bool, bool),
+    (f64, f64),
+    Option<(f64, f64)>,
+    Option<f64>,
+    Option<(f64, f64)>,
+    Option<f64>,
+);
+
+fn arb_raw_forces() -> impl Strategy<Value = RawForces> {
+    (
+        prop::collection::vec(0.0f64..20.0, 16),
+        prop::collection::vec(0.01f64..200.0, 16),
+        (any::<bool>(), any::<bool>()),
+        (arb_number(), arb_number()),
+        prop::option::of((arb_number(), arb_number())),
+        prop::option::of(arb_number()),
+        prop::option::of((0.0f64..10.0, 0.0f64..10.0)),
+        prop::option::of(0.0f64..5.0),
+    )
+}
+
+/// A valid forces section for m actuators (at and moments only on a rigid platform).
+fn fit_forces(raw: RawForces, m: usize, rigid: bool) -> Forces {
+    let (mins, spans, lists, force, at, moment, tol, tol_moment) = raw;
+    let min_of = |i: usize| mins[if lists.0 { i } else { 0 }];
+    let top = (0..m).map(min_of).fold(0.0f64, f64::max);
+    Forces {
+        tension: TensionBounds {
+            min: if lists.0 {
+                PerActuator::List(mins[..m].to_vec())
+            } else {
+                PerActuator::Uniform(mins[0])
+            },
+            max: if lists.1 {
+                PerActuator::List((0..m).map(|i| min_of(i) + spans[i]).collect())
+            } else {
+                PerActuator::Uniform(top + spans[0])
+            },
+        },
+        load: Load {
+            force: [force.0, force.1],
+            at: at.filter(|_| rigid).map(|(x, y)| [x / 1000.0, y / 1000.0]),
+            moment: moment.filter(|_| rigid),
+        },
+        tolerance: Tolerance {
+            force: tol.map_or([0.0, 0.0], |(x, y)| [x, y]),
+            moment: tol_moment.filter(|_| rigid),
+        },
+    }
+}
+
+/// [`arb_design`] with, now and then, forces, layers and an orientation range.
+fn arb_design_v2() -> impl Strategy<Value = Design> {
+    (
+        arb_design(),
+        prop::option::of(arb_raw_forces()),
+        prop::collection::vec(prop_oneof![3 => Just(0u32), 1 => 0u32..=64], 16),
+        prop::option::of((-1.0f64..1.0, 0.01f64..3.0, 2usize..=21)),
+    )
+        .prop_map(|(mut d, forces, layers, range)| {
+            let (m, rigid) = (d.transmission.len(), d.platform == Platform::Rigid);
+            d.forces = forces.map(|raw| fit_forces(raw, m, rigid));
+            for (c, l) in d.cables.iter_mut().zip(layers) {
+                c.layer = l;
+            }
+            if let (true, Some((lo, span, n))) = (rigid, range) {
+                d.workspace.phi_range = Some([lo, lo + span]);
+                d.workspace.nphi = Some(n);
+            }
+            d
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(1000))]
+
+    #[test]
+    fn random_v2_designs_round_trip(design in arb_design_v2(), compare in prop::option::of(arb_design_v2())) {
+        prop_assume!(design.validate().is_ok());
+        let compare = compare.filter(|c| c.validate().is_ok());
+        let state = LinkState {
+            design,
+            view: View {
+                compare: compare.map(|c| Compare::Design(Box::new(c))),
+                ..View::default()
+            },
+        };
+        let text = link::encode(&state);
+        prop_assert!(text.starts_with(version_of(&state)));
+        prop_assert!(text.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'-' || b == b'_' || b == b'.'));
+        let back = link::decode(&text).unwrap();
+        prop_assert_eq!(back, state);
+    }
+}
+
 /// Runs `cdpr ARGS` in-process: (exit status, stdout, stderr).
 fn cdpr(args: &[&str], stdin: &str) -> (i32, String, String) {
     let args: Vec<String> = args.iter().map(|s| s.to_string()).collect();
@@ -357,18 +744,21 @@ fn cdpr(args: &[&str], stdin: &str) -> (i32, String, String) {
 
 #[test]
 fn command_line_link_and_unlink() {
-    for p in presets::all() {
-        let (code, out, err) = cdpr(&["link", "-"], &p.design.to_json());
+    let with_new_fields = [payload(presets::fig3b()), layered_rigid(), rigid_load()];
+    let designs = presets::all().into_iter().map(|p| p.design);
+    for design in designs.chain(with_new_fields) {
+        let (code, out, err) = cdpr(&["link", "-"], &design.to_json());
         assert_eq!((code, err.as_str()), (0, ""));
         let fragment = out.trim();
-        assert!(fragment.starts_with("#v1."), "{fragment}");
+        let version = version_of(&LinkState::of(design.clone()));
+        assert!(fragment.starts_with(&format!("#{version}")), "{fragment}");
         assert_eq!(
             fragment,
-            format!("#{}", link::encode(&LinkState::of(p.design.clone())))
+            format!("#{}", link::encode(&LinkState::of(design.clone())))
         );
         let (code, back, _) = cdpr(&["unlink", fragment], "");
         assert_eq!(code, 0);
-        assert_eq!(Design::from_json(&back).unwrap(), p.design);
+        assert_eq!(Design::from_json(&back).unwrap(), design);
     }
     let (_, out, _) = cdpr(
         &["link", "-", "--url", "https://example.org/cdpr/"],
