@@ -186,7 +186,11 @@ pub fn rigid_parallelogram() -> Design {
 }
 
 /// The traditional counterpart of [`rigid_parallelogram`]: four single crossed cables to the
-/// corners of a 0.1 m square platform, C = I.
+/// corners of a 0.1 m square platform, C = I. Cables 1 and 2 cross above the platform and 3
+/// and 4 below it, so 1 and 3 run on layer 1 (a plane in front of 2 and 4): then no two cables
+/// touch anywhere in the workspace at phi = 0. Its maps carry an orientation range of
+/// +-0.5 rad in 21 steps: wrench closure holds at some orientation everywhere, at all of them
+/// on about nine tenths of the grid.
 pub fn rigid_traditional() -> Design {
     let h = 0.05;
     let ends: [([f64; 2], [f64; 2]); 4] = [
@@ -195,17 +199,21 @@ pub fn rigid_traditional() -> Design {
         ([C, 0.0], [-h, -h]),
         ([0.0, 0.0], [h, -h]),
     ];
-    rigid_design(
+    let mut d = rigid_design(
         "Rigid platform, 4 crossed cables",
         ends.iter()
-            .map(|&(base, b)| Cable {
+            .enumerate()
+            .map(|(j, &(base, b))| Cable {
                 base,
                 platform: Some(b),
-                layer: 0,
+                layer: (j % 2 == 0) as u32,
             })
             .collect(),
         identity(4),
-    )
+    );
+    d.workspace.phi_range = Some([-0.5, 0.5]);
+    d.workspace.nphi = Some(21);
+    d
 }
 
 fn rigid_design(name: &str, cables: Vec<Cable>, transmission: Vec<Vec<u8>>) -> Design {

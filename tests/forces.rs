@@ -78,7 +78,13 @@ fn the_issue_example_parses_and_round_trips() {
 
 #[test]
 fn designs_without_the_new_fields_write_none_of_them() {
-    for p in presets::all() {
+    // rigid4x carries layers and an orientation range (issue 10), and writes them only
+    let rigid4x = presets::rigid_traditional().to_json();
+    for word in ["layer", "phi_range", "nphi"] {
+        assert!(rigid4x.contains(word), "rigid4x: {word}");
+    }
+    assert!(!rigid4x.contains("forces"));
+    for p in presets::all().into_iter().filter(|p| p.id != "rigid4x") {
         let text = p.design.to_json();
         for word in ["forces", "layer", "phi_range", "nphi"] {
             assert!(!text.contains(word), "{}: {word}", p.id);
@@ -267,6 +273,9 @@ fn malformed_force_sections_are_parse_errors_that_say_what_to_do() {
 #[test]
 fn cable_layers_are_checked_and_round_trip() {
     let mut d = presets::rigid_traditional();
+    for c in &mut d.cables {
+        c.layer = 0;
+    }
     d.cables[1].layer = 3;
     d.validate().unwrap();
     let text = d.to_json();

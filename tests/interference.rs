@@ -312,10 +312,16 @@ fn cables_on_different_layers_never_interfere() {
     assert_eq!(compile(&d).pairs(0.0, 0.0, 0.0), vec![[1, 2]]);
     d.cables[1].layer = 1;
     assert_eq!(compile(&d).pairs(0.0, 0.0, 0.0), NO_PAIRS);
-    // rigid4x: at the centre cable 1 (from (0, 1) to (0.55, 0.55)) crosses cable 2 (from
-    // (1, 1) to (0.45, 0.55)), cable 3 crosses cable 4; cables 1 and 3 are parallel, and so are
-    // 2 and 4. With 1 and 3 on layer 1 the platform is free there.
+    // rigid4x on one layer: at the centre cable 1 (from (0, 1) to (0.55, 0.55)) crosses
+    // cable 2 (from (1, 1) to (0.45, 0.55)), cable 3 crosses cable 4; cables 1 and 3 are
+    // parallel, and so are 2 and 4. With 1 and 3 on layer 1 (the preset's own layers) the
+    // platform is free there.
     let mut d = presets::get("rigid4x").unwrap();
+    let layers: Vec<u32> = d.cables.iter().map(|c| c.layer).collect();
+    assert_eq!(layers, [1, 0, 1, 0]);
+    for c in &mut d.cables {
+        c.layer = 0;
+    }
     let f = compile(&d);
     assert_eq!(f.pairs(0.5, 0.5, 0.0), vec![[1, 2], [3, 4]]);
     assert_eq!(f.platform_crossing(0.5, 0.5, 0.0), Vec::<usize>::new());

@@ -485,7 +485,17 @@ fn stored_v2(body: &[u8]) -> String {
 
 #[test]
 fn v2_costs_one_byte_for_a_design_without_new_fields() {
-    for p in presets::all() {
+    // rigid4x carries layers and an orientation range: its own link is v2
+    let (plain, layered): (Vec<_>, Vec<_>) = presets::all()
+        .into_iter()
+        .partition(|p| !needs_v2(&p.design));
+    assert_eq!(
+        layered.iter().map(|p| p.id).collect::<Vec<_>>(),
+        ["rigid4x"]
+    );
+    let text = link::encode(&LinkState::of(layered[0].design.clone()));
+    assert!(text.starts_with("v2."), "{text}");
+    for p in plain {
         let body = v2_of_plain(&p.design);
         let state = link::decode(&stored_v2(&body)).unwrap();
         assert_eq!(state, LinkState::of(p.design.clone()), "{}", p.id);
@@ -513,8 +523,10 @@ fn frozen_v2_state() -> LinkState {
     if let Some(f) = &mut d.forces {
         f.tension.min = PerActuator::List(vec![5.0, 4.0, 2.5, 0.0]);
     }
-    d.cables[1].layer = 1;
-    d.cables[2].layer = 3;
+    // the layers of the frozen link, whatever the preset's own
+    for (c, layer) in d.cables.iter_mut().zip([0, 1, 3, 0]) {
+        c.layer = layer;
+    }
     d.workspace.phi_range = Some([-0.5, 0.5]);
     d.workspace.nphi = Some(21);
     LinkState {
