@@ -126,11 +126,19 @@ pub struct Workspace {
 
 impl Workspace {
     /// The sampled orientations phi_s = lo + (hi - lo) s / (nphi - 1), s = 0..nphi-1, when the
-    /// workspace has an orientation range.
+    /// workspace has an orientation range. The last is `hi` itself (the formula's rounding can
+    /// miss it by an ulp, e.g. for [-1.7e-4, -1.2e-5]), so both ends are sampled exactly.
     pub fn phi_samples(&self) -> Option<Vec<f64>> {
         let ([lo, hi], n) = (self.phi_range?, self.nphi?);
-        let last = n.saturating_sub(1).max(1) as f64;
-        Some((0..n).map(|s| lo + (hi - lo) * s as f64 / last).collect())
+        let last = n.saturating_sub(1).max(1);
+        let at = |s: usize| {
+            if s == last {
+                hi
+            } else {
+                lo + (hi - lo) * s as f64 / last as f64
+            }
+        };
+        Some((0..n).map(at).collect())
     }
 }
 

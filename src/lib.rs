@@ -8,7 +8,9 @@
 //! - [`forces`]: tension bounds, capacity margin, wrench feasibility, tension distribution.
 //! - [`statics`]: the force analysis at one pose ([`statics::pose_forces`]).
 //! - [`grid`]: maps over the workspace grid and the global indices.
-//! - [`interference`]: cables touching each other or crossing the platform at a pose.
+//! - [`interference`]: cables touching each other or crossing the platform at a pose, and the
+//!   interference-free map.
+//! - [`orientation`]: orientation workspaces of a rigid platform over a range of phi.
 //! - [`presets`]: the paper's designs and ours, and the paper's Table 1.
 //! - [`session`]: the designer's state (edits, undo, compare, autosave, links) the page drives.
 //! - [`report`]: the texts shown about a design (summary, hover readout, inspector, CSV).
@@ -24,6 +26,7 @@ pub mod forces;
 pub mod grid;
 pub mod interference;
 pub mod link;
+pub mod orientation;
 pub mod presets;
 pub mod render;
 pub mod report;

@@ -1,0 +1,323 @@
+//! Orientation workspaces of a rigid platform (issue 10, §2): over a range of orientations
+//! sampled at phi_s = lo + (hi - lo) s / (nphi - 1), s = 0..nphi-1 ([`Workspace::phi_samples`]),
+//! at each (x, y) of the grid
+//!
+//! - the **orientation count**: how many of the sampled phi_s give wrench closure (the
+//!   orientation fraction is that count over nphi, [`OrientationMaps::fraction`]);
+//! - the **total-orientation** workspace: the poses where it holds at every sample;
+//! - the **maximal** workspace: the poses where it holds at some sample;
+//!
+//! and, for a design with a `forces` section, the same for wrench feasibility.
+//!
+//! Entry points: [`orientation_rows`] (a band of rows, for callers that spread the rows over
+//! threads or Web Workers: bands are independent and their [`OrientationCounts`] merge),
+//! [`evaluate`] (the whole grid) and [`of_design`] (the design's own grid and range).
+//!
+//! Each sample is one call of [`grid::evaluate_rows`] on the band with `Grid { phi: phi_s, .. }`,
+//! so the counts are those of the single-phi maps to the bit, whatever kernel the grid runs.
+//! Memory is O(band): the counts plus one band of single-phi maps, reused for every sample.
+//!
+//! [`Workspace::phi_samples`]: crate::design::Workspace::phi_samples
+
+use crate::forces::{self, ForceSpec};
+use crate::grid::{self, Grid, MapRows};
+use crate::robot::Robot;
+use serde::Serialize;
+use std::ops::Range;
+
+/// The band's counts: per pose of the band (row-major, x fastest, indexed from the band's
+/// first row), how many sampled orientations satisfy each condition.
+pub struct OrientationRows<'a> {
+    /// Samples with wrench closure, one per pose of the band.
+    pub closure: &'a mut [u32],
+    /// Samples that are wrench-feasible, one per pose of the band; `None` to skip (it is
+    /// computed only when the design has a `forces` section).
+    pub feasible: Option<&'a mut [u32]>,
+}
+
+/// Poses of the x-y grid in the total-orientation and in the maximal workspace.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Tally {
+    /// Poses where the condition holds at every sampled orientation.
+    pub total: usize,
+    /// Poses where it holds at some sampled orientation.
+    pub maximal: usize,
+}
+
+impl Tally {
+    fn add(&mut self, count: u32, nphi: usize) {
+        self.total += (count as usize == nphi) as usize;
+        self.maximal += (count > 0) as usize;
+    }
+
+    fn merge(&mut self, o: &Tally) {
+        self.total += o.total;
+        self.maximal += o.maximal;
+    }
+
+    fn ratios(&self, poses: usize) -> Ratios {
+        let r = |n: usize| {
+            if poses > 0 {
+                n as f64 / poses as f64
+            } else {
+                0.0
+            }
+        };
+        Ratios {
+            total: r(self.total),
+            maximal: r(self.maximal),
+        }
+    }
+}
+
+/// The counts of a band (or of the whole grid, once merged).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct OrientationCounts {
+    /// Poses of the x-y grid counted.
+    pub poses: usize,
+    /// Wrench closure.
+    pub closure: Tally,
+    /// Wrench feasibility; `None` when not computed (no `forces` section, or not asked for).
+    pub feasible: Option<Tally>,
+}
+
+impl OrientationCounts {
+    /// Adds another band's counts.
+    pub fn merge(&mut self, o: &OrientationCounts) {
+        self.poses += o.poses;
+        self.closure.merge(&o.closure);
+        self.feasible = match (self.feasible, o.feasible) {
+            (Some(mut a), Some(b)) => {
+                a.merge(&b);
+                Some(a)
+            }
+            (a, b) => a.or(b),
+        };
+    }
+
+    /// The global ratios (shares of the x-y grid's poses).
+    pub fn global(&self) -> OrientationGlobal {
+        OrientationGlobal {
+            total: self.closure.ratios(self.poses).total,
+            maximal: self.closure.ratios(self.poses).maximal,
+            wrench_feasible: self.feasible.map(|t| t.ratios(self.poses)),
+        }
+    }
+}
+
+/// Two shares of the grid's poses.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Ratios {
+    /// Share of poses in the total-orientation workspace.
+    pub total: f64,
+    /// Share of poses in the maximal workspace.
+    pub maximal: f64,
+}
+
+/// `global.orientation` of `cdpr eval`: the wrench-closure ratios and, with forces, the
+/// wrench-feasible ones.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct OrientationGlobal {
+    /// Share of the grid's poses with wrench closure at every sampled orientation.
+    pub total: f64,
+    /// Share with wrench closure at some sampled orientation.
+    pub maximal: f64,
+    /// The same for wrench feasibility, when the design has a `forces` section.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wrench_feasible: Option<Ratios>,
+}
+
+/// One band of single-phi maps, reused for every sample.
+struct Band {
+    dexterity: Vec<f32>,
+    stiffness_index: Vec<f32>,
+    stiffness_magnitude: Vec<f32>,
+    wrench_closure: Vec<u8>,
+    wrench_feasible: Vec<u8>,
+}
+
+impl Band {
+    fn new(n: usize, forces: bool) -> Band {
+        Band {
+            dexterity: vec![0.0; n],
+            stiffness_index: vec![0.0; n],
+            stiffness_magnitude: vec![0.0; n],
+            wrench_closure: vec![0; n],
+            wrench_feasible: vec![0; if forces { n } else { 0 }],
+        }
+    }
+}
+
+/// The band at one orientation (`grid.phi`): wrench closure into `band.wrench_closure` by the
+/// grid's kernel and, with `spec`, wrench feasibility into `band.wrench_feasible`.
+///
+/// HOOK(forces): the single place that knows where wrench feasibility comes from. Until the
+/// grid's maps carry it (`Maps.wrench_feasible`, the force maps of issue 9), it is taken here
+/// per pose from the capacity margin of [`Robot::analyse`]'s wrench matrix (the moment row
+/// over L, as [`crate::statics::pose_forces`] does). When `MapRows` gains the force rows,
+/// pass `band.wrench_feasible` to `evaluate_rows` in them and drop the per-pose loop.
+fn band_at(robot: &Robot, grid: &Grid, rows: Range<usize>, spec: Option<&ForceSpec>, b: &mut Band) {
+    let out = MapRows {
+        dexterity: &mut b.dexterity,
+        stiffness_index: &mut b.stiffness_index,
+        stiffness_magnitude: &mut b.stiffness_magnitude,
+        wrench_closure: &mut b.wrench_closure,
+    };
+    grid::evaluate_rows(robot, grid, rows.clone(), Some(out));
+    let Some(spec) = spec else { return };
+    for (band_row, r) in rows.enumerate() {
+        let y = grid.y_at(r);
+        for i in 0..grid.nx {
+            b.wrench_feasible[band_row * grid.nx + i] =
+                pose_feasible(robot, spec, grid.x_at(i), y, grid.phi) as u8;
+        }
+    }
+}
+
+/// Wrench feasibility at one pose from the capacity margin (the per-pose path of the hook).
+fn pose_feasible(robot: &Robot, spec: &ForceSpec, x: f64, y: f64, phi: f64) -> bool {
+    let Ok(a) = robot.analyse(x, y, phi) else {
+        return false;
+    };
+    let w = &a.wrench_matrix;
+    let margin = if w.nrows() == 2 {
+        let cols: Vec<[f64; 2]> = (0..w.ncols()).map(|i| [w[(0, i)], w[(1, i)]]).collect();
+        spec.margin_2d(&cols)
+    } else {
+        let inv_l = 1.0 / robot.characteristic_length();
+        let cols: Vec<[f64; 3]> = (0..w.ncols())
+            .map(|i| [w[(0, i)], w[(1, i)], w[(2, i)] * inv_l])
+            .collect();
+        spec.margin_3d(&cols, phi)
+    };
+    forces::wrench_feasible(margin)
+}
+
+/// Counts rows `rows` of `grid` over the orientations `phis` (`grid.phi` is ignored): for each
+/// pose of the band, the number of `phis` with wrench closure into `out.closure` and, when
+/// `out.feasible` is given and the design has a `forces` section, the number that are
+/// wrench-feasible. Both slices hold at least `rows.len() * grid.nx` entries and are
+/// overwritten. Returns the band's tallies, which [`OrientationCounts::merge`] adds up.
+///
+/// A pose with no sample (empty `phis`) counts in neither workspace.
+pub fn orientation_rows(
+    robot: &Robot,
+    grid: &Grid,
+    phis: &[f64],
+    rows: Range<usize>,
+    out: OrientationRows<'_>,
+) -> OrientationCounts {
+    let n = rows.len() * grid.nx;
+    let spec = match out.feasible {
+        Some(_) => ForceSpec::new(robot.design()).ok().flatten(),
+        None => None,
+    };
+    let closure = &mut out.closure[..n];
+    closure.fill(0);
+    let mut feasible = out.feasible.filter(|_| spec.is_some()).map(|f| &mut f[..n]);
+    if let Some(f) = feasible.as_mut() {
+        f.fill(0);
+    }
+    let mut band = Band::new(n, spec.is_some());
+    for &phi in phis {
+        let g = Grid { phi, ..*grid };
+        band_at(robot, &g, rows.clone(), spec.as_ref(), &mut band);
+        for (c, &w) in closure.iter_mut().zip(&band.wrench_closure) {
+            *c += w as u32;
+        }
+        if let Some(f) = feasible.as_mut() {
+            for (c, &w) in f.iter_mut().zip(&band.wrench_feasible) {
+                *c += w as u32;
+            }
+        }
+    }
+    let nphi = phis.len();
+    let mut counts = OrientationCounts {
+        poses: n,
+        ..OrientationCounts::default()
+    };
+    let tally = |v: &[u32]| {
+        let mut t = Tally::default();
+        v.iter().for_each(|&c| t.add(c, nphi));
+        t
+    };
+    counts.closure = if nphi > 0 {
+        tally(closure)
+    } else {
+        Tally::default()
+    };
+    counts.feasible = feasible.map(|f| if nphi > 0 { tally(f) } else { Tally::default() });
+    counts
+}
+
+/// The orientation counts over a whole grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrientationMaps {
+    /// The x-y grid (its `phi` is not used).
+    pub grid: Grid,
+    /// The sampled orientations.
+    pub phis: Vec<f64>,
+    /// Per pose (row-major, x fastest, from y_min): samples with wrench closure.
+    pub closure: Vec<u32>,
+    /// Per pose: wrench-feasible samples; empty without a `forces` section.
+    pub feasible: Vec<u32>,
+}
+
+/// count / nphi as f32 (0 for no samples).
+fn fraction_of(counts: &[u32], nphi: usize) -> Vec<f32> {
+    let n = nphi.max(1) as f64;
+    counts.iter().map(|&c| (c as f64 / n) as f32).collect()
+}
+
+impl OrientationMaps {
+    /// The orientation fraction of wrench closure: count / nphi, in [0, 1].
+    pub fn fraction(&self) -> Vec<f32> {
+        fraction_of(&self.closure, self.phis.len())
+    }
+
+    /// The orientation fraction of wrench feasibility; empty without forces.
+    pub fn feasible_fraction(&self) -> Vec<f32> {
+        fraction_of(&self.feasible, self.phis.len())
+    }
+
+    /// The total-orientation workspace of wrench closure, 0/1 (for the contour code).
+    pub fn total(&self) -> Vec<u8> {
+        let n = self.phis.len() as u32;
+        self.closure
+            .iter()
+            .map(|&c| (n > 0 && c == n) as u8)
+            .collect()
+    }
+
+    /// The maximal workspace of wrench closure, 0/1.
+    pub fn maximal(&self) -> Vec<u8> {
+        self.closure.iter().map(|&c| (c > 0) as u8).collect()
+    }
+}
+
+/// The orientation counts and tallies over the whole `grid`, single-threaded.
+pub fn evaluate(robot: &Robot, grid: &Grid, phis: &[f64]) -> (OrientationMaps, OrientationCounts) {
+    let n = grid.poses();
+    let has_forces = robot.design().forces.is_some();
+    let mut closure = vec![0u32; n];
+    let mut feasible = vec![0u32; if has_forces { n } else { 0 }];
+    let out = OrientationRows {
+        closure: &mut closure,
+        feasible: has_forces.then_some(&mut feasible[..]),
+    };
+    let counts = orientation_rows(robot, grid, phis, 0..grid.ny, out);
+    let maps = OrientationMaps {
+        grid: *grid,
+        phis: phis.to_vec(),
+        closure,
+        feasible,
+    };
+    (maps, counts)
+}
+
+/// The orientation workspaces of the design's own grid and `phi_range` / `nphi`; `None` when
+/// the design has no orientation range.
+pub fn of_design(robot: &Robot) -> Option<(OrientationMaps, OrientationCounts)> {
+    let phis = robot.design().workspace.phi_samples()?;
+    Some(evaluate(robot, &Grid::of(robot), &phis))
+}
