@@ -5,7 +5,9 @@
 //! [`Interference::free_at`] (the fast path for maps: stops at the first contact),
 //! [`Interference::at`] (everything, into a reusable [`Report`], no allocation), or
 //! [`Interference::pairs`] and [`Interference::platform_crossing`] (the lists `cdpr pose`
-//! prints, cable numbers from 1).
+//! prints, cable numbers from 1). Over a grid: [`interference_rows`] (a band of rows of the
+//! interference-free map), [`interference_map`], and the usable workspace (wrench closure and
+//! interference-free) [`usable_map`] / [`usable_boundary`].
 //!
 //! # The model
 //!
@@ -63,6 +65,8 @@
 
 use crate::design::{Design, Platform, limits};
 use crate::error::Result;
+use crate::grid::Grid;
+use std::ops::Range;
 
 /// Relative (to the largest coordinate of the design) distance within which two cables touch.
 pub const TOUCH: f64 = 1.0e-9;
@@ -548,4 +552,82 @@ impl Interference {
         self.at(x, y, phi, &mut r);
         r.platform_crossing().collect()
     }
+}
+
+/// Poses of a grid counted by [`interference_rows`], mergeable across row bands.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct FreeCount {
+    /// Poses counted.
+    pub poses: usize,
+    /// Poses with neither an interfering pair nor a cable crossing the platform.
+    pub free: usize,
+}
+
+impl FreeCount {
+    /// Adds another band's counts.
+    pub fn merge(&mut self, o: &FreeCount) {
+        self.poses += o.poses;
+        self.free += o.free;
+    }
+
+    /// `global.interference_free`: free poses over poses (0 for no pose).
+    pub fn ratio(&self) -> f64 {
+        if self.poses > 0 {
+            self.free as f64 / self.poses as f64
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The interference-free map on rows `rows` of `grid`, at the grid's `phi`: 1 where the pose
+/// has neither an interfering pair nor a cable crossing the platform
+/// ([`Interference::free_at`]), 0 elsewhere, into `out` (row-major, x fastest, indexed from
+/// the band's first row, at least `rows.len() * grid.nx` entries). Bands are independent.
+pub fn interference_rows(
+    f: &Interference,
+    grid: &Grid,
+    rows: Range<usize>,
+    out: &mut [u8],
+) -> FreeCount {
+    let xs: Vec<f64> = (0..grid.nx).map(|i| grid.x_at(i)).collect();
+    let mut count = FreeCount::default();
+    for (band_row, r) in rows.enumerate() {
+        let y = grid.y_at(r);
+        let row = &mut out[band_row * grid.nx..(band_row + 1) * grid.nx];
+        for (o, &x) in row.iter_mut().zip(&xs) {
+            let free = f.free_at(x, y, grid.phi);
+            *o = free as u8;
+            count.free += free as usize;
+        }
+        count.poses += grid.nx;
+    }
+    count
+}
+
+/// The interference-free map of the whole grid and its counts, single-threaded.
+pub fn interference_map(f: &Interference, grid: &Grid) -> (Vec<u8>, FreeCount) {
+    let mut map = vec![0u8; grid.poses()];
+    let count = interference_rows(f, grid, 0..grid.ny, &mut map);
+    (map, count)
+}
+
+/// The usable workspace: 1 where the pose is wrench-closure and interference-free (both maps
+/// of the same grid, 0/1 or non-zero = inside).
+pub fn usable_map(wrench_closure: &[u8], interference_free: &[u8]) -> Vec<u8> {
+    wrench_closure
+        .iter()
+        .zip(interference_free)
+        .map(|(&w, &f)| (w != 0 && f != 0) as u8)
+        .collect()
+}
+
+/// The boundary of the usable workspace as segments in metres, for a dashed outline: the
+/// marching squares of [`crate::render::contour::wcw_boundary`] on [`usable_map`].
+pub fn usable_boundary(
+    wrench_closure: &[u8],
+    interference_free: &[u8],
+    grid: &Grid,
+) -> Vec<[[f64; 2]; 2]> {
+    crate::render::contour::wcw_boundary(&usable_map(wrench_closure, interference_free), grid)
 }

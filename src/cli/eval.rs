@@ -1,5 +1,6 @@
 //! `cdpr eval DESIGN.json [--nx N --ny N] [--maps] [--over wcw|grid]`: the global indices over
-//! the workspace grid and, with `--maps`, the four maps.
+//! the workspace grid and, with `--maps`, the four maps; also the interference-free ratio and,
+//! for a design with `phi_range`, the orientation workspaces (see `workspaces` below).
 
 use super::args::EvalArgs;
 use super::{Io, Outcome, read_design, with_grid_flags, write_json};
@@ -34,6 +35,8 @@ struct GlobalOut {
     averaged_poses: usize,
     wrench_closure_poses: usize,
     undefined: Undefined,
+    #[serde(flatten)]
+    workspaces: workspaces::GlobalOut,
 }
 
 #[derive(Serialize)]
@@ -42,6 +45,8 @@ struct MapsOut {
     stiffness_index: Vec<Option<f32>>,
     stiffness_magnitude: Vec<Option<f32>>,
     wrench_closure: Vec<u8>,
+    #[serde(flatten)]
+    workspaces: workspaces::MapsOut,
 }
 
 #[derive(Serialize)]
@@ -84,6 +89,7 @@ pub fn run(a: &EvalArgs, io: &mut Io<'_>) -> Outcome {
         (None, grid::evaluate_rows(&robot, &g, 0..g.ny, None))
     };
     let gi = acc.global(over);
+    let (extra_global, extra_maps) = workspaces::evaluate(&robot, &g, maps.is_some())?;
     let rigid = design.platform == Platform::Rigid;
     let out = EvalOut {
         name: &design.name,
@@ -114,13 +120,77 @@ pub fn run(a: &EvalArgs, io: &mut Io<'_>) -> Outcome {
                 stiffness_index: gi.undefined[1],
                 stiffness_magnitude: gi.undefined[2],
             },
+            workspaces: extra_global,
         },
         maps: maps.as_ref().map(|m: &Maps| MapsOut {
             dexterity: optional(&m.dexterity),
             stiffness_index: optional(&m.stiffness_index),
             stiffness_magnitude: optional(&m.stiffness_magnitude),
             wrench_closure: m.wrench_closure.clone(),
+            workspaces: extra_maps.unwrap_or_default(),
         }),
     };
     write_json(io.stdout, &out, maps.is_some())
+}
+
+/// Issue 10: the interference-free ratio (every design) and the orientation workspaces (a
+/// design with `phi_range`), in `global` and, with `--maps`, in `maps`.
+mod workspaces {
+    use crate::error::Result;
+    use crate::grid::Grid;
+    use crate::interference::{self, Interference};
+    use crate::orientation::{self, OrientationGlobal};
+    use crate::robot::Robot;
+    use serde::Serialize;
+
+    /// Added to `global`.
+    #[derive(Serialize)]
+    pub(super) struct GlobalOut {
+        /// Share of grid poses (at `phi`) with no interfering pair and no platform crossing.
+        interference_free: f64,
+        /// With `phi_range`: the total-orientation and maximal workspace ratios.
+        #[serde(skip_serializing_if = "Option::is_none")]
+        orientation: Option<OrientationGlobal>,
+    }
+
+    /// Added to `maps`.
+    #[derive(Serialize, Default)]
+    pub(super) struct MapsOut {
+        /// 0/1 at `phi`.
+        interference_free: Vec<u8>,
+        /// With `phi_range`: the share of sampled orientations with wrench closure.
+        #[serde(skip_serializing_if = "Option::is_none")]
+        orientation_fraction: Option<Vec<f32>>,
+        /// With `phi_range` and `forces`: the share that are wrench-feasible.
+        #[serde(skip_serializing_if = "Option::is_none")]
+        orientation_fraction_wrench_feasible: Option<Vec<f32>>,
+    }
+
+    /// Both, the maps only with `--maps`.
+    pub(super) fn evaluate(
+        robot: &Robot,
+        g: &Grid,
+        with_maps: bool,
+    ) -> Result<(GlobalOut, Option<MapsOut>)> {
+        let f = Interference::new(robot.design())?;
+        let (free, count) = interference::interference_map(&f, g);
+        let orient = robot
+            .design()
+            .workspace
+            .phi_samples()
+            .map(|phis| orientation::evaluate(robot, g, &phis));
+        let global = GlobalOut {
+            interference_free: count.ratio(),
+            orientation: orient.as_ref().map(|(_, c)| c.global()),
+        };
+        let maps = with_maps.then(|| MapsOut {
+            interference_free: free,
+            orientation_fraction: orient.as_ref().map(|(m, _)| m.fraction()),
+            orientation_fraction_wrench_feasible: orient
+                .as_ref()
+                .filter(|(m, _)| !m.feasible.is_empty())
+                .map(|(m, _)| m.feasible_fraction()),
+        });
+        Ok((global, maps))
+    }
 }
