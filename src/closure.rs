@@ -24,6 +24,9 @@ pub const ZERO_COLUMN: f64 = 1.0e-12;
 
 const TOL2: f64 = ANGLE_TOL * ANGLE_TOL;
 
+use crate::design::limits::MAX_ACTUATORS;
+use crate::lanes::{Float, Mask, Real};
+
 #[inline]
 fn cross2(a: [f64; 2], b: [f64; 2]) -> f64 {
     a[0] * b[1] - a[1] * b[0]
@@ -35,17 +38,17 @@ fn norm2_2(a: [f64; 2]) -> f64 {
 }
 
 /// `s` is clearly positive relative to `scale2` (a product of squared norms). Without
-/// branches, so that the lane kernels of the grid and the explorer vectorise it too.
+/// branches, one pose or [`LANES`](crate::lanes::LANES) (the lane kernels of the grid and the explorer).
 #[inline(always)]
-pub(crate) fn clearly_positive(s: f64, scale2: f64) -> bool {
-    (s > 0.0) & (s * s > TOL2 * scale2)
+pub(crate) fn clearly_positive<T: Float>(s: T, scale2: T) -> T::Mask {
+    s.gt(T::splat(0.0)) & (s * s).gt(scale2 * TOL2)
 }
 
 /// The sign test of [`null_space_sign_2d`] on its null vector `v` = (a2 x a3, a3 x a1,
 /// a1 x a2) and the products `scale` of the squared norms of each entry's two columns:
 /// every entry clearly of one sign. Without branches, for the lane kernels.
 #[inline(always)]
-pub(crate) fn null_vector_one_sign3(v: [f64; 3], scale: [f64; 3]) -> bool {
+pub(crate) fn null_vector_one_sign3<T: Float>(v: [T; 3], scale: [T; 3]) -> T::Mask {
     let pos = clearly_positive(v[0], scale[0])
         & clearly_positive(v[1], scale[1])
         & clearly_positive(v[2], scale[2]);
@@ -53,6 +56,101 @@ pub(crate) fn null_vector_one_sign3(v: [f64; 3], scale: [f64; 3]) -> bool {
         & clearly_positive(-v[1], scale[1])
         & clearly_positive(-v[2], scale[2]);
     pos | neg
+}
+
+/// Scratch space of the lane forms of the wrench-closure tests, per actuator (about 5 KiB:
+/// keep one per band of poses, not one per call).
+pub(crate) struct ClosureLanes {
+    nrm: [Real; MAX_ACTUATORS],
+    nz: [Mask; MAX_ACTUATORS],
+    left: [Mask; MAX_ACTUATORS],
+    right: [Mask; MAX_ACTUATORS],
+}
+
+impl ClosureLanes {
+    pub fn new() -> ClosureLanes {
+        ClosureLanes {
+            nrm: [Real::ZERO; MAX_ACTUATORS],
+            nz: [Mask::splat(false); MAX_ACTUATORS],
+            left: [Mask::splat(false); MAX_ACTUATORS],
+            right: [Mask::splat(false); MAX_ACTUATORS],
+        }
+    }
+}
+
+/// [`null_space_sign_2d`] for m = 3 and [`wrench_closure_2d`] otherwise, at [`LANES`](crate::lanes::LANES) poses:
+/// the columns of actuator i are (`cx[i]`, `cy[i]`). The same decisions as the per-pose
+/// tests, without branches on the lanes.
+#[inline(always)]
+pub(crate) fn wrench_closure_2d_lanes(cx: &[Real], cy: &[Real], s: &mut ClosureLanes) -> Mask {
+    let m = cx.len();
+    if m < 3 {
+        return Mask::splat(false);
+    }
+    let ClosureLanes {
+        nrm,
+        nz,
+        left,
+        right,
+    } = s;
+    for i in 0..m {
+        nrm[i] = cx[i] * cx[i] + cy[i] * cy[i];
+    }
+    let cross = |i: usize, k: usize| cx[i] * cy[k] - cy[i] * cx[k];
+    if m == 3 {
+        let v = [cross(1, 2), cross(2, 0), cross(0, 1)];
+        let n = [nrm[0], nrm[1], nrm[2]];
+        return null_vector_one_sign3(v, [n[1] * n[2], n[2] * n[0], n[0] * n[1]]);
+    }
+    let mut max2 = Real::ZERO;
+    for n in &nrm[..m] {
+        max2 = max2.max(*n);
+    }
+    let ok = !(max2.is_nan() | max2.le(Real::ZERO) | !max2.is_finite());
+    let zero2 = max2 * (ZERO_COLUMN * ZERO_COLUMN);
+    // column i is non-zero / has a column clearly on its left / on its right
+    let mut all_nz = Mask::splat(true);
+    for i in 0..m {
+        nz[i] = nrm[i].gt(zero2);
+        all_nz &= nz[i];
+        left[i] = Mask::splat(false);
+        right[i] = Mask::splat(false);
+    }
+    // cross(c_k, c_i) = -cross(c_i, c_k) exactly, so each pair is worked once
+    let sign = |i: usize, k: usize| {
+        let (c, scale) = (cross(i, k), nrm[i] * nrm[k]);
+        (clearly_positive(c, scale), clearly_positive(-c, scale))
+    };
+    if m == 4 && all_nz.all() {
+        // the same test written out for four columns: column i needs a clearly positive
+        // and a clearly negative cross product among its three pairs
+        let (p01, n01) = sign(0, 1);
+        let (p02, n02) = sign(0, 2);
+        let (p03, n03) = sign(0, 3);
+        let (p12, n12) = sign(1, 2);
+        let (p13, n13) = sign(1, 3);
+        let (p23, n23) = sign(2, 3);
+        let c0 = (p01 | p02 | p03) & (n01 | n02 | n03);
+        let c1 = (n01 | p12 | p13) & (p01 | n12 | n13);
+        let c2 = (n02 | n12 | p23) & (p02 | p12 | n23);
+        let c3 = (n03 | n13 | n23) & (p03 | p13 | p23);
+        return ok & c0 & c1 & c2 & c3;
+    }
+    // zero columns are no witnesses
+    for i in 0..m {
+        for k in i + 1..m {
+            let (pos, neg) = sign(i, k);
+            left[i] |= pos & nz[k];
+            right[i] |= neg & nz[k];
+            left[k] |= neg & nz[i];
+            right[k] |= pos & nz[i];
+        }
+    }
+    let mut ok = ok;
+    for i in 0..m {
+        ok &= !nz[i] | (left[i] & right[i]);
+    }
+    ok
 }
 
 /// Exact positive-spanning test for the columns of a 2 x m wrench matrix, any m.

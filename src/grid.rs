@@ -15,7 +15,8 @@
 //! out of that index's average and counted in [`GlobalIndices::undefined`].
 
 use crate::design::Platform;
-use crate::robot::{LANES, LocalIndices, PointLanes, Robot, Scratch};
+use crate::lanes::{Float, Kernel, LANES, Mask, Real};
+use crate::robot::{LocalIndices, PointLanes, Robot, Scratch};
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
 
@@ -409,130 +410,74 @@ pub(crate) fn evaluate_rows_general(
     acc
 }
 
-/// The point-platform row kernel: chunks of [`LANES`] poses along x. On x86-64 the same code
-/// is also compiled for AVX-512 and for AVX2 and the widest the CPU has is picked at run time:
-/// the same IEEE operations in the same order (no FMA contraction), so the same bits, only
-/// more lanes per instruction.
+/// The point-platform row kernel in the widest build this machine runs ([`Kernel::best`]).
 fn evaluate_rows_point(
     robot: &Robot,
     grid: &Grid,
     rows: Range<usize>,
     out: Option<MapRows<'_>>,
 ) -> Accumulator {
-    match point_kernel() {
-        // SAFETY: point_kernel() names a build only when the CPU has its features.
-        #[cfg(target_arch = "x86_64")]
-        "avx512" => unsafe { evaluate_rows_point_avx512(robot, grid, rows, out) },
-        // SAFETY: as above.
-        #[cfg(target_arch = "x86_64")]
-        "avx2" => unsafe { evaluate_rows_point_avx2(robot, grid, rows, out) },
-        // A WebAssembly engine validates the whole module before running any of it, so if
-        // this code runs, the engine has SIMD (Chrome 91, Firefox 89, Safari 16.4 on).
-        #[cfg(target_arch = "wasm32")]
-        "simd128" => evaluate_rows_point_simd128(robot, grid, rows, out),
-        _ => evaluate_rows_point_impl(robot, grid, rows, out),
-    }
+    Kernel::best().run(
+        #[inline(always)]
+        || evaluate_rows_point_impl(robot, grid, rows, out),
+    )
 }
 
-/// The kernel with 128-bit WebAssembly SIMD: the page's build (about twice the portable
-/// build's speed in Chromium).
-#[cfg(target_arch = "wasm32")]
-#[target_feature(enable = "simd128")]
-fn evaluate_rows_point_simd128(
-    robot: &Robot,
-    grid: &Grid,
-    rows: Range<usize>,
-    out: Option<MapRows<'_>>,
-) -> Accumulator {
-    evaluate_rows_point_impl(robot, grid, rows, out)
-}
-
-/// The build of the point-platform grid kernel this CPU runs: `"avx512"`, `"avx2"`,
-/// `"simd128"` (WebAssembly) or `"portable"` (the same answers to the bit; for benchmarks'
+/// The build of the lane kernel this machine runs: [`Kernel::best`] (for benchmarks'
 /// reports).
-pub fn point_kernel() -> &'static str {
-    #[cfg(target_arch = "wasm32")]
-    return "simd128";
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        #[cfg(target_arch = "x86_64")]
-        {
-            use std::arch::is_x86_feature_detected as has;
-            if has!("avx512f") && has!("avx512vl") && has!("avx512bw") && has!("avx512dq") {
-                return "avx512";
-            }
-            if has!("avx2") {
-                return "avx2";
-            }
-        }
-        "portable"
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,avx512f,avx512vl,avx512bw,avx512dq")]
-fn evaluate_rows_point_avx512(
-    robot: &Robot,
-    grid: &Grid,
-    rows: Range<usize>,
-    out: Option<MapRows<'_>>,
-) -> Accumulator {
-    evaluate_rows_point_impl(robot, grid, rows, out)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn evaluate_rows_point_avx2(
-    robot: &Robot,
-    grid: &Grid,
-    rows: Range<usize>,
-    out: Option<MapRows<'_>>,
-) -> Accumulator {
-    evaluate_rows_point_impl(robot, grid, rows, out)
+pub fn point_kernel() -> Kernel {
+    Kernel::best()
 }
 
 /// Per-lane sums of one set of poses, reduced into [`Sums`] at the end of a band.
 struct LaneSums {
-    poses: [u64; LANES],
-    sum: [[f64; LANES]; 3],
-    defined: [[u64; LANES]; 3],
+    poses: Real,
+    sum: [Real; 3],
+    defined: [Real; 3],
 }
 
-#[allow(clippy::needless_range_loop)] // lane loops: the shape the vectoriser wants
 impl LaneSums {
     fn new() -> LaneSums {
         LaneSums {
-            poses: [0; LANES],
-            sum: [[0.0; LANES]; 3],
-            defined: [[0; LANES]; 3],
+            poses: Real::ZERO,
+            sum: [Real::ZERO; 3],
+            defined: [Real::ZERO; 3],
         }
     }
 
+    /// Adds the lanes `take` of the three indices `v` (NaN: undefined, not summed).
     #[inline(always)]
-    fn add(&mut self, v: &[[f64; LANES]; 3], take: &[bool; LANES]) {
-        for p in 0..LANES {
-            self.poses[p] += take[p] as u64;
-        }
-        for q in 0..3 {
-            for p in 0..LANES {
-                let ok = take[p] & !v[q][p].is_nan();
-                self.sum[q][p] += if ok { v[q][p] } else { 0.0 };
-                self.defined[q][p] += ok as u64;
-            }
+    fn add(&mut self, v: &[Real; 3], take: Mask) {
+        let (one, zero) = (Real::splat(1.0), Real::ZERO);
+        self.poses += take.select(one, zero);
+        for ((v, sum), defined) in v.iter().zip(&mut self.sum).zip(&mut self.defined) {
+            let ok = take & !v.is_nan();
+            *sum += ok.select(*v, zero);
+            *defined += ok.select(one, zero);
         }
     }
 
     fn reduce(&self, into: &mut Sums) {
-        for p in 0..LANES {
-            into.poses += self.poses[p] as usize;
-            for q in 0..3 {
-                into.sum[q] += self.sum[q][p];
-                into.defined[q] += self.defined[q][p] as usize;
-            }
+        // counts below 2^53 are exact in f64
+        let count = |r: Real| r.to_array().iter().map(|&c| c as usize).sum::<usize>();
+        into.poses += count(self.poses);
+        for q in 0..3 {
+            self.sum[q].add_lanes_to(&mut into.sum[q]);
+            into.defined[q] += count(self.defined[q]);
         }
     }
 }
 
+/// Writes the `valid` first lanes of `src` into `dst` as f32.
+#[inline(always)]
+fn store(dst: &mut [f32], src: Real, valid: usize) {
+    for (d, s) in dst[..valid].iter_mut().zip(src.to_f32()) {
+        *d = s;
+    }
+}
+
+/// The point-platform row kernel: chunks of [`LANES`] poses along x, through
+/// [`Robot::point_chunk`] (the same arithmetic as the per-pose path, so the same bits).
 #[inline(always)]
 fn evaluate_rows_point_impl(
     robot: &Robot,
@@ -545,37 +490,26 @@ fn evaluate_rows_point_impl(
     let nx = grid.nx;
     // x of every cell, padded to whole chunks with the last x (padding lanes are discarded)
     let chunks = nx.div_ceil(LANES);
-    let mut xs = vec![0.0; chunks * LANES];
-    for (i, x) in xs.iter_mut().enumerate() {
-        *x = grid.x_at(i.min(nx - 1));
-    }
+    let xs: Vec<Real> = (0..chunks)
+        .map(|c| Real::from_fn(|p| grid.x_at((c * LANES + p).min(nx - 1))))
+        .collect();
     for (band_row, r) in rows.enumerate() {
         robot.point_row(grid.y_at(r), &mut lanes);
-        for c in 0..chunks {
-            let mut chunk = [0.0; LANES];
-            chunk.copy_from_slice(&xs[c * LANES..(c + 1) * LANES]);
-            let res = robot.point_chunk(&chunk, &mut lanes);
+        for (c, &x) in xs.iter().enumerate() {
+            let res = robot.point_chunk(x, &mut lanes);
             let valid = LANES.min(nx - c * LANES);
-            let take: [bool; LANES] = std::array::from_fn(|p| p < valid);
+            let take = Mask::first(valid);
             let v = [res.dexterity, res.stiffness_index, res.stiffness_magnitude];
-            all.add(&v, &take);
-            let in_wcw: [bool; LANES] = std::array::from_fn(|p| take[p] & res.wrench_closure[p]);
-            wcw.add(&v, &in_wcw);
+            all.add(&v, take);
+            wcw.add(&v, take & res.wrench_closure);
             if let Some(o) = out.as_mut() {
                 let q = band_row * nx + c * LANES;
-                let store = |dst: &mut [f32], src: &[f64; LANES]| {
-                    for (d, s) in dst[q..q + valid].iter_mut().zip(src) {
-                        *d = *s as f32;
-                    }
-                };
-                store(o.dexterity, &v[0]);
-                store(o.stiffness_index, &v[1]);
-                store(o.stiffness_magnitude, &v[2]);
-                for (d, s) in o.wrench_closure[q..q + valid]
-                    .iter_mut()
-                    .zip(&res.wrench_closure)
-                {
-                    *d = *s as u8;
+                store(&mut o.dexterity[q..], v[0], valid);
+                store(&mut o.stiffness_index[q..], v[1], valid);
+                store(&mut o.stiffness_magnitude[q..], v[2], valid);
+                let closed = res.wrench_closure.to_array();
+                for (d, s) in o.wrench_closure[q..q + valid].iter_mut().zip(closed) {
+                    *d = s as u8;
                 }
             }
         }
@@ -586,11 +520,12 @@ fn evaluate_rows_point_impl(
     acc
 }
 
-/// A row-band kernel: [`evaluate_rows`] or one of its builds.
-type RowKernel = fn(&Robot, &Grid, Range<usize>, Option<MapRows<'_>>) -> Accumulator;
-
 /// Maps and sums of the whole grid by one row-band kernel.
-fn evaluate_by(robot: &Robot, grid: &Grid, kernel: RowKernel) -> (Maps, Accumulator) {
+fn evaluate_by(
+    robot: &Robot,
+    grid: &Grid,
+    kernel: impl FnOnce(&Robot, &Grid, Range<usize>, Option<MapRows<'_>>) -> Accumulator,
+) -> (Maps, Accumulator) {
     let mut maps = Maps::new(*grid);
     let rows = MapRows {
         dexterity: &mut maps.dexterity,
@@ -607,44 +542,31 @@ pub fn evaluate(robot: &Robot, grid: &Grid) -> (Maps, Accumulator) {
     evaluate_by(robot, grid, evaluate_rows)
 }
 
-/// Whether this CPU runs the named build of the point-platform kernel.
-pub fn kernel_available(kernel: &str) -> bool {
-    match kernel {
-        "portable" => true,
-        "avx2" => matches!(point_kernel(), "avx2" | "avx512"),
-        "avx512" => point_kernel() == "avx512",
-        _ => false,
-    }
+/// Whether this machine runs build `kernel` of the lane kernel.
+pub fn kernel_available(kernel: Kernel) -> bool {
+    kernel.available()
 }
 
-/// As [`evaluate`] with a chosen build of the point-platform kernel (`"portable"`, `"avx2"`,
-/// `"avx512"`), for benchmarks and tests; `None` if this CPU lacks it or the name is unknown.
-/// A rigid platform always takes the per-pose path.
+/// As [`evaluate`] with a chosen build of the lane kernel, for benchmarks and tests; `None` if
+/// this machine lacks it. A rigid platform takes the per-pose path.
 pub fn evaluate_with_kernel(
     robot: &Robot,
     grid: &Grid,
-    kernel: &str,
+    kernel: Kernel,
 ) -> Option<(Maps, Accumulator)> {
-    let f: RowKernel = match kernel {
-        "portable" => evaluate_rows_point_impl,
-        #[cfg(target_arch = "x86_64")]
-        "avx2" if kernel_available("avx2") => |r, g, rows, out| {
-            // SAFETY: the CPU has AVX2, checked by the guard.
-            unsafe { evaluate_rows_point_avx2(r, g, rows, out) }
-        },
-        #[cfg(target_arch = "x86_64")]
-        "avx512" if kernel_available("avx512") => |r, g, rows, out| {
-            // SAFETY: the CPU has the AVX-512 features, checked by the guard.
-            unsafe { evaluate_rows_point_avx512(r, g, rows, out) }
-        },
-        _ => return None,
+    if !kernel.available() {
+        return None;
+    }
+    if robot.design().platform != Platform::Point {
+        return Some(evaluate_by(robot, grid, evaluate_rows_general));
+    }
+    let rows = |r: &Robot, g: &Grid, rows: Range<usize>, out: Option<MapRows<'_>>| {
+        kernel.run(
+            #[inline(always)]
+            || evaluate_rows_point_impl(r, g, rows, out),
+        )
     };
-    let f: RowKernel = if robot.design().platform == Platform::Point {
-        f
-    } else {
-        evaluate_rows_general
-    };
-    Some(evaluate_by(robot, grid, f))
+    Some(evaluate_by(robot, grid, rows))
 }
 
 /// The global indices alone (no maps kept), single-threaded.
@@ -656,6 +578,8 @@ pub fn global_indices(robot: &Robot, grid: &Grid, over: AverageOver) -> GlobalIn
 mod tests {
     use super::*;
     use crate::presets;
+
+    type RowKernel = fn(&Robot, &Grid, Range<usize>, Option<MapRows<'_>>) -> Accumulator;
 
     fn run(robot: &Robot, grid: &Grid, f: RowKernel) -> (Maps, Accumulator) {
         evaluate_by(robot, grid, f)
@@ -700,9 +624,9 @@ mod tests {
             for g in grids {
                 let (want, wacc) = run(&r, &g, evaluate_rows_general);
                 seen_not_wc += want.wrench_closure.iter().filter(|&&w| w == 0).count();
-                let builds = ["portable", "avx2", "avx512"]
+                let builds = Kernel::ALL
                     .iter()
-                    .filter_map(|k| evaluate_with_kernel(&r, &g, k));
+                    .filter_map(|&k| evaluate_with_kernel(&r, &g, k));
                 for (got, acc) in builds.chain([run(&r, &g, evaluate_rows_point)]) {
                     let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                     let id = p.id;

@@ -6,6 +6,7 @@
 //! - [`robot`]: a compiled design ([`Robot`]): indices and matrices at one pose.
 //! - [`closure`]: exact wrench-closure tests.
 //! - [`grid`]: maps over the workspace grid and the global indices.
+//! - [`lanes`]: the lane type of the SIMD kernels and the kernel builds ([`lanes::Kernel`]).
 //! - [`presets`]: the paper's designs and ours, and the paper's Table 1.
 #![warn(missing_docs)]
 
@@ -16,6 +17,7 @@ pub mod design;
 pub mod error;
 pub mod explore;
 pub mod grid;
+pub mod lanes;
 pub mod link;
 pub mod presets;
 pub mod render;

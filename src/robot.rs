@@ -16,6 +16,7 @@
 use crate::closure;
 use crate::design::{Design, Platform, limits};
 use crate::error::{Error, Result};
+use crate::lanes::{Float, Mask, Real};
 use nalgebra::{DMatrix, Matrix3};
 
 /// Relative (to the frame's size) cable length below which a cable counts as zero length.
@@ -401,7 +402,7 @@ impl Robot {
             3 => closure::null_space_sign_2d(&[cols[0], cols[1], cols[2]]),
             _ => closure::wrench_closure_2d(cols),
         };
-        local_from_lane(indices2_lane([gxx, gxy, gyy], [kxx, kxy, kyy], false, wc))
+        indices2([gxx, gxy, gyy], [kxx, kxy, kyy], false, wc).local()
     }
 
     /// The local indices at a rigid-platform pose, from the columns in `s`.
@@ -529,55 +530,38 @@ impl Robot {
     }
 }
 
-/// Poses per chunk of the point-platform row kernel: the lanes of every inner loop, which the
-/// compiler turns into SIMD (two AVX-512 or four AVX2 registers per array). 16 measured best:
-/// 8 lets LLVM unroll the lane loops fully before vectorising (and scalarise the selects),
-/// 32 and 64 spill more.
-pub(crate) const LANES: usize = 16;
-
-/// Per-lane scratch of the point-platform row kernel, structure of arrays: `[leg][lane]` and
-/// `[actuator][lane]`. About 41 KiB (boxed); allocate one per band of rows, never per pose.
+/// Per-lane scratch of the point-platform row kernel: `[leg]` and `[actuator]` of lanes.
+/// About 41 KiB (boxed); allocate one per band of rows, never per pose.
 pub(crate) struct PointLanes {
-    ux: [[f64; LANES]; limits::MAX_CABLES],
-    uy: [[f64; LANES]; limits::MAX_CABLES],
-    len: [[f64; LANES]; limits::MAX_CABLES],
-    cx: [[f64; LANES]; limits::MAX_ACTUATORS],
-    cy: [[f64; LANES]; limits::MAX_ACTUATORS],
-    lt: [[f64; LANES]; limits::MAX_ACTUATORS],
-    nrm: [[f64; LANES]; limits::MAX_ACTUATORS],
+    ux: [Real; limits::MAX_CABLES],
+    uy: [Real; limits::MAX_CABLES],
+    len: [Real; limits::MAX_CABLES],
+    cx: [Real; limits::MAX_ACTUATORS],
+    cy: [Real; limits::MAX_ACTUATORS],
+    lt: [Real; limits::MAX_ACTUATORS],
     /// a_j,y - y of the current row, per leg.
     dy: [f64; limits::MAX_CABLES],
     /// (a_j,y - y)^2 of the current row, per leg.
     dy2: [f64; limits::MAX_CABLES],
-}
-
-/// The local indices of one chunk of poses; NaN where undefined.
-pub(crate) struct PointChunk {
-    pub dexterity: [f64; LANES],
-    pub stiffness_index: [f64; LANES],
-    pub stiffness_magnitude: [f64; LANES],
-    pub wrench_closure: [bool; LANES],
+    closure: closure::ClosureLanes,
 }
 
 impl PointLanes {
     pub fn new() -> Box<PointLanes> {
         Box::new(PointLanes {
-            ux: [[0.0; LANES]; limits::MAX_CABLES],
-            uy: [[0.0; LANES]; limits::MAX_CABLES],
-            len: [[0.0; LANES]; limits::MAX_CABLES],
-            cx: [[0.0; LANES]; limits::MAX_ACTUATORS],
-            cy: [[0.0; LANES]; limits::MAX_ACTUATORS],
-            lt: [[0.0; LANES]; limits::MAX_ACTUATORS],
-            nrm: [[0.0; LANES]; limits::MAX_ACTUATORS],
+            ux: [Real::ZERO; limits::MAX_CABLES],
+            uy: [Real::ZERO; limits::MAX_CABLES],
+            len: [Real::ZERO; limits::MAX_CABLES],
+            cx: [Real::ZERO; limits::MAX_ACTUATORS],
+            cy: [Real::ZERO; limits::MAX_ACTUATORS],
+            lt: [Real::ZERO; limits::MAX_ACTUATORS],
             dy: [0.0; limits::MAX_CABLES],
             dy2: [0.0; limits::MAX_CABLES],
+            closure: closure::ClosureLanes::new(),
         })
     }
 }
 
-// The lane loops index several arrays by the same lane on purpose: that is the shape the
-// vectoriser turns into SIMD.
-#[allow(clippy::needless_range_loop)]
 impl Robot {
     /// Hoists the per-row terms of the point-platform kernel for row ordinate `y`.
     #[inline(always)]
@@ -589,235 +573,132 @@ impl Robot {
         }
     }
 
-    /// The local indices at the poses (xs[p], y) of the row prepared by [`Robot::point_row`],
-    /// for a point platform: the same arithmetic as [`Robot::columns2`] and
-    /// [`Robot::indices2`], in the same order (so the same bits), but lane-parallel and
-    /// without branches. Lanes beyond the row's end may hold any x; their results are junk.
+    /// The local indices at the poses (xs, y) of the row prepared by [`Robot::point_row`],
+    /// for a point platform: the arithmetic of [`Robot::columns2`] and [`Robot::indices2`], in
+    /// the same order (so the same bits), on [`LANES`](crate::lanes::LANES) poses at once and without branches.
+    /// Lanes beyond the row's end may hold any x; their results are junk.
     #[inline(always)]
-    pub(crate) fn point_chunk(&self, xs: &[f64; LANES], s: &mut PointLanes) -> PointChunk {
-        let legs = self.leg_base.len();
-        let m = self.m;
-        let mut bad = [false; LANES];
+    pub(crate) fn point_chunk(&self, xs: Real, s: &mut PointLanes) -> Indices<Real> {
+        let mut bad = Mask::splat(false);
+        let zero2 = Real::splat(self.zero_length2);
         // eq. 1-2, per distinct leg
-        for g in 0..legs {
-            let ax = self.leg_base[g][0];
-            let (dy, dy2) = (s.dy[g], s.dy2[g]);
-            let (ux, uy, len) = (&mut s.ux[g], &mut s.uy[g], &mut s.len[g]);
-            for p in 0..LANES {
-                let dx = ax - xs[p];
-                let l2 = dx * dx + dy2;
-                bad[p] |= l2 <= self.zero_length2;
-                let l = l2.sqrt();
-                let inv = 1.0 / l;
-                ux[p] = dx * inv;
-                uy[p] = dy * inv;
-                len[p] = l;
-            }
+        for g in 0..self.leg_base.len() {
+            let dx = self.leg_base[g][0] - xs;
+            let l2 = dx * dx + s.dy2[g];
+            bad |= l2.le(zero2);
+            let l = l2.sqrt();
+            let inv = 1.0 / l;
+            s.ux[g] = dx * inv;
+            s.uy[g] = s.dy[g] * inv;
+            s.len[g] = l;
         }
         // columns of A = U C^T (eq. 8) and l_T = C l (eq. 10)
-        for i in 0..m {
-            let (mut cx, mut cy, mut lt) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        for i in 0..self.m {
+            let (mut cx, mut cy, mut lt) = (Real::ZERO, Real::ZERO, Real::ZERO);
             for d in self.drive_start[i]..self.drive_start[i + 1] {
                 let (g, w) = (self.drive_leg[d], self.drive_count[d]);
-                for p in 0..LANES {
-                    cx[p] += w * s.ux[g][p];
-                    cy[p] += w * s.uy[g][p];
-                    lt[p] += w * s.len[g][p];
-                }
+                cx += w * s.ux[g];
+                cy += w * s.uy[g];
+                lt += w * s.len[g];
             }
             s.cx[i] = cx;
             s.cy[i] = cy;
             s.lt[i] = lt;
         }
-        // G = A A^T and K = A Omega A^T (eq. 13-14)
-        let (mut gxx, mut gxy, mut gyy) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-        let (mut kxx, mut kxy, mut kyy) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-        for i in 0..m {
-            let es = self.stiffness[i];
-            for p in 0..LANES {
-                let (cx, cy) = (s.cx[i][p], s.cy[i][p]);
-                gxx[p] += cx * cx;
-                gxy[p] += cx * cy;
-                gyy[p] += cy * cy;
-                let k = es / s.lt[i][p];
-                kxx[p] += k * cx * cx;
-                kxy[p] += k * cx * cy;
-                kyy[p] += k * cy * cy;
-            }
-        }
-        let wc = self.point_closure(s);
-        let mut out = PointChunk {
-            dexterity: [0.0; LANES],
-            stiffness_index: [0.0; LANES],
-            stiffness_magnitude: [0.0; LANES],
-            wrench_closure: [false; LANES],
-        };
-        for p in 0..LANES {
-            let [d, si, mag, w] = indices2_lane(
-                [gxx[p], gxy[p], gyy[p]],
-                [kxx[p], kxy[p], kyy[p]],
-                bad[p],
-                wc[p],
-            );
-            out.dexterity[p] = d;
-            out.stiffness_index[p] = si;
-            out.stiffness_magnitude[p] = mag;
-            out.wrench_closure[p] = w != 0.0;
-        }
-        out
-    }
-
-    /// Wrench closure of every lane from the columns in `s`: the null-space sign test for
-    /// m = 3 and the facet test of [`closure::wrench_closure_2d`] otherwise, both without
-    /// branches and with the same arithmetic.
-    #[inline(always)]
-    fn point_closure(&self, s: &mut PointLanes) -> [bool; LANES] {
         let m = self.m;
-        let mut ok = [false; LANES];
-        if m < 3 {
-            return ok;
+        let cols = [&s.cx[..m], &s.cy[..m], &s.lt[..m]];
+        point_indices_lanes(cols, &self.stiffness, bad, &mut s.closure)
+    }
+}
+
+/// The local indices of a point platform at [`LANES`](crate::lanes::LANES) poses from the columns `[cx, cy, lt]`
+/// (A and l_T) of each actuator (eqs. 11-17, the wrench-closure test of
+/// [`closure::wrench_closure_2d_lanes`]), `stiffness[i]` = E_i S_i, `bad`: a cable has zero
+/// length. The same arithmetic in the same order as [`Robot::indices2`], so the same bits.
+/// The grid's row kernel and the explorer both call this.
+#[inline(always)]
+pub(crate) fn point_indices_lanes(
+    [cx, cy, lt]: [&[Real]; 3],
+    stiffness: &[f64],
+    bad: Mask,
+    scratch: &mut closure::ClosureLanes,
+) -> Indices<Real> {
+    // G = A A^T and K = A Omega A^T (eq. 13-14)
+    let (mut gxx, mut gxy, mut gyy) = (Real::ZERO, Real::ZERO, Real::ZERO);
+    let (mut kxx, mut kxy, mut kyy) = (Real::ZERO, Real::ZERO, Real::ZERO);
+    for i in 0..cx.len() {
+        let (a, b) = (cx[i], cy[i]);
+        gxx += a * a;
+        gxy += a * b;
+        gyy += b * b;
+        let k = stiffness[i] / lt[i];
+        kxx += k * a * a;
+        kxy += k * a * b;
+        kyy += k * b * b;
+    }
+    let wc = closure::wrench_closure_2d_lanes(cx, cy, scratch);
+    indices2([gxx, gxy, gyy], [kxx, kxy, kyy], bad, wc)
+}
+
+/// The four local indices of one pose (`T = f64`) or of [`LANES`](crate::lanes::LANES) poses (`T = Real`); NaN
+/// where undefined.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Indices<T: Float> {
+    pub dexterity: T,
+    pub stiffness_index: T,
+    pub stiffness_magnitude: T,
+    pub wrench_closure: T::Mask,
+}
+
+impl Indices<f64> {
+    /// As [`LocalIndices`] (NaN becomes `None`).
+    #[inline(always)]
+    fn local(self) -> LocalIndices {
+        let some = |v: f64| (!v.is_nan()).then_some(v);
+        LocalIndices {
+            dexterity: some(self.dexterity),
+            stiffness_index: some(self.stiffness_index),
+            stiffness_magnitude: some(self.stiffness_magnitude),
+            wrench_closure: self.wrench_closure,
         }
-        for i in 0..m {
-            for p in 0..LANES {
-                let (cx, cy) = (s.cx[i][p], s.cy[i][p]);
-                s.nrm[i][p] = cx * cx + cy * cy;
-            }
-        }
-        let cross = |s: &PointLanes, i: usize, k: usize, p: usize| {
-            s.cx[i][p] * s.cy[k][p] - s.cy[i][p] * s.cx[k][p]
-        };
-        if m == 3 {
-            for p in 0..LANES {
-                let n = [s.nrm[0][p], s.nrm[1][p], s.nrm[2][p]];
-                let v = [cross(s, 1, 2, p), cross(s, 2, 0, p), cross(s, 0, 1, p)];
-                ok[p] = closure::null_vector_one_sign3(v, [n[1] * n[2], n[2] * n[0], n[0] * n[1]]);
-            }
-            return ok;
-        }
-        let mut max2 = [0.0f64; LANES];
-        for i in 0..m {
-            for p in 0..LANES {
-                max2[p] = max2[p].max(s.nrm[i][p]);
-            }
-        }
-        let mut zero2 = [0.0; LANES];
-        for p in 0..LANES {
-            ok[p] = !(max2[p].is_nan() | (max2[p] <= 0.0) | !max2[p].is_finite());
-            zero2[p] = closure::ZERO_COLUMN * closure::ZERO_COLUMN * max2[p];
-        }
-        // bit i of a lane: column i is non-zero / has a column clearly on its left / right
-        let (mut nz, mut left, mut right) = ([0u64; LANES], [0u64; LANES], [0u64; LANES]);
-        for i in 0..m {
-            for p in 0..LANES {
-                nz[p] |= ((s.nrm[i][p] > zero2[p]) as u64) << i;
-            }
-        }
-        // cross(c_k, c_i) = -cross(c_i, c_k) exactly, so each pair is worked once; zero
-        // columns are no witnesses (rare: only then is the masking needed)
-        let full = (1u64 << m) - 1;
-        let any_zero = nz.iter().any(|&b| b != full);
-        if m == 4 && !any_zero {
-            // the same test written out for four columns: column i needs a clearly positive
-            // and a clearly negative cross product among its three pairs
-            for p in 0..LANES {
-                let sign = |i: usize, k: usize| {
-                    let c = cross(s, i, k, p);
-                    let big = c * c
-                        > closure::ANGLE_TOL * closure::ANGLE_TOL * (s.nrm[i][p] * s.nrm[k][p]);
-                    ((c > 0.0) & big, (c < 0.0) & big)
-                };
-                let (p01, n01) = sign(0, 1);
-                let (p02, n02) = sign(0, 2);
-                let (p03, n03) = sign(0, 3);
-                let (p12, n12) = sign(1, 2);
-                let (p13, n13) = sign(1, 3);
-                let (p23, n23) = sign(2, 3);
-                let c0 = (p01 | p02 | p03) & (n01 | n02 | n03);
-                let c1 = (n01 | p12 | p13) & (p01 | n12 | n13);
-                let c2 = (n02 | n12 | p23) & (p02 | p12 | n23);
-                let c3 = (n03 | n13 | n23) & (p03 | p13 | p23);
-                ok[p] &= c0 & c1 & c2 & c3;
-            }
-            return ok;
-        }
-        for i in 0..m {
-            for k in i + 1..m {
-                let (bi, bk) = (1u64 << i, 1u64 << k);
-                for p in 0..LANES {
-                    let (ni, nk) = (s.nrm[i][p], s.nrm[k][p]);
-                    let c = cross(s, i, k, p);
-                    let big = c * c > closure::ANGLE_TOL * closure::ANGLE_TOL * (ni * nk);
-                    let (mut pos, mut neg) = ((c > 0.0) & big, (c < 0.0) & big);
-                    let (mut pos_k, mut neg_k) = (pos, neg);
-                    if any_zero {
-                        let (zi, zk) = (nz[p] & bi != 0, nz[p] & bk != 0);
-                        (pos, neg) = (pos & zk, neg & zk);
-                        (pos_k, neg_k) = (pos_k & zi, neg_k & zi);
-                    }
-                    left[p] |= if pos { bi } else { 0 } | if neg_k { bk } else { 0 };
-                    right[p] |= if neg { bi } else { 0 } | if pos_k { bk } else { 0 };
-                }
-            }
-        }
-        for p in 0..LANES {
-            ok[p] &= (left[p] & right[p] & nz[p]) == nz[p];
-        }
-        ok
     }
 }
 
 /// The local indices of a point platform from G = A A^T = [[g0, g1], [g1, g2]] and
-/// K = [[k0, k1], [k1, k2]], without branches: [dexterity, stiffness index, stiffness
-/// magnitude, wrench closure (1 or 0)], NaN where undefined; `bad`: a cable has zero length.
-/// The per-pose path and both lane kernels (grid and explorer) call this one function, so
-/// they give the same bits.
+/// K = [[k0, k1], [k1, k2]], without branches, NaN where undefined; `bad`: a cable has zero
+/// length, `wc`: the wrench-closure test's answer. One pose or [`LANES`](crate::lanes::LANES): the per-pose path
+/// and the lane kernels (grid and explorer) call this one function, so they give the same
+/// bits.
 ///
 /// Written with lambda_max and the determinant alone, which saves three divisions a pose:
 /// lambda_min lambda_max = det, so sigma_min / sigma_max = sqrt(det) / lambda_max(G)
 /// (eq. 11), lambda_min / lambda_max = det / lambda_max^2 (eq. 15), and, as
 /// lambda_min^2 + lambda_max^2 = tr^2 - 2 det, M = det^2 / (tr^2 - 2 det) (eq. 17).
 #[inline(always)]
-pub(crate) fn indices2_lane(g: [f64; 3], k: [f64; 3], bad: bool, wc: bool) -> [f64; 4] {
+pub(crate) fn indices2<T: Float>(g: [T; 3], k: [T; 3], bad: T::Mask, wc: T::Mask) -> Indices<T> {
     let (gdet, gmax) = det_max2(g);
     let (kdet, kmax) = det_max2(k);
-    let undefined = bad | gmax.is_nan() | (gmax <= 0.0) | !gmax.is_finite() | !kmax.is_finite();
+    let zero = T::splat(0.0);
+    let nan = T::splat(f64::NAN);
+    let one = T::splat(1.0);
+    let undefined = bad | gmax.is_nan() | gmax.le(zero) | !gmax.is_finite() | !kmax.is_finite();
     let tr = k[0] + k[2];
-    let den = tr * tr - 2.0 * kdet;
-    let magnitude = if den > 0.0 { kdet * kdet / den } else { 0.0 };
+    let den = tr * tr - kdet * 2.0;
+    let magnitude = T::select(den.gt(zero), kdet * kdet / den, zero);
     // rank deficient: lambda_min / lambda_max = det / lambda_max^2 below RANK_TOL
-    let none = undefined | (gdet <= RANK_TOL * gmax * gmax);
-    [
-        if none {
-            f64::NAN
-        } else {
-            (gdet.sqrt() / gmax).min(1.0)
-        },
-        if none {
-            f64::NAN
-        } else {
-            (kdet / (kmax * kmax)).min(1.0)
-        },
-        if undefined { f64::NAN } else { magnitude },
-        if none | !wc { 0.0 } else { 1.0 },
-    ]
+    let none = undefined | gdet.le(gmax * RANK_TOL * gmax);
+    Indices {
+        dexterity: T::select(none, nan, (gdet.sqrt() / gmax).min(one)),
+        stiffness_index: T::select(none, nan, (kdet / (kmax * kmax)).min(one)),
+        stiffness_magnitude: T::select(undefined, nan, magnitude),
+        wrench_closure: !none & wc,
+    }
 }
 
 /// (determinant clamped at 0, lambda_max) of the symmetric 2 x 2 matrix [[a, b], [b, c]].
 #[inline(always)]
-fn det_max2([a, b, c]: [f64; 3]) -> (f64, f64) {
-    let half = 0.5 * (a - c);
+fn det_max2<T: Float>([a, b, c]: [T; 3]) -> (T, T) {
+    let half = (a - c) * 0.5;
     let r = (half * half + b * b).sqrt();
-    ((a * c - b * b).max(0.0), 0.5 * (a + c) + r)
-}
-
-/// [`indices2_lane`] as [`LocalIndices`].
-#[inline(always)]
-fn local_from_lane([d, si, mag, w]: [f64; 4]) -> LocalIndices {
-    let some = |v: f64| (!v.is_nan()).then_some(v);
-    LocalIndices {
-        dexterity: some(d),
-        stiffness_index: some(si),
-        stiffness_magnitude: some(mag),
-        wrench_closure: w != 0.0,
-    }
+    ((a * c - b * b).max(T::splat(0.0)), (a + c) * 0.5 + r)
 }

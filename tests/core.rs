@@ -884,3 +884,43 @@ fn grid_kernel_equals_per_pose_path_on_every_preset() {
         }
     }
 }
+
+/// CPU time of this thread, s (from /proc/thread-self/schedstat: time spent on a CPU, so that
+/// a benchmark on a shared machine is not charged for the time other processes ran).
+fn thread_cpu_seconds() -> f64 {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").unwrap_or_default();
+    s.split_whitespace()
+        .next()
+        .and_then(|v| v.parse::<f64>().ok())
+        .map_or(0.0, |ns| ns * 1e-9)
+}
+
+/// Not a timed test (it asserts nothing about time): prints each preset's poses per second of
+/// CPU time on a 512 x 512 grid (all four maps, one thread, the widest kernel build), over
+/// 20 runs (the CPU time a thread has run is only updated at scheduler ticks, so one run is
+/// too short to time alone). Run it with
+/// `cargo test --release --test core -- --ignored --nocapture grid_benchmark`.
+#[test]
+#[ignore]
+fn grid_benchmark() {
+    for p in presets::all() {
+        let r = Robot::new(&p.design).unwrap();
+        let mut g = Grid::of(&r);
+        g.nx = 512;
+        g.ny = 512;
+        let mut check = 0.0;
+        let runs = 20;
+        let t = thread_cpu_seconds();
+        for _ in 0..runs {
+            let (maps, acc) = grid::evaluate(&r, &g);
+            check += acc.grid.sum[0] + maps.wrench_closure[1000] as f64;
+        }
+        let dt = thread_cpu_seconds() - t;
+        println!(
+            "grid {:8} {:6.1} M poses/s of CPU time [{:.3}]",
+            p.id,
+            (runs * g.poses()) as f64 / dt / 1e6,
+            check / runs as f64
+        );
+    }
+}

@@ -708,3 +708,34 @@ fn explorer_benchmark() {
         println!("explorer {id}: 1701 candidates on 64 x 64, one thread: {best:.3} s");
     }
 }
+
+/// Every build of the lane kernel this machine runs gives every candidate the same bits as
+/// the default build (which `every_candidate_agrees_with_robot_and_grid` holds to the
+/// per-pose path), for point platforms with m = 3 (the null-space sign test), m = 4 and 5
+/// (the facet test), and a rigid platform.
+#[test]
+fn every_kernel_build_gives_the_same_candidates() {
+    use cdpr::lanes::Kernel;
+    let cases = [
+        (with_grid(presets::fig3a(), 9), 3),
+        (with_grid(presets::fig3b(), 9), 4),
+        (with_grid(presets::fig3b(), 7), 5),
+        (with_grid(presets::rigid_parallelogram(), 6), 4),
+    ];
+    let mut builds = 0;
+    for (d, m) in cases {
+        let ex = Explorer::new(&d, &Options::new(m)).unwrap();
+        for index in (0..ex.count()).step_by(29) {
+            let want = ex.evaluate(index).unwrap();
+            for k in Kernel::ALL.into_iter().filter(|k| k.available()) {
+                assert_eq!(
+                    ex.evaluate_with_kernel(index, k).unwrap(),
+                    want,
+                    "{k} {index}"
+                );
+                builds += 1;
+            }
+        }
+    }
+    assert!(builds > 100, "{builds}");
+}

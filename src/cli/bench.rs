@@ -30,16 +30,15 @@ pub fn run(args: &[String], io: &mut Io<'_>) -> Outcome {
     )?;
     let kernel = f
         .value("--kernel")
-        .unwrap_or(grid::point_kernel())
-        .to_string();
-    if !grid::kernel_available(&kernel) {
+        .map_or(Ok(grid::point_kernel()), str::parse);
+    let Some(kernel) = kernel.ok().filter(|&k| grid::kernel_available(k)) else {
         return Err(usage(format!(
             "--kernel: '{}' is not a kernel build this CPU runs: use portable, avx2 or avx512 \
              (this CPU's widest: {})",
-            printable(&kernel),
+            printable(f.value("--kernel").unwrap_or_default()),
             grid::point_kernel()
         )));
-    }
+    };
     f.expect_positional(0..=0, "no arguments besides the options")?;
     let n = f
         .count("--n", 1, 2048, "the grid side (cells along x and y)")?
@@ -80,7 +79,7 @@ pub fn run(args: &[String], io: &mut Io<'_>) -> Outcome {
         let mut checksum = 0.0;
         for _ in 0..runs {
             let t = Instant::now();
-            let Some((maps, acc)) = grid::evaluate_with_kernel(&robot, &g, &kernel) else {
+            let Some((maps, acc)) = grid::evaluate_with_kernel(&robot, &g, kernel) else {
                 return Err(usage("--kernel: not available on this CPU"));
             };
             let dt = t.elapsed().as_secs_f64().max(1e-9);

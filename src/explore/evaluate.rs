@@ -4,10 +4,10 @@
 
 use super::enumerate::{Enumeration, UNUSED, transmission_of};
 use super::select::{Candidate, Filter, Global, Rank, legs_of, select};
-use crate::closure;
 use crate::design::{AxialStiffness, Design, Platform, limits};
 use crate::error::{Error, Result};
 use crate::grid::{Accumulator, AverageOver, Grid, Sums};
+use crate::lanes::{Kernel, LANES, Mask, Real};
 use crate::robot::{LocalIndices, Robot, Scratch};
 use std::ops::Range;
 
@@ -109,7 +109,7 @@ pub struct Explorer {
     /// Rigid platform: per (pose, leg) ux, uy, len and the moment term (eq. 4).
     table: Vec<f64>,
     /// Point platform: per chunk of [`LANES`] poses and leg, the lanes of ux, uy, len.
-    lanes: Vec<Lane>,
+    lanes: Vec<Real>,
     /// E S of every actuator.
     stiffness: f64,
     /// Per pose, the legs of zero length (bit g).
@@ -213,7 +213,7 @@ impl Explorer {
             legs,
             cable_leg,
             table,
-            lanes,
+            lanes: lanes.into_iter().map(Real).collect(),
             stiffness: es,
             zero,
         })
@@ -257,6 +257,12 @@ impl Explorer {
 
     /// Evaluates candidate `index`; `None` past the end.
     pub fn evaluate(&self, index: u64) -> Option<Candidate> {
+        self.evaluate_with_kernel(index, Kernel::best())
+    }
+
+    /// As [`Explorer::evaluate`] in a chosen build of the lane kernel (the portable one if
+    /// this machine lacks it): the same bits from every build.
+    pub fn evaluate_with_kernel(&self, index: u64, kernel: Kernel) -> Option<Candidate> {
         let a = self.enumeration.unrank(index)?;
         let m = self.enumeration.actuators();
         let design = self.design_from(&a, index);
@@ -283,7 +289,10 @@ impl Explorer {
         }
         let mut acc = Accumulator::default();
         if self.base.platform == Platform::Point {
-            self.point_lanes(&drive, used, &mut acc);
+            kernel.run(
+                #[inline(always)]
+                || self.point_lanes(&drive, used, &mut acc),
+            );
         } else {
             self.rigid_poses(&robot, &drive, used, &mut acc);
         }
@@ -331,127 +340,47 @@ impl Explorer {
         }
     }
 
-    /// A point platform, [`LANES`] poses at a time: the arithmetic of [`Robot::columns2`] and
-    /// [`Robot::indices2`] in the same order (so the same bits), with the inner loops over
-    /// lanes and the wrench-closure tests without branches; the poses are then summed one by
-    /// one in grid order, as the grid does.
-    fn point_lanes(&self, drive: &[Vec<(usize, f64)>], used: u64, acc: &mut Accumulator) {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-                && std::arch::is_x86_feature_detected!("avx512dq")
-            {
-                // SAFETY: the CPU has these features, checked just above.
-                return unsafe { self.point_lanes_avx512(drive, used, acc) };
-            }
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: as above.
-                return unsafe { self.point_lanes_avx2(drive, used, acc) };
-            }
-        }
-        // An engine without SIMD rejects the whole module before any of it runs.
-        #[cfg(target_arch = "wasm32")]
-        return self.point_lanes_simd128(drive, used, acc);
-        #[cfg(not(target_arch = "wasm32"))]
-        self.point_lanes_impl(drive, used, acc)
-    }
-
-    /// [`Explorer::point_lanes_impl`] compiled with WebAssembly SIMD.
-    #[cfg(target_arch = "wasm32")]
-    #[target_feature(enable = "simd128")]
-    fn point_lanes_simd128(&self, drive: &[Vec<(usize, f64)>], used: u64, acc: &mut Accumulator) {
-        self.point_lanes_impl(drive, used, acc)
-    }
-
-    /// [`Explorer::point_lanes_impl`] compiled for AVX-512 (no FMA contraction happens in
-    /// Rust, so the bits are the same).
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f,avx512vl,avx512dq")]
-    fn point_lanes_avx512(&self, drive: &[Vec<(usize, f64)>], used: u64, acc: &mut Accumulator) {
-        self.point_lanes_impl(drive, used, acc)
-    }
-
-    /// [`Explorer::point_lanes_impl`] compiled for AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn point_lanes_avx2(&self, drive: &[Vec<(usize, f64)>], used: u64, acc: &mut Accumulator) {
-        self.point_lanes_impl(drive, used, acc)
-    }
-
-    // lanes index several arrays in lockstep, which reads better as one index
-    #[allow(clippy::needless_range_loop)]
+    /// A point platform, [`LANES`] poses at a time: the columns from the table, then the
+    /// lane kernel [`crate::robot::point_indices_lanes`] (the arithmetic of
+    /// [`Robot::indices2`] in the same order, so the same bits); the poses are then summed one
+    /// by one in grid order, as the grid's per-pose path does.
     #[inline(always)]
-    fn point_lanes_impl(&self, drive: &[Vec<(usize, f64)>], used: u64, acc: &mut Accumulator) {
+    fn point_lanes(&self, drive: &[Vec<(usize, f64)>], used: u64, acc: &mut Accumulator) {
         let m = drive.len();
         let legs = self.legs;
         let poses = self.grid.poses();
-        let es = self.stiffness;
-        let mut cx = [[0.0; LANES]; limits::MAX_ACTUATORS];
-        let mut cy = [[0.0; LANES]; limits::MAX_ACTUATORS];
-        let mut lt = [[0.0; LANES]; limits::MAX_ACTUATORS];
-        let mut nrm = [[0.0; LANES]; limits::MAX_ACTUATORS];
+        let stiffness = [self.stiffness; limits::MAX_ACTUATORS];
+        let mut cx = [Real::ZERO; limits::MAX_ACTUATORS];
+        let mut cy = [Real::ZERO; limits::MAX_ACTUATORS];
+        let mut lt = [Real::ZERO; limits::MAX_ACTUATORS];
+        let mut scratch = crate::closure::ClosureLanes::new();
         for c in 0..poses.div_ceil(LANES) {
             let t = &self.lanes[c * legs * 3..(c + 1) * legs * 3];
             // columns of A = U C^T (eq. 8) and l_T = C l (eq. 10)
             for (i, list) in drive.iter().enumerate() {
-                let (mut x, mut y, mut l) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+                let (mut x, mut y, mut l) = (Real::ZERO, Real::ZERO, Real::ZERO);
                 for &(g, w) in list {
-                    let (ux, uy, ln) = (&t[g * 3], &t[g * 3 + 1], &t[g * 3 + 2]);
-                    for p in 0..LANES {
-                        x[p] += w * ux[p];
-                        y[p] += w * uy[p];
-                        l[p] += w * ln[p];
-                    }
+                    x += w * t[g * 3];
+                    y += w * t[g * 3 + 1];
+                    l += w * t[g * 3 + 2];
                 }
                 cx[i] = x;
                 cy[i] = y;
                 lt[i] = l;
             }
-            // G = A A^T and K = A Omega A^T (eqs. 13-14, k_i = E S / l_Ti)
-            let (mut gxx, mut gxy, mut gyy) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-            let (mut kxx, mut kxy, mut kyy) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-            for i in 0..m {
-                for p in 0..LANES {
-                    let (a, b) = (cx[i][p], cy[i][p]);
-                    gxx[p] += a * a;
-                    gxy[p] += a * b;
-                    gyy[p] += b * b;
-                    let k = es / lt[i][p];
-                    kxx[p] += k * a * a;
-                    kxy[p] += k * a * b;
-                    kyy[p] += k * b * b;
-                }
-            }
-            for i in 0..m {
-                for p in 0..LANES {
-                    nrm[i][p] = cx[i][p] * cx[i][p] + cy[i][p] * cy[i][p];
-                }
-            }
-            let wc = closure_lanes(m, &cx, &cy, &nrm);
-            // indices_from_eigen (eqs. 11, 15, 17) without branches; NaN = undefined
-            let mut bad = [false; LANES];
-            for (p, bad) in bad.iter_mut().enumerate() {
-                *bad = self.zero[(c * LANES + p).min(poses - 1)] & used != 0;
-            }
-            let (mut v, mut closed) = ([[0.0; LANES]; 3], [false; LANES]);
-            for p in 0..LANES {
-                let [d, si, mag, w] = crate::robot::indices2_lane(
-                    [gxx[p], gxy[p], gyy[p]],
-                    [kxx[p], kxy[p], kyy[p]],
-                    bad[p],
-                    wc[p],
-                );
-                v[0][p] = d;
-                v[1][p] = si;
-                v[2][p] = mag;
-                closed[p] = w != 0.0;
-            }
+            let bad = Mask::from_fn(|p| self.zero[(c * LANES + p).min(poses - 1)] & used != 0);
+            let cols = [&cx[..m], &cy[..m], &lt[..m]];
+            let v = crate::robot::point_indices_lanes(cols, &stiffness, bad, &mut scratch);
             // summed pose by pose in grid order, as the grid's per-pose path does
             for p in 0..LANES.min(poses - c * LANES) {
-                add_lane(&mut acc.grid, &v, p);
-                if closed[p] {
-                    add_lane(&mut acc.wcw, &v, p);
+                let li = [
+                    v.dexterity.lane(p),
+                    v.stiffness_index.lane(p),
+                    v.stiffness_magnitude.lane(p),
+                ];
+                add_lane(&mut acc.grid, li);
+                if v.wrench_closure.lane(p) {
+                    add_lane(&mut acc.wcw, li);
                 }
             }
         }
@@ -478,78 +407,11 @@ impl Explorer {
     }
 }
 
-/// Poses per chunk of the point-platform kernel.
-const LANES: usize = 8;
-type Lane = [f64; LANES];
-
-/// Wrench closure of every lane: [`closure::null_space_sign_2d`] for m = 3 and
-/// [`closure::wrench_closure_2d`] otherwise (m > 3), with the same arithmetic, no branches.
-// lanes index several arrays in lockstep, which reads better as one index
-#[allow(clippy::needless_range_loop)]
+/// As [`Sums::add`] for one pose's three indices (NaN = undefined).
 #[inline(always)]
-fn closure_lanes(
-    m: usize,
-    cx: &[Lane; limits::MAX_ACTUATORS],
-    cy: &[Lane; limits::MAX_ACTUATORS],
-    nrm: &[Lane; limits::MAX_ACTUATORS],
-) -> [bool; LANES] {
-    let mut ok = [false; LANES];
-    if m < 3 {
-        return ok;
-    }
-    let cross = |i: usize, k: usize, p: usize| cx[i][p] * cy[k][p] - cy[i][p] * cx[k][p];
-    if m == 3 {
-        for (p, ok) in ok.iter_mut().enumerate() {
-            let n = [nrm[0][p], nrm[1][p], nrm[2][p]];
-            let v = [cross(1, 2, p), cross(2, 0, p), cross(0, 1, p)];
-            *ok = closure::null_vector_one_sign3(v, [n[1] * n[2], n[2] * n[0], n[0] * n[1]]);
-        }
-        return ok;
-    }
-    let mut max2 = [0.0f64; LANES];
-    for n in &nrm[..m] {
-        for p in 0..LANES {
-            max2[p] = max2[p].max(n[p]);
-        }
-    }
-    let mut zero2 = [0.0; LANES];
-    for p in 0..LANES {
-        ok[p] = !(max2[p].is_nan() | (max2[p] <= 0.0) | !max2[p].is_finite());
-        zero2[p] = closure::ZERO_COLUMN * closure::ZERO_COLUMN * max2[p];
-    }
-    // for each non-zero column c_i: some non-zero column clearly on each side of it
-    // (cross(c_k, c_i) = -cross(c_i, c_k) exactly, so both orders give the same decisions)
-    for i in 0..m {
-        let (mut left, mut right) = ([0u8; LANES], [0u8; LANES]);
-        for k in 0..m {
-            if k == i {
-                continue;
-            }
-            for p in 0..LANES {
-                let (ni, nk) = (nrm[i][p], nrm[k][p]);
-                let c = cross(i, k, p);
-                let sc = ni * nk;
-                let zk = (nk > zero2[p]) as u8;
-                left[p] |= zk & closure::clearly_positive(c, sc) as u8;
-                right[p] |= zk & closure::clearly_positive(-c, sc) as u8;
-            }
-        }
-        for p in 0..LANES {
-            let nz = nrm[i][p] > zero2[p];
-            ok[p] &= !nz | (left[p] & right[p] != 0);
-        }
-    }
-    ok
-}
-
-/// As [`add`] for lane `p` of the three index lanes (NaN = undefined).
-// lanes index several arrays in lockstep, which reads better as one index
-#[allow(clippy::needless_range_loop)]
-#[inline(always)]
-fn add_lane(s: &mut Sums, v: &[Lane; 3], p: usize) {
+fn add_lane(s: &mut Sums, v: [f64; 3]) {
     s.poses += 1;
-    for q in 0..3 {
-        let x = v[q][p];
+    for (q, x) in v.into_iter().enumerate() {
         if !x.is_nan() {
             s.sum[q] += x;
             s.defined[q] += 1;
