@@ -94,10 +94,23 @@ pub(crate) fn wrench_closure_2d_lanes(cx: &[Real], cy: &[Real], s: &mut ClosureL
         right,
     } = s;
     for i in 0..m {
+        crate::lanes::per_lane_loop();
         nrm[i] = cx[i] * cx[i] + cy[i] * cy[i];
     }
-    let cross = |i: usize, k: usize| cx[i] * cy[k] - cy[i] * cx[k];
+    // lane code calls functions marked #[inline(always)], not closures (which LLVM may leave
+    // out of line, compiled without the build's CPU features)
+    #[inline(always)]
+    fn cross2_lanes(cx: &[Real], cy: &[Real], i: usize, k: usize) -> Real {
+        cx[i] * cy[k] - cy[i] * cx[k]
+    }
+    /// (clearly positive, clearly negative) cross product of columns i and k
+    #[inline(always)]
+    fn signs(cx: &[Real], cy: &[Real], nrm: &[Real], i: usize, k: usize) -> (Mask, Mask) {
+        let (c, scale) = (cross2_lanes(cx, cy, i, k), nrm[i] * nrm[k]);
+        (clearly_positive(c, scale), clearly_positive(-c, scale))
+    }
     if m == 3 {
+        let cross = |i: usize, k: usize| cross2_lanes(cx, cy, i, k);
         let v = [cross(1, 2), cross(2, 0), cross(0, 1)];
         let n = [nrm[0], nrm[1], nrm[2]];
         return null_vector_one_sign3(v, [n[1] * n[2], n[2] * n[0], n[0] * n[1]]);
@@ -111,25 +124,23 @@ pub(crate) fn wrench_closure_2d_lanes(cx: &[Real], cy: &[Real], s: &mut ClosureL
     // column i is non-zero / has a column clearly on its left / on its right
     let mut all_nz = Mask::splat(true);
     for i in 0..m {
+        crate::lanes::per_lane_loop();
         nz[i] = nrm[i].gt(zero2);
         all_nz &= nz[i];
         left[i] = Mask::splat(false);
         right[i] = Mask::splat(false);
     }
     // cross(c_k, c_i) = -cross(c_i, c_k) exactly, so each pair is worked once
-    let sign = |i: usize, k: usize| {
-        let (c, scale) = (cross(i, k), nrm[i] * nrm[k]);
-        (clearly_positive(c, scale), clearly_positive(-c, scale))
-    };
+    let nrm = &nrm[..m];
     if m == 4 && all_nz.all() {
         // the same test written out for four columns: column i needs a clearly positive
         // and a clearly negative cross product among its three pairs
-        let (p01, n01) = sign(0, 1);
-        let (p02, n02) = sign(0, 2);
-        let (p03, n03) = sign(0, 3);
-        let (p12, n12) = sign(1, 2);
-        let (p13, n13) = sign(1, 3);
-        let (p23, n23) = sign(2, 3);
+        let (p01, n01) = signs(cx, cy, nrm, 0, 1);
+        let (p02, n02) = signs(cx, cy, nrm, 0, 2);
+        let (p03, n03) = signs(cx, cy, nrm, 0, 3);
+        let (p12, n12) = signs(cx, cy, nrm, 1, 2);
+        let (p13, n13) = signs(cx, cy, nrm, 1, 3);
+        let (p23, n23) = signs(cx, cy, nrm, 2, 3);
         let c0 = (p01 | p02 | p03) & (n01 | n02 | n03);
         let c1 = (n01 | p12 | p13) & (p01 | n12 | n13);
         let c2 = (n02 | n12 | p23) & (p02 | p12 | n23);
@@ -139,7 +150,8 @@ pub(crate) fn wrench_closure_2d_lanes(cx: &[Real], cy: &[Real], s: &mut ClosureL
     // zero columns are no witnesses
     for i in 0..m {
         for k in i + 1..m {
-            let (pos, neg) = sign(i, k);
+            crate::lanes::per_lane_loop();
+            let (pos, neg) = signs(cx, cy, nrm, i, k);
             left[i] |= pos & nz[k];
             right[i] |= neg & nz[k];
             left[k] |= neg & nz[i];
@@ -148,6 +160,7 @@ pub(crate) fn wrench_closure_2d_lanes(cx: &[Real], cy: &[Real], s: &mut ClosureL
     }
     let mut ok = ok;
     for i in 0..m {
+        crate::lanes::per_lane_loop();
         ok &= !nz[i] | (left[i] & right[i]);
     }
     ok

@@ -427,6 +427,14 @@ impl Float for Real {
     }
 }
 
+/// Put first in the body of a loop over legs or actuators whose body is lane code: keeps LLVM
+/// from vectorising that loop across its iterations (with gathers and scatters, after it has
+/// unrolled the lane loops) instead of across the lanes. Costs no instruction.
+#[inline(always)]
+pub fn per_lane_loop() {
+    std::hint::black_box(());
+}
+
 /// A build of the lane code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Kernel {

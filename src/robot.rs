@@ -16,7 +16,7 @@
 use crate::closure;
 use crate::design::{Design, Platform, limits};
 use crate::error::{Error, Result};
-use crate::lanes::{Float, Mask, Real};
+use crate::lanes::{self, Float, Mask, Real};
 use nalgebra::{DMatrix, Matrix3};
 
 /// Relative (to the frame's size) cable length below which a cable counts as zero length.
@@ -329,6 +329,7 @@ impl Robot {
         for i in 0..self.m {
             let (mut cx, mut cy, mut lt) = (0.0, 0.0, 0.0);
             for d in self.drive_start[i]..self.drive_start[i + 1] {
+                lanes::per_lane_loop();
                 let (g, w) = (self.drive_leg[d], self.drive_count[d]);
                 cx += w * s.ux[g];
                 cy += w * s.uy[g];
@@ -368,6 +369,7 @@ impl Robot {
         for i in 0..self.m {
             let (mut cx, mut cy, mut cm, mut lt) = (0.0, 0.0, 0.0, 0.0);
             for d in self.drive_start[i]..self.drive_start[i + 1] {
+                lanes::per_lane_loop();
                 let (g, w) = (self.drive_leg[d], self.drive_count[d]);
                 cx += w * s.ux[g];
                 cy += w * s.uy[g];
@@ -583,6 +585,7 @@ impl Robot {
         let zero2 = Real::splat(self.zero_length2);
         // eq. 1-2, per distinct leg
         for g in 0..self.leg_base.len() {
+            lanes::per_lane_loop();
             let dx = self.leg_base[g][0] - xs;
             let l2 = dx * dx + s.dy2[g];
             bad |= l2.le(zero2);
@@ -596,6 +599,7 @@ impl Robot {
         for i in 0..self.m {
             let (mut cx, mut cy, mut lt) = (Real::ZERO, Real::ZERO, Real::ZERO);
             for d in self.drive_start[i]..self.drive_start[i + 1] {
+                lanes::per_lane_loop();
                 let (g, w) = (self.drive_leg[d], self.drive_count[d]);
                 cx += w * s.ux[g];
                 cy += w * s.uy[g];
@@ -627,6 +631,7 @@ pub(crate) fn point_indices_lanes(
     let (mut gxx, mut gxy, mut gyy) = (Real::ZERO, Real::ZERO, Real::ZERO);
     let (mut kxx, mut kxy, mut kyy) = (Real::ZERO, Real::ZERO, Real::ZERO);
     for i in 0..cx.len() {
+        lanes::per_lane_loop();
         let (a, b) = (cx[i], cy[i]);
         gxx += a * a;
         gxy += a * b;

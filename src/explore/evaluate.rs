@@ -360,6 +360,7 @@ impl Explorer {
             for (i, list) in drive.iter().enumerate() {
                 let (mut x, mut y, mut l) = (Real::ZERO, Real::ZERO, Real::ZERO);
                 for &(g, w) in list {
+                    crate::lanes::per_lane_loop();
                     x += w * t[g * 3];
                     y += w * t[g * 3 + 1];
                     l += w * t[g * 3 + 2];
