@@ -215,8 +215,8 @@ pub fn null_space_sign_2d(cols: &[[f64; 2]; 3]) -> bool {
     null_vector_one_sign3(v, [n[1] * n[2], n[2] * n[0], n[0] * n[1]])
 }
 
-#[inline]
-fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+#[inline(always)]
+fn cross3<T: Float>(a: [T; 3], b: [T; 3]) -> [T; 3] {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -224,8 +224,8 @@ fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     ]
 }
 
-#[inline]
-fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
+#[inline(always)]
+fn dot3<T: Float>(a: [T; 3], b: [T; 3]) -> T {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
@@ -279,18 +279,84 @@ pub fn wrench_closure_3d(cols: &[[f64; 3]]) -> bool {
 /// Null-space sign test for a 3 x 4 wrench matrix (m = n + 1): the null space is spanned by
 /// the signed 3 x 3 minors v_i = (-1)^i det(A without column i).
 pub fn null_space_sign_3d(cols: &[[f64; 3]; 4]) -> bool {
-    let det = |a: [f64; 3], b: [f64; 3], c: [f64; 3]| dot3(a, cross3(b, c));
-    let n: [f64; 4] = std::array::from_fn(|i| dot3(cols[i], cols[i]));
+    null_space_sign_3d_of(cols)
+}
+
+/// [`null_space_sign_3d`] for one pose or [`LANES`](crate::lanes::LANES), without branches.
+#[inline(always)]
+pub(crate) fn null_space_sign_3d_of<T: Float>(cols: &[[T; 3]; 4]) -> T::Mask {
+    let det = |a: [T; 3], b: [T; 3], c: [T; 3]| dot3(a, cross3(b, c));
+    let n: [T; 4] = std::array::from_fn(|i| dot3(cols[i], cols[i]));
     let v = [
         det(cols[1], cols[2], cols[3]),
         -det(cols[0], cols[2], cols[3]),
         det(cols[0], cols[1], cols[3]),
         -det(cols[0], cols[1], cols[2]),
     ];
-    let scale = |skip: usize| (0..4).filter(|&i| i != skip).map(|i| n[i]).product::<f64>();
-    let pos = (0..4).all(|i| clearly_positive(v[i], scale(i)));
-    let neg = (0..4).all(|i| clearly_positive(-v[i], scale(i)));
-    pos || neg
+    // the product of the squared norms of the other three columns, in column order
+    let scale = [
+        n[1] * n[2] * n[3],
+        n[0] * n[2] * n[3],
+        n[0] * n[1] * n[3],
+        n[0] * n[1] * n[2],
+    ];
+    let pos = clearly_positive(v[0], scale[0])
+        & clearly_positive(v[1], scale[1])
+        & clearly_positive(v[2], scale[2])
+        & clearly_positive(v[3], scale[3]);
+    let neg = clearly_positive(-v[0], scale[0])
+        & clearly_positive(-v[1], scale[1])
+        & clearly_positive(-v[2], scale[2])
+        & clearly_positive(-v[3], scale[3]);
+    pos | neg
+}
+
+/// [`null_space_sign_3d`] for m = 4 and [`wrench_closure_3d`] otherwise, at
+/// [`LANES`](crate::lanes::LANES) poses (`cols[i]`: the column of actuator i). The same
+/// decisions as the per-pose tests, without branches on the lanes.
+#[inline(always)]
+pub(crate) fn wrench_closure_3d_lanes(cols: &[[Real; 3]], s: &mut ClosureLanes) -> Mask {
+    let m = cols.len();
+    if m < 4 {
+        return Mask::splat(false);
+    }
+    if m == 4 {
+        return null_space_sign_3d_of(&[cols[0], cols[1], cols[2], cols[3]]);
+    }
+    let nrm = &mut s.nrm;
+    let mut max2 = Real::ZERO;
+    for i in 0..m {
+        crate::lanes::per_lane_loop();
+        nrm[i] = dot3(cols[i], cols[i]);
+        max2 = max2.max(nrm[i]);
+    }
+    let ok = !(max2.is_nan() | max2.le(Real::ZERO) | !max2.is_finite());
+    let zero2 = max2 * (ZERO_COLUMN * ZERO_COLUMN);
+    let (mut any_pair, mut fail) = (Mask::splat(false), Mask::splat(false));
+    for i in 0..m {
+        let nz_i = !nrm[i].le(zero2);
+        for j in i + 1..m {
+            crate::lanes::per_lane_loop();
+            let w = cross3(cols[i], cols[j]);
+            let nw = dot3(w, w);
+            // a facet normal: both columns non-zero and not parallel
+            let facet = nz_i & !nrm[j].le(zero2) & !nw.le(nrm[i] * TOL2 * nrm[j]);
+            if !facet.any() {
+                continue;
+            }
+            let (mut above, mut below) = (Mask::splat(false), Mask::splat(false));
+            for k in 0..m {
+                crate::lanes::per_lane_loop();
+                let nz_k = !nrm[k].le(zero2);
+                let (d, scale) = (dot3(w, cols[k]), nw * nrm[k]);
+                above |= nz_k & clearly_positive(d, scale);
+                below |= nz_k & clearly_positive(-d, scale);
+            }
+            any_pair |= facet;
+            fail |= facet & !(above & below);
+        }
+    }
+    ok & any_pair & !fail
 }
 
 #[cfg(test)]

@@ -16,7 +16,7 @@
 
 use crate::design::Platform;
 use crate::lanes::{Float, Kernel, LANES, Mask, Real};
-use crate::robot::{LocalIndices, PointLanes, Robot, Scratch};
+use crate::robot::{Indices, PointLanes, RigidLanes, Robot};
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
 
@@ -137,8 +137,8 @@ pub struct Sums {
 
 impl Sums {
     /// Adds one pose.
-    #[inline]
-    pub(crate) fn add(&mut self, li: &LocalIndices) {
+    #[cfg(test)]
+    pub(crate) fn add(&mut self, li: &crate::robot::LocalIndices) {
         self.poses += 1;
         for (q, v) in [li.dexterity, li.stiffness_index, li.stiffness_magnitude]
             .into_iter()
@@ -355,7 +355,7 @@ pub struct MapRows<'a> {
     pub wrench_closure: &'a mut [u8],
 }
 
-#[inline]
+#[cfg(test)]
 fn f(v: Option<f64>) -> f32 {
     v.map_or(f32::NAN, |v| v as f32)
 }
@@ -363,23 +363,21 @@ fn f(v: Option<f64>) -> f32 {
 /// Evaluates rows `rows` of the grid, writing into `out` (indexed from the band's first row)
 /// when given, and returns the band's sums. No allocation per pose.
 ///
-/// A point platform goes through the lane-parallel row kernel (`Robot::point_chunk`, the
-/// same arithmetic as the per-pose path, so the same bits); a rigid platform through the
-/// per-pose path.
+/// Both platforms go through the lane-parallel row kernel (`Robot::point_chunk`,
+/// `Robot::rigid_chunk`: the same arithmetic as the per-pose path, so the same bits), in the
+/// widest build this machine runs.
 pub fn evaluate_rows(
     robot: &Robot,
     grid: &Grid,
     rows: Range<usize>,
     out: Option<MapRows<'_>>,
 ) -> Accumulator {
-    if robot.design().platform == Platform::Point {
-        evaluate_rows_point(robot, grid, rows, out)
-    } else {
-        evaluate_rows_general(robot, grid, rows, out)
-    }
+    evaluate_rows_lanes(robot, grid, rows, out)
 }
 
-/// The per-pose path, for any platform ([`Robot::indices_with`]).
+/// The per-pose path, for any platform ([`Robot::indices_with`]): the reference the lane
+/// kernels are tested against.
+#[cfg(test)]
 pub(crate) fn evaluate_rows_general(
     robot: &Robot,
     grid: &Grid,
@@ -387,7 +385,7 @@ pub(crate) fn evaluate_rows_general(
     mut out: Option<MapRows<'_>>,
 ) -> Accumulator {
     let mut acc = Accumulator::default();
-    let mut s = Scratch::new();
+    let mut s = crate::robot::Scratch::new();
     let (cos, sin) = (grid.phi.cos(), grid.phi.sin());
     let xs: Vec<f64> = (0..grid.nx).map(|i| grid.x_at(i)).collect();
     for (band_row, r) in rows.enumerate() {
@@ -410,17 +408,93 @@ pub(crate) fn evaluate_rows_general(
     acc
 }
 
-/// The point-platform row kernel in the widest build this machine runs ([`Kernel::best`]).
-fn evaluate_rows_point(
+/// The lane kernel in the widest build this machine runs ([`Kernel::best`]).
+fn evaluate_rows_lanes(
     robot: &Robot,
     grid: &Grid,
     rows: Range<usize>,
     out: Option<MapRows<'_>>,
 ) -> Accumulator {
-    Kernel::best().run(
-        #[inline(always)]
-        || evaluate_rows_point_impl(robot, grid, rows, out),
-    )
+    evaluate_rows_by(Kernel::best(), robot, grid, rows, out)
+}
+
+/// The lane kernel of the robot's platform in build `kernel`.
+fn evaluate_rows_by(
+    kernel: Kernel,
+    robot: &Robot,
+    grid: &Grid,
+    rows: Range<usize>,
+    out: Option<MapRows<'_>>,
+) -> Accumulator {
+    match robot.design().platform {
+        Platform::Point => kernel.run(
+            #[inline(always)]
+            || evaluate_rows_impl(&PointRows(robot), grid, rows, out),
+        ),
+        Platform::Rigid => {
+            let rigid = RigidRows {
+                robot,
+                cos: grid.phi.cos(),
+                sin: grid.phi.sin(),
+            };
+            kernel.run(
+                #[inline(always)]
+                || evaluate_rows_impl(&rigid, grid, rows, out),
+            )
+        }
+    }
+}
+
+/// A lane kernel over the rows of the grid: per-row terms, then chunks of
+/// [`LANES`] poses along x.
+trait RowLanes {
+    /// Per-band scratch space.
+    type Scratch;
+    fn scratch(&self) -> Box<Self::Scratch>;
+    /// Prepares row ordinate `y`.
+    fn row(&self, y: f64, s: &mut Self::Scratch);
+    /// The indices at the poses (xs, y) of the row prepared last.
+    fn chunk(&self, xs: Real, s: &mut Self::Scratch) -> Indices<Real>;
+}
+
+/// The point-platform kernel ([`Robot::point_chunk`]).
+struct PointRows<'a>(&'a Robot);
+
+impl RowLanes for PointRows<'_> {
+    type Scratch = PointLanes;
+    fn scratch(&self) -> Box<PointLanes> {
+        PointLanes::new()
+    }
+    #[inline(always)]
+    fn row(&self, y: f64, s: &mut PointLanes) {
+        self.0.point_row(y, s);
+    }
+    #[inline(always)]
+    fn chunk(&self, xs: Real, s: &mut PointLanes) -> Indices<Real> {
+        self.0.point_chunk(xs, s)
+    }
+}
+
+/// The rigid-platform kernel ([`Robot::rigid_chunk`]) at the grid's phi.
+struct RigidRows<'a> {
+    robot: &'a Robot,
+    cos: f64,
+    sin: f64,
+}
+
+impl RowLanes for RigidRows<'_> {
+    type Scratch = RigidLanes;
+    fn scratch(&self) -> Box<RigidLanes> {
+        RigidLanes::new()
+    }
+    #[inline(always)]
+    fn row(&self, y: f64, s: &mut RigidLanes) {
+        self.robot.rigid_row(y, self.cos, self.sin, s);
+    }
+    #[inline(always)]
+    fn chunk(&self, xs: Real, s: &mut RigidLanes) -> Indices<Real> {
+        self.robot.rigid_chunk(xs, s)
+    }
 }
 
 /// The build of the lane kernel this machine runs: [`Kernel::best`] (for benchmarks'
@@ -476,16 +550,16 @@ fn store(dst: &mut [f32], src: Real, valid: usize) {
     }
 }
 
-/// The point-platform row kernel: chunks of [`LANES`] poses along x, through
-/// [`Robot::point_chunk`] (the same arithmetic as the per-pose path, so the same bits).
+/// The row kernel: chunks of [`LANES`] poses along x, through `kernel` (the same arithmetic
+/// as the per-pose path, so the same bits).
 #[inline(always)]
-fn evaluate_rows_point_impl(
-    robot: &Robot,
+fn evaluate_rows_impl<K: RowLanes>(
+    kernel: &K,
     grid: &Grid,
     rows: Range<usize>,
     mut out: Option<MapRows<'_>>,
 ) -> Accumulator {
-    let mut lanes = PointLanes::new();
+    let mut lanes = kernel.scratch();
     let (mut all, mut wcw) = (LaneSums::new(), LaneSums::new());
     let nx = grid.nx;
     // x of every cell, padded to whole chunks with the last x (padding lanes are discarded)
@@ -494,9 +568,9 @@ fn evaluate_rows_point_impl(
         .map(|c| Real::from_fn(|p| grid.x_at((c * LANES + p).min(nx - 1))))
         .collect();
     for (band_row, r) in rows.enumerate() {
-        robot.point_row(grid.y_at(r), &mut lanes);
+        kernel.row(grid.y_at(r), &mut lanes);
         for (c, &x) in xs.iter().enumerate() {
-            let res = robot.point_chunk(x, &mut lanes);
+            let res = kernel.chunk(x, &mut lanes);
             let valid = LANES.min(nx - c * LANES);
             let take = Mask::first(valid);
             let v = [res.dexterity, res.stiffness_index, res.stiffness_magnitude];
@@ -548,25 +622,17 @@ pub fn kernel_available(kernel: Kernel) -> bool {
 }
 
 /// As [`evaluate`] with a chosen build of the lane kernel, for benchmarks and tests; `None` if
-/// this machine lacks it. A rigid platform takes the per-pose path.
+/// this machine lacks it.
 pub fn evaluate_with_kernel(
     robot: &Robot,
     grid: &Grid,
     kernel: Kernel,
 ) -> Option<(Maps, Accumulator)> {
-    if !kernel.available() {
-        return None;
-    }
-    if robot.design().platform != Platform::Point {
-        return Some(evaluate_by(robot, grid, evaluate_rows_general));
-    }
-    let rows = |r: &Robot, g: &Grid, rows: Range<usize>, out: Option<MapRows<'_>>| {
-        kernel.run(
-            #[inline(always)]
-            || evaluate_rows_point_impl(r, g, rows, out),
-        )
-    };
-    Some(evaluate_by(robot, grid, rows))
+    kernel.available().then(|| {
+        evaluate_by(robot, grid, |r, g, rows, out| {
+            evaluate_rows_by(kernel, r, g, rows, out)
+        })
+    })
 }
 
 /// The global indices alone (no maps kept), single-threaded.
@@ -587,7 +653,7 @@ mod tests {
 
     /// Every build of the lane kernel this CPU can run (the portable one is what wasm32 and
     /// CPUs without AVX2 run) and the dispatched one give the maps of the per-pose path to
-    /// the bit, on three grids per point preset: its own square (rows longer than a chunk,
+    /// the bit, on three grids per preset (point and rigid): its own square (rows longer than a chunk,
     /// the last chunk partial), a larger square reaching outside the frame (poses that are
     /// not wrench-closure, anchors near cell centres), and the single row y = d, where cables
     /// pull in opposite directions: Fig. 3b's actuator 1 (cables 2 and 3) has a zero column,
@@ -596,9 +662,6 @@ mod tests {
     fn portable_and_dispatched_lane_kernels_equal_the_per_pose_path() {
         let mut seen_not_wc = 0;
         for p in presets::all() {
-            if p.design.platform != Platform::Point {
-                continue;
-            }
             let r = Robot::new(&p.design).unwrap();
             let grids = [
                 Grid {
@@ -627,7 +690,7 @@ mod tests {
                 let builds = Kernel::ALL
                     .iter()
                     .filter_map(|&k| evaluate_with_kernel(&r, &g, k));
-                for (got, acc) in builds.chain([run(&r, &g, evaluate_rows_point)]) {
+                for (got, acc) in builds.chain([run(&r, &g, evaluate_rows)]) {
                     let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                     let id = p.id;
                     assert_eq!(bits(&got.dexterity), bits(&want.dexterity), "{id}");

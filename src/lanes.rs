@@ -97,6 +97,12 @@ impl Real {
         self.0[p]
     }
 
+    /// Sets lane `p` to `v`.
+    #[inline(always)]
+    pub fn set_lane(&mut self, p: usize, v: f64) {
+        self.0[p] = v;
+    }
+
     /// Each lane's value as f32 (the maps' precision).
     #[inline(always)]
     pub fn to_f32(self) -> [f32; LANES] {
@@ -215,6 +221,19 @@ impl Mask {
     #[inline(always)]
     pub fn lane(self, p: usize) -> bool {
         self.0[p]
+    }
+
+    /// Calls `f(p)` for each lane p that is true, in order (for the rare lanes that need a
+    /// scalar path).
+    #[inline(always)]
+    pub fn for_each_set(self, mut f: impl FnMut(usize)) {
+        if self.any() {
+            for (p, &b) in self.0.iter().enumerate() {
+                if b {
+                    f(p);
+                }
+            }
+        }
     }
 
     /// The lanes as an array.

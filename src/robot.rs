@@ -151,24 +151,27 @@ pub fn eig2(a: f64, b: f64, c: f64) -> (f64, f64) {
 /// q + 2p cos(acos(r)/3 + 2 pi j/3), j = 0, 1, 2. Their absolute error is a few ulps of the
 /// largest; `(q, q)` when all three are equal, NaN for NaN input.
 pub fn eig3(a: f64, b: f64, c: f64, d: f64, e: f64, f: f64) -> (f64, f64) {
+    eig3_of(a, b, c, d, e, f)
+}
+
+/// [`eig3`] for one pose or [`LANES`](crate::lanes::LANES), without branches.
+#[inline(always)]
+fn eig3_of<T: Float>(a: T, b: T, c: T, d: T, e: T, f: T) -> (T, T) {
     let q = (a + b + c) / 3.0;
     let (aq, bq, cq) = (a - q, b - q, c - q);
-    let p2 = aq * aq + bq * bq + cq * cq + 2.0 * (d * d + e * e + f * f);
-    if p2.is_nan() {
-        return (f64::NAN, f64::NAN);
-    }
-    if p2 <= 0.0 {
-        return (q, q);
-    }
+    let p2 = aq * aq + bq * bq + cq * cq + (d * d + e * e + f * f) * 2.0;
     let p = (p2 / 6.0).sqrt();
     let (ba, bb, bc, bd, be, bf) = (aq / p, bq / p, cq / p, d / p, e / p, f / p);
     let det = ba * (bb * bc - bf * bf) - bd * (bd * bc - bf * be) + be * (bd * bf - bb * be);
-    let angle = (0.5 * det).clamp(-1.0, 1.0).acos() / 3.0;
+    let angle = (det * 0.5).clamp(-1.0, 1.0).acos() / 3.0;
     let (sin, cos) = angle.sin_cos();
-    let max = q + 2.0 * p * cos;
+    let max = q + p * 2.0 * cos;
     // 2 cos(angle + 2 pi/3) = -cos(angle) - sqrt(3) sin(angle)
-    let min = q - p * (cos + 3f64.sqrt() * sin);
-    (min.min(max), max)
+    let min = q - p * (cos + sin * 3f64.sqrt());
+    // all three equal (p2 = 0): q; NaN input: NaN
+    let (nan, flat) = (p2.is_nan(), p2.le(T::splat(0.0)));
+    let pick = |v: T| T::select(nan, T::splat(f64::NAN), T::select(flat, q, v));
+    (pick(min.min(max)), pick(max))
 }
 
 /// (lambda_min clamped at 0, lambda_max) of the symmetric 3 x 3 matrix with upper triangle
@@ -181,6 +184,11 @@ fn eig3_range(m: [f64; 6]) -> (f64, f64) {
     if lo >= 1e-8 * hi {
         return (lo, hi);
     }
+    eig3_iterative(m)
+}
+
+/// The iterative branch of [`eig3_range`].
+fn eig3_iterative([xx, yy, zz, xy, xz, yz]: [f64; 6]) -> (f64, f64) {
     let e = Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz).symmetric_eigenvalues();
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in e.iter() {
@@ -190,43 +198,46 @@ fn eig3_range(m: [f64; 6]) -> (f64, f64) {
     (lo.max(0.0), hi)
 }
 
-/// Indices from the eigenvalues of G = A A^T and of K.
-#[inline]
-pub(crate) fn indices_from_eigen(
-    g: (f64, f64),
-    k: (f64, f64),
-    wrench_closure: bool,
-) -> LocalIndices {
-    let (gmin, gmax) = g;
-    let (kmin, kmax) = k;
-    if gmax.is_nan() || gmax <= 0.0 || !gmax.is_finite() || !kmax.is_finite() {
-        return LocalIndices::UNDEFINED;
-    }
-    // eq. 17
-    let magnitude = {
-        let (a2, b2) = (kmax * kmax, kmin * kmin);
-        if a2 + b2 > 0.0 {
-            // written as b2 / (1 + b2/a2) so that it neither overflows nor underflows early
-            b2 / (1.0 + b2 / a2)
-        } else {
-            0.0
-        }
-    };
-    if gmin <= RANK_TOL * gmax {
-        return LocalIndices {
-            dexterity: None,
-            stiffness_index: None,
-            stiffness_magnitude: Some(magnitude),
-            wrench_closure: false,
-        };
-    }
-    LocalIndices {
+/// [`eig3_range`] at [`LANES`](crate::lanes::LANES) poses: the closed form in lanes, then the
+/// iterative solver lane by lane (scalar, as the per-pose path) where lambda_min < 1e-8
+/// lambda_max, except in the lanes of `skip` (whose results are discarded).
+#[inline(always)]
+fn eig3_range_lanes(m: [Real; 6], skip: Mask) -> (Real, Real) {
+    let [xx, yy, zz, xy, xz, yz] = m;
+    let (mut lo, mut hi) = eig3_of(xx, yy, zz, xy, xz, yz);
+    // !(lo >= 1e-8 hi), NaN included
+    let iterate = !(hi * 1e-8).le(lo) & !skip;
+    iterate.for_each_set(|p| {
+        let (l, h) = eig3_iterative(m.map(|v| v.lane(p)));
+        lo.set_lane(p, l);
+        hi.set_lane(p, h);
+    });
+    (lo, hi)
+}
+
+/// Indices from the eigenvalues (min, max) of G = A A^T and of K, one pose or
+/// [`LANES`](crate::lanes::LANES), without branches, NaN where undefined; `bad`: a cable has
+/// zero length, `wc`: the wrench-closure test's answer.
+#[inline(always)]
+pub(crate) fn indices_from_eigen<T: Float>(
+    (gmin, gmax): (T, T),
+    (kmin, kmax): (T, T),
+    bad: T::Mask,
+    wc: T::Mask,
+) -> Indices<T> {
+    let (zero, nan) = (T::splat(0.0), T::splat(f64::NAN));
+    let undefined = bad | gmax.is_nan() | gmax.le(zero) | !gmax.is_finite() | !kmax.is_finite();
+    // eq. 17, written as b2 / (1 + b2/a2) so that it neither overflows nor underflows early
+    let (a2, b2) = (kmax * kmax, kmin * kmin);
+    let magnitude = T::select((a2 + b2).gt(zero), b2 / (b2 / a2 + 1.0), zero);
+    let none = undefined | gmin.le(gmax * RANK_TOL);
+    Indices {
         // eq. 11: singular values of J are the square roots of the eigenvalues of A A^T
-        dexterity: Some((gmin / gmax).sqrt()),
+        dexterity: T::select(none, nan, (gmin / gmax).sqrt()),
         // eq. 15
-        stiffness_index: Some(kmin / kmax),
-        stiffness_magnitude: Some(magnitude),
-        wrench_closure,
+        stiffness_index: T::select(none, nan, kmin / kmax),
+        stiffness_magnitude: T::select(undefined, nan, magnitude),
+        wrench_closure: !none & wc,
     }
 }
 
@@ -426,7 +437,7 @@ impl Robot {
             4 => closure::null_space_sign_3d(&[cols[0], cols[1], cols[2], cols[3]]),
             _ => closure::wrench_closure_3d(cols),
         };
-        indices_from_eigen(eig3_range(g), eig3_range(k), wc)
+        indices_from_eigen(eig3_range(g), eig3_range(k), false, wc).local()
     }
 
     /// The four local indices at pose (x, y) and, for a rigid platform, orientation phi.
@@ -706,4 +717,127 @@ fn det_max2<T: Float>([a, b, c]: [T; 3]) -> (T, T) {
     let half = (a - c) * 0.5;
     let r = (half * half + b * b).sqrt();
     ((a * c - b * b).max(T::splat(0.0)), (a + c) * 0.5 + r)
+}
+
+/// Per-lane scratch of the rigid-platform row kernel, as [`PointLanes`] (about 50 KiB,
+/// boxed; one per band of rows).
+pub(crate) struct RigidLanes {
+    ux: [Real; limits::MAX_CABLES],
+    uy: [Real; limits::MAX_CABLES],
+    um: [Real; limits::MAX_CABLES],
+    len: [Real; limits::MAX_CABLES],
+    /// Columns of A (moment row divided by L) and l_T, per actuator.
+    c3: [[Real; 3]; limits::MAX_ACTUATORS],
+    lt: [Real; limits::MAX_ACTUATORS],
+    /// R b of each leg at the grid's phi.
+    rb: [[f64; 2]; limits::MAX_CABLES],
+    /// a_j,y - y - (R b)_y of the current row, per leg, and its square.
+    dy: [f64; limits::MAX_CABLES],
+    dy2: [f64; limits::MAX_CABLES],
+    closure: closure::ClosureLanes,
+}
+
+impl RigidLanes {
+    pub fn new() -> Box<RigidLanes> {
+        Box::new(RigidLanes {
+            ux: [Real::ZERO; limits::MAX_CABLES],
+            uy: [Real::ZERO; limits::MAX_CABLES],
+            um: [Real::ZERO; limits::MAX_CABLES],
+            len: [Real::ZERO; limits::MAX_CABLES],
+            c3: [[Real::ZERO; 3]; limits::MAX_ACTUATORS],
+            lt: [Real::ZERO; limits::MAX_ACTUATORS],
+            rb: [[0.0; 2]; limits::MAX_CABLES],
+            dy: [0.0; limits::MAX_CABLES],
+            dy2: [0.0; limits::MAX_CABLES],
+            closure: closure::ClosureLanes::new(),
+        })
+    }
+}
+
+impl Robot {
+    /// Hoists the per-row terms of the rigid-platform kernel for row ordinate `y` and
+    /// orientation (cos phi, sin phi): R b (eq. 1) and the y part of each cable vector.
+    #[inline(always)]
+    pub(crate) fn rigid_row(&self, y: f64, cos: f64, sin: f64, s: &mut RigidLanes) {
+        for g in 0..self.leg_base.len() {
+            let b = self.leg_plat[g];
+            let rbx = cos * b[0] - sin * b[1];
+            let rby = sin * b[0] + cos * b[1];
+            let dy = self.leg_base[g][1] - y - rby;
+            s.rb[g] = [rbx, rby];
+            s.dy[g] = dy;
+            s.dy2[g] = dy * dy;
+        }
+    }
+
+    /// The local indices at the poses (xs, y, phi) of the row prepared by
+    /// [`Robot::rigid_row`], for a rigid platform: the arithmetic of [`Robot::columns3`] and
+    /// [`Robot::indices3`] in the same order (so the same bits), on
+    /// [`LANES`](crate::lanes::LANES) poses at once. Lanes beyond the row's end may hold any
+    /// x; their results are junk.
+    #[inline(always)]
+    pub(crate) fn rigid_chunk(&self, xs: Real, s: &mut RigidLanes) -> Indices<Real> {
+        let mut bad = Mask::splat(false);
+        let zero2 = Real::splat(self.zero_length2);
+        let inv_l = 1.0 / self.length_scale;
+        // eq. 1-2 and the moment term (R b) x u of eq. 4, per distinct leg
+        for g in 0..self.leg_base.len() {
+            lanes::per_lane_loop();
+            let [rbx, rby] = s.rb[g];
+            let dx = self.leg_base[g][0] - xs - rbx;
+            let l2 = dx * dx + s.dy2[g];
+            bad |= l2.le(zero2);
+            let l = l2.sqrt();
+            let inv = 1.0 / l;
+            let (ux, uy) = (dx * inv, s.dy[g] * inv);
+            s.ux[g] = ux;
+            s.uy[g] = uy;
+            s.um[g] = (rbx * uy - rby * ux) * inv_l;
+            s.len[g] = l;
+        }
+        // columns of A = U C^T (eq. 8) and l_T = C l (eq. 10)
+        for i in 0..self.m {
+            let (mut cx, mut cy, mut cm, mut lt) = (Real::ZERO, Real::ZERO, Real::ZERO, Real::ZERO);
+            for d in self.drive_start[i]..self.drive_start[i + 1] {
+                lanes::per_lane_loop();
+                let (g, w) = (self.drive_leg[d], self.drive_count[d]);
+                cx += w * s.ux[g];
+                cy += w * s.uy[g];
+                cm += w * s.um[g];
+                lt += w * s.len[g];
+            }
+            s.c3[i] = [cx, cy, cm];
+            s.lt[i] = lt;
+        }
+        let m = self.m;
+        rigid_indices_lanes(&s.c3[..m], &s.lt[..m], &self.stiffness, bad, &mut s.closure)
+    }
+}
+
+/// The local indices of a rigid platform at [`LANES`](crate::lanes::LANES) poses from the
+/// columns `cols` of A (moment row divided by L) and l_T of each actuator, `stiffness[i]` =
+/// E_i S_i, `bad`: a cable has zero length. The arithmetic of [`Robot::indices3`] in the same
+/// order, so the same bits; the grid's row kernel and the explorer both call this.
+#[inline(always)]
+pub(crate) fn rigid_indices_lanes(
+    cols: &[[Real; 3]],
+    lt: &[Real],
+    stiffness: &[f64],
+    bad: Mask,
+    scratch: &mut closure::ClosureLanes,
+) -> Indices<Real> {
+    // upper triangles of G = A A^T and K = A Omega A^T (eq. 13-14)
+    let (mut g, mut k) = ([Real::ZERO; 6], [Real::ZERO; 6]);
+    for i in 0..cols.len() {
+        lanes::per_lane_loop();
+        let [x, y, z] = cols[i];
+        let outer = [x * x, y * y, z * z, x * y, x * z, y * z];
+        let w = stiffness[i] / lt[i];
+        for q in 0..6 {
+            g[q] += outer[q];
+            k[q] += w * outer[q];
+        }
+    }
+    let wc = closure::wrench_closure_3d_lanes(cols, scratch);
+    indices_from_eigen(eig3_range_lanes(g, bad), eig3_range_lanes(k, bad), bad, wc)
 }

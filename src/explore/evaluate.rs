@@ -8,7 +8,7 @@ use crate::design::{AxialStiffness, Design, Platform, limits};
 use crate::error::{Error, Result};
 use crate::grid::{Accumulator, AverageOver, Grid, Sums};
 use crate::lanes::{Kernel, LANES, Mask, Real};
-use crate::robot::{LocalIndices, Robot, Scratch};
+use crate::robot::{Robot, Scratch};
 use std::ops::Range;
 
 /// Most (pose, leg) pairs the explorer precomputes (a 512 x 512 grid with 8 distinct legs).
@@ -106,9 +106,10 @@ pub struct Explorer {
     over: AverageOver,
     legs: usize,
     cable_leg: Vec<usize>,
-    /// Rigid platform: per (pose, leg) ux, uy, len and the moment term (eq. 4).
-    table: Vec<f64>,
-    /// Point platform: per chunk of [`LANES`] poses and leg, the lanes of ux, uy, len.
+    /// Entries per leg in `lanes`: 3 (point) or 4 (rigid).
+    per: usize,
+    /// Per chunk of [`LANES`] poses and leg, the lanes of ux, uy, len and, for a rigid
+    /// platform, the moment term (R b) x u / L (eq. 4).
     lanes: Vec<Real>,
     /// E S of every actuator.
     stiffness: f64,
@@ -151,9 +152,9 @@ impl Explorer {
         }
         debug_assert_eq!(firsts.len(), legs);
         let point = base.platform == Platform::Point;
-        let mut table = vec![0.0; if point { 0 } else { poses * legs * 4 }];
+        let per = if point { 3 } else { 4 };
         let chunks = poses.div_ceil(LANES);
-        let mut lanes = vec![[0.0; LANES]; if point { chunks * legs * 3 } else { 0 }];
+        let mut lanes = vec![Real::ZERO; chunks * legs * per];
         let mut zero = vec![0u64; poses];
         let mut s = Scratch::new();
         let (cos, sin) = (grid.phi.cos(), grid.phi.sin());
@@ -189,18 +190,11 @@ impl Explorer {
                     if !ok || dx * dx + dy * dy <= zero2 {
                         zero[p] |= 1 << g;
                     }
-                    if point {
-                        let (c, l) = (p / LANES, p % LANES);
-                        let t = &mut lanes[(c * legs + g) * 3..][..3];
-                        t[0][l] = s.ux[0];
-                        t[1][l] = s.uy[0];
-                        t[2][l] = s.len[0];
-                    } else {
-                        let t = &mut table[(p * legs + g) * 4..][..4];
-                        t[0] = s.ux[0];
-                        t[1] = s.uy[0];
-                        t[2] = s.len[0];
-                        t[3] = s.um[0];
+                    let (c, l) = (p / LANES, p % LANES);
+                    let t = &mut lanes[(c * legs + g) * per..][..per];
+                    let values = [s.ux[0], s.uy[0], s.len[0], s.um[0]];
+                    for (t, v) in t.iter_mut().zip(values) {
+                        t.set_lane(l, v);
                     }
                 }
             }
@@ -212,8 +206,8 @@ impl Explorer {
             over: opts.over,
             legs,
             cable_leg,
-            table,
-            lanes: lanes.into_iter().map(Real).collect(),
+            per,
+            lanes,
             stiffness: es,
             zero,
         })
@@ -266,8 +260,8 @@ impl Explorer {
         let a = self.enumeration.unrank(index)?;
         let m = self.enumeration.actuators();
         let design = self.design_from(&a, index);
-        // The candidate's own robot: the kernel and E S the answers must agree with.
-        let robot = Robot::new(&design).ok()?;
+        // The candidate's own robot (the answers agree with it): a check that it is valid.
+        Robot::new(&design).ok()?;
         // Actuator i drives legs drive[i] with multiplicities, in ascending leg order (the
         // order in which the candidate's robot numbers them).
         let mut drive: Vec<Vec<(usize, f64)>> = vec![Vec::new(); m];
@@ -288,14 +282,10 @@ impl Explorer {
             list.sort_by_key(|&(g, _)| g);
         }
         let mut acc = Accumulator::default();
-        if self.base.platform == Platform::Point {
-            kernel.run(
-                #[inline(always)]
-                || self.point_lanes(&drive, used, &mut acc),
-            );
-        } else {
-            self.rigid_poses(&robot, &drive, used, &mut acc);
-        }
+        kernel.run(
+            #[inline(always)]
+            || self.candidate_lanes(&drive, used, &mut acc),
+        );
         Some(Candidate {
             index,
             transmission: transmission_of(&a, m),
@@ -303,75 +293,46 @@ impl Explorer {
         })
     }
 
-    /// A rigid platform, pose by pose: the columns from the table, then the candidate robot's
-    /// own kernel.
-    fn rigid_poses(
-        &self,
-        robot: &Robot,
-        drive: &[Vec<(usize, f64)>],
-        used: u64,
-        acc: &mut Accumulator,
-    ) {
-        let mut s = Scratch::new();
-        let row = self.legs * 4;
-        for p in 0..self.grid.poses() {
-            let li = if self.zero[p] & used != 0 {
-                LocalIndices::UNDEFINED
-            } else {
-                let t = &self.table[p * row..(p + 1) * row];
-                for (i, list) in drive.iter().enumerate() {
-                    let (mut cx, mut cy, mut cm, mut lt) = (0.0, 0.0, 0.0, 0.0);
-                    for &(g, w) in list {
-                        let e = &t[g * 4..g * 4 + 4];
-                        cx += w * e[0];
-                        cy += w * e[1];
-                        cm += w * e[3];
-                        lt += w * e[2];
-                    }
-                    s.c3[i] = [cx, cy, cm];
-                    s.lt[i] = lt;
-                }
-                robot.indices3(&s)
-            };
-            acc.grid.add(&li);
-            if li.wrench_closure {
-                acc.wcw.add(&li);
-            }
-        }
-    }
-
-    /// A point platform, [`LANES`] poses at a time: the columns from the table, then the
-    /// lane kernel [`crate::robot::point_indices_lanes`] (the arithmetic of
-    /// [`Robot::indices2`] in the same order, so the same bits); the poses are then summed one
+    /// A candidate, [`LANES`] poses at a time: the columns from the table, then the lane
+    /// kernel of the platform ([`crate::robot::point_indices_lanes`],
+    /// [`crate::robot::rigid_indices_lanes`]: the arithmetic of [`Robot::indices2`] and
+    /// [`Robot::indices3`] in the same order, so the same bits); the poses are then summed one
     /// by one in grid order, as the grid's per-pose path does.
     #[inline(always)]
-    fn point_lanes(&self, drive: &[Vec<(usize, f64)>], used: u64, acc: &mut Accumulator) {
-        let m = drive.len();
-        let legs = self.legs;
+    fn candidate_lanes(&self, drive: &[Vec<(usize, f64)>], used: u64, acc: &mut Accumulator) {
+        let (m, legs, per) = (drive.len(), self.legs, self.per);
         let poses = self.grid.poses();
+        let point = per == 3;
         let stiffness = [self.stiffness; limits::MAX_ACTUATORS];
         let mut cx = [Real::ZERO; limits::MAX_ACTUATORS];
         let mut cy = [Real::ZERO; limits::MAX_ACTUATORS];
         let mut lt = [Real::ZERO; limits::MAX_ACTUATORS];
+        let mut c3 = [[Real::ZERO; 3]; limits::MAX_ACTUATORS];
         let mut scratch = crate::closure::ClosureLanes::new();
         for c in 0..poses.div_ceil(LANES) {
-            let t = &self.lanes[c * legs * 3..(c + 1) * legs * 3];
+            let t = &self.lanes[c * legs * per..(c + 1) * legs * per];
             // columns of A = U C^T (eq. 8) and l_T = C l (eq. 10)
             for (i, list) in drive.iter().enumerate() {
-                let (mut x, mut y, mut l) = (Real::ZERO, Real::ZERO, Real::ZERO);
+                let (mut x, mut y, mut l, mut z) = (Real::ZERO, Real::ZERO, Real::ZERO, Real::ZERO);
                 for &(g, w) in list {
                     crate::lanes::per_lane_loop();
-                    x += w * t[g * 3];
-                    y += w * t[g * 3 + 1];
-                    l += w * t[g * 3 + 2];
+                    let e = &t[g * per..(g + 1) * per];
+                    x += w * e[0];
+                    y += w * e[1];
+                    l += w * e[2];
+                    if !point {
+                        z += w * e[3];
+                    }
                 }
-                cx[i] = x;
-                cy[i] = y;
-                lt[i] = l;
+                (cx[i], cy[i], lt[i], c3[i]) = (x, y, l, [x, y, z]);
             }
             let bad = Mask::from_fn(|p| self.zero[(c * LANES + p).min(poses - 1)] & used != 0);
-            let cols = [&cx[..m], &cy[..m], &lt[..m]];
-            let v = crate::robot::point_indices_lanes(cols, &stiffness, bad, &mut scratch);
+            let v = if point {
+                let cols = [&cx[..m], &cy[..m], &lt[..m]];
+                crate::robot::point_indices_lanes(cols, &stiffness, bad, &mut scratch)
+            } else {
+                crate::robot::rigid_indices_lanes(&c3[..m], &lt[..m], &stiffness, bad, &mut scratch)
+            };
             // summed pose by pose in grid order, as the grid's per-pose path does
             for p in 0..LANES.min(poses - c * LANES) {
                 let li = [
@@ -408,7 +369,7 @@ impl Explorer {
     }
 }
 
-/// As [`Sums::add`] for one pose's three indices (NaN = undefined).
+/// Adds one pose's three indices (NaN = undefined), as the grid's per-pose path does.
 #[inline(always)]
 fn add_lane(s: &mut Sums, v: [f64; 3]) {
     s.poses += 1;
