@@ -924,3 +924,62 @@ fn grid_benchmark() {
         );
     }
 }
+
+/// Every build of the lane kernel gives random rigid designs the bits of the per-pose path
+/// (`Robot::indices_at`) at every cell, at several orientations phi: k = 4..8 cables with
+/// random anchors and platform points, m = 3..6 actuators (m = 3: never wrench closure;
+/// m = 4: the null-space sign test; m = 5, 6: the facet test of wrench_closure_3d), on a
+/// grid reaching outside the anchors' hull (poses that are not wrench-closure, and poses
+/// near singular where the eigenvalues fall back to the iterative solver).
+#[test]
+fn rigid_lane_kernel_equals_per_pose_path_on_random_designs() {
+    use cdpr::lanes::Kernel;
+    let mut rng = Rng(0x51d3);
+    let (mut wc, mut cells) = (0, 0);
+    for case in 0..12 {
+        let (k, m) = (4 + case % 5, 3 + case % 4);
+        let mut d = random_point_design(&mut rng, k.max(m), m);
+        d.platform = Platform::Rigid;
+        for c in &mut d.cables {
+            c.platform = Some([rng.range(-0.1, 0.1), rng.range(-0.1, 0.1)]);
+        }
+        for phi in [-1.2, 0.0, 0.4, 2.9] {
+            d.workspace = Workspace {
+                x: [-0.2, 1.2],
+                y: [-0.2, 1.2],
+                phi,
+                nx: 37,
+                ny: 9,
+            };
+            let r = Robot::new(&d).unwrap();
+            let g = Grid::of(&r);
+            for kernel in Kernel::ALL.into_iter().filter(|k| k.available()) {
+                let (maps, _) = grid::evaluate_with_kernel(&r, &g, kernel).unwrap();
+                for row in 0..g.ny {
+                    for col in 0..g.nx {
+                        let li = r.indices_at(g.x_at(col), g.y_at(row), phi);
+                        let q = row * g.nx + col;
+                        let f = |v: Option<f64>| v.map_or(f32::NAN, |v| v as f32).to_bits();
+                        let at = format!("case {case} phi {phi} {kernel} cell {q}");
+                        assert_eq!(maps.dexterity[q].to_bits(), f(li.dexterity), "{at}");
+                        assert_eq!(
+                            maps.stiffness_index[q].to_bits(),
+                            f(li.stiffness_index),
+                            "{at}"
+                        );
+                        assert_eq!(
+                            maps.stiffness_magnitude[q].to_bits(),
+                            f(li.stiffness_magnitude),
+                            "{at}"
+                        );
+                        assert_eq!(maps.wrench_closure[q], li.wrench_closure as u8, "{at}");
+                        wc += li.wrench_closure as usize;
+                        cells += 1;
+                    }
+                }
+            }
+        }
+    }
+    // both outcomes are exercised
+    assert!(wc > 100 && wc < cells - 1000, "{wc} of {cells}");
+}
