@@ -896,32 +896,35 @@ fn thread_cpu_seconds() -> f64 {
 }
 
 /// Not a timed test (it asserts nothing about time): prints each preset's poses per second of
-/// CPU time on a 512 x 512 grid (all four maps, one thread, the widest kernel build), over
-/// 20 runs (the CPU time a thread has run is only updated at scheduler ticks, so one run is
-/// too short to time alone). Run it with
+/// CPU time on a 512 x 512 grid (all four maps, one thread), in the portable build and the
+/// widest this machine runs, over 20 runs (the CPU time a thread has run is only updated at
+/// scheduler ticks, so one run is too short to time alone). Run it with
 /// `cargo test --release --test core -- --ignored --nocapture grid_benchmark`.
 #[test]
 #[ignore]
 fn grid_benchmark() {
-    for p in presets::all() {
-        let r = Robot::new(&p.design).unwrap();
-        let mut g = Grid::of(&r);
-        g.nx = 512;
-        g.ny = 512;
-        let mut check = 0.0;
-        let runs = 20;
-        let t = thread_cpu_seconds();
-        for _ in 0..runs {
-            let (maps, acc) = grid::evaluate(&r, &g);
-            check += acc.grid.sum[0] + maps.wrench_closure[1000] as f64;
+    use cdpr::lanes::Kernel;
+    for kernel in [Kernel::Portable, Kernel::best()] {
+        for p in presets::all() {
+            let r = Robot::new(&p.design).unwrap();
+            let mut g = Grid::of(&r);
+            g.nx = 512;
+            g.ny = 512;
+            let mut check = 0.0;
+            let runs = 20;
+            let t = thread_cpu_seconds();
+            for _ in 0..runs {
+                let (maps, acc) = grid::evaluate_with_kernel(&r, &g, kernel).unwrap();
+                check += acc.grid.sum[0] + maps.wrench_closure[1000] as f64;
+            }
+            let dt = thread_cpu_seconds() - t;
+            println!(
+                "grid {kernel:8} {:8} {:6.1} M poses/s of CPU time [{:.3}]",
+                p.id,
+                (runs * g.poses()) as f64 / dt / 1e6,
+                check / runs as f64
+            );
         }
-        let dt = thread_cpu_seconds() - t;
-        println!(
-            "grid {:8} {:6.1} M poses/s of CPU time [{:.3}]",
-            p.id,
-            (runs * g.poses()) as f64 / dt / 1e6,
-            check / runs as f64
-        );
     }
 }
 

@@ -686,26 +686,44 @@ fn bench_explore_prints_its_figures() {
 
 /// Not a timed test (it asserts nothing about time): a benchmark that prints the explorer's
 /// time on one thread for rigid8p's cables (4 actuators, 64 x 64, 1,701 candidates) and for
-/// fig3a's. Run it with
+/// fig3a's, in the portable build and the widest this machine runs: wall time (precompute and
+/// evaluation, best of 3) and CPU time of the thread (over the 3 runs), which a busy machine
+/// disturbs less. Run it with
 /// `cargo test --release --test explore -- --ignored --nocapture explorer_benchmark`.
 #[test]
 #[ignore]
 fn explorer_benchmark() {
+    use cdpr::lanes::Kernel;
+    let cpu = || {
+        let s = std::fs::read_to_string("/proc/thread-self/schedstat").unwrap_or_default();
+        s.split_whitespace()
+            .next()
+            .and_then(|v| v.parse::<f64>().ok())
+            .map_or(0.0, |ns| ns * 1e-9)
+    };
     for (id, d) in [
         ("rigid8p", presets::rigid_parallelogram()),
         ("fig3a", presets::fig3a()),
     ] {
         let d = with_grid(d, 64);
-        let mut best = f64::INFINITY;
-        let mut n = 0;
-        for _ in 0..3 {
-            let t = std::time::Instant::now();
-            let ex = Explorer::new(&d, &Options::new(4)).unwrap();
-            n = ex.evaluate_range(0..ex.count()).len();
-            best = best.min(t.elapsed().as_secs_f64());
+        for kernel in [Kernel::Portable, Kernel::best()] {
+            let (mut best, mut n) = (f64::INFINITY, 0);
+            let c0 = cpu();
+            for _ in 0..3 {
+                let t = std::time::Instant::now();
+                let ex = Explorer::new(&d, &Options::new(4)).unwrap();
+                n = (0..ex.count())
+                    .filter_map(|i| ex.evaluate_with_kernel(i, kernel))
+                    .count();
+                best = best.min(t.elapsed().as_secs_f64());
+            }
+            let c = (cpu() - c0) / 3.0;
+            assert_eq!(n, 1701);
+            println!(
+                "explorer {id} {kernel}: 1701 candidates on 64 x 64, one thread: {best:.3} s \
+                 (CPU {c:.3} s)"
+            );
         }
-        assert_eq!(n, 1701);
-        println!("explorer {id}: 1701 candidates on 64 x 64, one thread: {best:.3} s");
     }
 }
 

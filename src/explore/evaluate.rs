@@ -282,10 +282,17 @@ impl Explorer {
             list.sort_by_key(|&(g, _)| g);
         }
         let mut acc = Accumulator::default();
-        kernel.run(
-            #[inline(always)]
-            || self.candidate_lanes(&drive, used, &mut acc),
-        );
+        if self.per == 3 {
+            kernel.run(
+                #[inline(always)]
+                || self.candidate_lanes::<false>(&drive, used, &mut acc),
+            );
+        } else {
+            kernel.run(
+                #[inline(always)]
+                || self.candidate_lanes::<true>(&drive, used, &mut acc),
+            );
+        }
         Some(Candidate {
             index,
             transmission: transmission_of(&a, m),
@@ -299,10 +306,14 @@ impl Explorer {
     /// [`Robot::indices3`] in the same order, so the same bits); the poses are then summed one
     /// by one in grid order, as the grid's per-pose path does.
     #[inline(always)]
-    fn candidate_lanes(&self, drive: &[Vec<(usize, f64)>], used: u64, acc: &mut Accumulator) {
+    fn candidate_lanes<const RIGID: bool>(
+        &self,
+        drive: &[Vec<(usize, f64)>],
+        used: u64,
+        acc: &mut Accumulator,
+    ) {
         let (m, legs, per) = (drive.len(), self.legs, self.per);
         let poses = self.grid.poses();
-        let point = per == 3;
         let stiffness = [self.stiffness; limits::MAX_ACTUATORS];
         let mut cx = [Real::ZERO; limits::MAX_ACTUATORS];
         let mut cy = [Real::ZERO; limits::MAX_ACTUATORS];
@@ -320,14 +331,18 @@ impl Explorer {
                     x += w * e[0];
                     y += w * e[1];
                     l += w * e[2];
-                    if !point {
+                    if RIGID {
                         z += w * e[3];
                     }
                 }
-                (cx[i], cy[i], lt[i], c3[i]) = (x, y, l, [x, y, z]);
+                if RIGID {
+                    (c3[i], lt[i]) = ([x, y, z], l);
+                } else {
+                    (cx[i], cy[i], lt[i]) = (x, y, l);
+                }
             }
             let bad = Mask::from_fn(|p| self.zero[(c * LANES + p).min(poses - 1)] & used != 0);
-            let v = if point {
+            let v = if !RIGID {
                 let cols = [&cx[..m], &cy[..m], &lt[..m]];
                 crate::robot::point_indices_lanes(cols, &stiffness, bad, &mut scratch)
             } else {
