@@ -1,9 +1,13 @@
 //! The paper's four designs (Figs. 3a, 3b, 4a, 4b with c = d = 1 m and the C matrices of
-//! ERRATA.md), a rigid-platform design of ours, and the paper's Table 1.
+//! ERRATA.md), rigid-platform designs of ours, two of them carrying a load (issue 9), and the
+//! paper's Table 1.
 //!
 //! Entry points: [`all`], [`get`], [`TABLE1`].
 
-use crate::design::{AxialStiffness, Cable, Design, Platform, Workspace};
+use crate::design::{
+    AxialStiffness, Cable, Design, Forces, Load, PerActuator, Platform, TensionBounds, Tolerance,
+    Workspace,
+};
 
 /// A named preset.
 #[derive(Debug, Clone)]
@@ -229,6 +233,61 @@ fn rigid_design(name: &str, cables: Vec<Cable>, transmission: Vec<Vec<u8>>) -> D
     }
 }
 
+/// Standard gravity, m/s^2: a payload of m kg weighs [0, -G m] in a vertical plane.
+const G: f64 = 9.81;
+
+/// Fig. 3b's cables in a vertical plane carrying a 5 kg payload (49.05 N down) with motors
+/// that hold each actuator's tension between 5 N (cables kept taut) and 80 N, and a
+/// disturbance box of +-2 N each way. The robot cannot hold the load near the top edge (the
+/// upper cables pull almost sideways there) nor near the sides: about 64 % of the frame is
+/// wrench-feasible (0.645 on the 101 x 101 grid).
+pub fn payload_3b() -> Design {
+    let mut d = fig3b();
+    d.name = "Fig. 3b carrying 5 kg, tensions 5..80 N".to_string();
+    d.forces = Some(Forces {
+        tension: TensionBounds {
+            min: PerActuator::Uniform(5.0),
+            max: PerActuator::Uniform(80.0),
+        },
+        load: Load {
+            force: [0.0, -G * 5.0],
+            at: None,
+            moment: None,
+        },
+        tolerance: Tolerance {
+            force: [2.0, 2.0],
+            moment: None,
+        },
+    });
+    d
+}
+
+/// [`rigid_parallelogram`] in a vertical plane carrying 5 kg whose centre of mass sits 0.04 m
+/// to the right of the platform's reference point (so the weight also turns the platform:
+/// -1.96 N m at phi = 0), tensions 5..50 N, a tolerance of +-2 N and +-0.5 N m. The
+/// wrench-feasible workspace (0.69 of the 101 x 101 grid) loses the top band, more of it on the
+/// right: the moment makes it lopsided.
+pub fn rigid_parallelogram_load() -> Design {
+    let mut d = rigid_parallelogram();
+    d.name = "Rigid 4 parallelogram pairs carrying 5 kg off centre".to_string();
+    d.forces = Some(Forces {
+        tension: TensionBounds {
+            min: PerActuator::Uniform(5.0),
+            max: PerActuator::Uniform(50.0),
+        },
+        load: Load {
+            force: [0.0, -G * 5.0],
+            at: Some([0.04, 0.0]),
+            moment: None,
+        },
+        tolerance: Tolerance {
+            force: [2.0, 2.0],
+            moment: Some(0.5),
+        },
+    });
+    d
+}
+
 /// Every preset, the paper's first.
 pub fn all() -> Vec<Preset> {
     vec![
@@ -255,6 +314,14 @@ pub fn all() -> Vec<Preset> {
         Preset {
             id: "rigid4x",
             design: rigid_traditional(),
+        },
+        Preset {
+            id: "payload3b",
+            design: payload_3b(),
+        },
+        Preset {
+            id: "rigid8p-load",
+            design: rigid_parallelogram_load(),
         },
     ]
 }

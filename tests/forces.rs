@@ -81,7 +81,8 @@ fn designs_without_the_new_fields_write_none_of_them() {
     for p in presets::all() {
         let text = p.design.to_json();
         for word in ["forces", "layer", "phi_range", "nphi"] {
-            assert!(!text.contains(word), "{}: {word}", p.id);
+            let has_forces = word == "forces" && p.design.forces.is_some();
+            assert_eq!(text.contains(word), has_forces, "{}: {word}", p.id);
         }
         assert_eq!(Design::from_json(&text).unwrap(), p.design);
     }
@@ -1230,7 +1231,10 @@ fn bench_capacity_margin() {
     let mut acc = 0.0;
     for _ in 0..500 {
         for &(x, y) in &poses {
-            acc += robot.indices_at(black_box(x), y, 0.0).dexterity.unwrap_or(0.0);
+            acc += robot
+                .indices_at(black_box(x), y, 0.0)
+                .dexterity
+                .unwrap_or(0.0);
         }
     }
     let ns = t0.elapsed().as_nanos() as f64 / (500.0 * 1024.0);
@@ -1321,5 +1325,19 @@ fn many_columns_in_3d_agree_with_merged_ones() {
             (Some(a), Some(b)) => assert!((a - b).abs() < 1e-10 * (1.0 + a.abs()), "{a} {b}"),
             (a, b) => assert_eq!(a.is_some(), b.is_some()),
         }
+    }
+}
+
+/// The force presets are their base designs with a name and a forces section, nothing else.
+#[test]
+fn the_force_presets_add_only_a_forces_section() {
+    for (id, base) in [("payload3b", "fig3b"), ("rigid8p-load", "rigid8p")] {
+        let mut d = presets::get(id).unwrap();
+        let f = d.forces.take().unwrap();
+        d.name = presets::get(base).unwrap().name;
+        assert_eq!(d, presets::get(base).unwrap(), "{id}");
+        assert_eq!(f.load.force, [0.0, -9.81 * 5.0], "{id}");
+        let spec = ForceSpec::new(&presets::get(id).unwrap()).unwrap().unwrap();
+        assert_eq!((spec.tmin.len(), spec.tmax.len()), (4, 4), "{id}");
     }
 }

@@ -31,10 +31,11 @@ pub fn run_list(args: &JsonArg, io: &mut Io<'_>) -> Outcome {
             .collect();
         return write_json(io.stdout, &list, false);
     }
+    let width = all.iter().map(|p| p.id.len()).max().unwrap_or(0);
     for p in &all {
         writeln!(
             io.stdout,
-            "{:<8} {:<6} k={:<2} m={:<2} {}",
+            "{:<width$} {:<6} k={:<2} m={:<2} {}",
             p.id,
             match p.design.platform {
                 crate::Platform::Point => "point",
