@@ -7,6 +7,7 @@
 //! - [`closure`]: exact wrench-closure tests.
 //! - [`forces`]: tension bounds, capacity margin, wrench feasibility, tension distribution.
 //! - [`grid`]: maps over the workspace grid and the global indices.
+//! - [`lanes`]: the lane type of the SIMD kernels and the kernel builds ([`lanes::Kernel`]).
 //! - [`presets`]: the paper's designs and ours, and the paper's Table 1.
 #![warn(missing_docs)]
 
@@ -18,6 +19,7 @@ pub mod error;
 pub mod explore;
 pub mod forces;
 pub mod grid;
+pub mod lanes;
 pub mod link;
 pub mod presets;
 pub mod render;

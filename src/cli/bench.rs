@@ -26,16 +26,16 @@ struct Figure {
 pub fn run(args: &BenchArgs, io: &mut Io<'_>) -> Outcome {
     let kernel = args
         .kernel
-        .clone()
-        .unwrap_or_else(|| grid::point_kernel().to_string());
-    if !grid::kernel_available(&kernel) {
+        .as_deref()
+        .map_or(Ok(grid::point_kernel()), str::parse);
+    let Some(kernel) = kernel.ok().filter(|&k| grid::kernel_available(k)) else {
         return Err(usage(format!(
             "--kernel: '{}' is not a kernel build this CPU runs: use portable, avx2 or avx512 \
              (this CPU's widest: {})",
-            printable(&kernel),
+            printable(args.kernel.as_deref().unwrap_or_default()),
             grid::point_kernel()
         )));
-    }
+    };
     let (n, runs) = (args.n, args.repeat);
     let chosen: Vec<_> = presets::all()
         .into_iter()
@@ -59,7 +59,7 @@ pub fn run(args: &BenchArgs, io: &mut Io<'_>) -> Outcome {
         let mut checksum = 0.0;
         for _ in 0..runs {
             let t = Instant::now();
-            let Some((maps, acc)) = grid::evaluate_with_kernel(&robot, &g, &kernel) else {
+            let Some((maps, acc)) = grid::evaluate_with_kernel(&robot, &g, kernel) else {
                 return Err(usage("--kernel: not available on this CPU"));
             };
             let dt = t.elapsed().as_secs_f64().max(1e-9);
