@@ -15,6 +15,7 @@
 //! out of that index's average and counted in [`GlobalIndices::undefined`].
 
 use crate::design::Platform;
+use crate::forces::{self, ForceLanes, ForcePoses, ForceRows, ForceSums};
 use crate::lanes::{Float, Kernel, LANES, Mask, Real};
 use crate::robot::{LocalIndices, PointLanes, Robot, Scratch};
 use serde::{Deserialize, Serialize};
@@ -171,6 +172,8 @@ pub struct Accumulator {
     pub grid: Sums,
     /// The wrench-closure poses.
     pub wcw: Sums,
+    /// The force maps' sums (zero without forces).
+    pub forces: ForceSums,
 }
 
 impl Accumulator {
@@ -178,6 +181,7 @@ impl Accumulator {
     pub fn merge(&mut self, o: &Accumulator) {
         self.grid.merge(&o.grid);
         self.wcw.merge(&o.wcw);
+        self.forces.merge(&o.forces);
     }
 
     /// The global indices averaged over `over`.
@@ -203,6 +207,8 @@ impl Accumulator {
                 s.poses - s.defined[1],
                 s.poses - s.defined[2],
             ],
+            wfw: self.forces.wfw(),
+            capacity: self.forces.capacity(),
         }
     }
 }
@@ -226,6 +232,13 @@ pub struct GlobalIndices {
     pub averaged_over: AverageOver,
     /// Poses of that set left out of GDI, GSI, GSM because the index is undefined there.
     pub undefined: [usize; 3],
+    /// Wrench-feasible poses / grid poses; `None` without forces.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wfw: Option<f64>,
+    /// Mean capacity margin (N) over the wrench-feasible poses; `None` without forces or
+    /// when there are none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub capacity: Option<f64>,
 }
 
 /// The four maps, row-major with x fastest, y from y_min. NaN marks an undefined value in the
@@ -242,6 +255,10 @@ pub struct Maps {
     pub stiffness_magnitude: Vec<f32>,
     /// 1 where wrench closure.
     pub wrench_closure: Vec<u8>,
+    /// 1 where wrench-feasible; empty without forces.
+    pub wrench_feasible: Vec<u8>,
+    /// Capacity margin, N; NaN where undefined; empty without forces.
+    pub capacity_margin: Vec<f32>,
 }
 
 /// One of the four maps.
@@ -321,6 +338,8 @@ impl Maps {
             stiffness_index: vec![f32::NAN; n],
             stiffness_magnitude: vec![f32::NAN; n],
             wrench_closure: vec![0; n],
+            wrench_feasible: Vec::new(),
+            capacity_margin: Vec::new(),
         }
     }
 
@@ -353,6 +372,8 @@ pub struct MapRows<'a> {
     pub stiffness_magnitude: &'a mut [f32],
     /// wrench closure rows
     pub wrench_closure: &'a mut [u8],
+    /// the force maps' rows, when the design has forces
+    pub forces: Option<ForceRows<'a>>,
 }
 
 #[inline]
@@ -390,10 +411,15 @@ pub(crate) fn evaluate_rows_general(
     let mut s = Scratch::new();
     let (cos, sin) = (grid.phi.cos(), grid.phi.sin());
     let xs: Vec<f64> = (0..grid.nx).map(|i| grid.x_at(i)).collect();
+    let mut forces = ForcePoses::new(robot, grid);
     for (band_row, r) in rows.enumerate() {
         let y = grid.y_at(r);
         for (i, &x) in xs.iter().enumerate() {
             let li = robot.indices_with(x, y, cos, sin, &mut s);
+            if let Some(fp) = forces.as_mut() {
+                let o = out.as_mut().and_then(|o| o.forces.as_mut());
+                fp.pose(robot, x, y, cos, sin, o, band_row * grid.nx + i);
+            }
             acc.grid.add(&li);
             if li.wrench_closure {
                 acc.wcw.add(&li);
@@ -407,6 +433,7 @@ pub(crate) fn evaluate_rows_general(
             }
         }
     }
+    acc.forces = forces.map_or_else(ForceSums::default, |fp| fp.sums);
     acc
 }
 
@@ -486,6 +513,7 @@ fn evaluate_rows_point_impl(
     mut out: Option<MapRows<'_>>,
 ) -> Accumulator {
     let mut lanes = PointLanes::new();
+    let mut forces = ForceLanes::new(robot);
     let (mut all, mut wcw) = (LaneSums::new(), LaneSums::new());
     let nx = grid.nx;
     // x of every cell, padded to whole chunks with the last x (padding lanes are discarded)
@@ -502,6 +530,11 @@ fn evaluate_rows_point_impl(
             let v = [res.dexterity, res.stiffness_index, res.stiffness_magnitude];
             all.add(&v, take);
             wcw.add(&v, take & res.wrench_closure);
+            if let Some(fl) = forces.as_mut() {
+                let o = out.as_mut().and_then(|o| o.forces.as_mut());
+                let q = band_row * nx + c * LANES;
+                fl.chunk(lanes.columns(robot.actuators()), take, o, q, valid);
+            }
             if let Some(o) = out.as_mut() {
                 let q = band_row * nx + c * LANES;
                 store(&mut o.dexterity[q..], v[0], valid);
@@ -517,6 +550,9 @@ fn evaluate_rows_point_impl(
     let mut acc = Accumulator::default();
     all.reduce(&mut acc.grid);
     wcw.reduce(&mut acc.wcw);
+    if let Some(fl) = &forces {
+        fl.reduce(&mut acc.forces);
+    }
     acc
 }
 
@@ -527,11 +563,13 @@ fn evaluate_by(
     kernel: impl FnOnce(&Robot, &Grid, Range<usize>, Option<MapRows<'_>>) -> Accumulator,
 ) -> (Maps, Accumulator) {
     let mut maps = Maps::new(*grid);
+    (maps.wrench_feasible, maps.capacity_margin) = forces::new_maps(robot, grid);
     let rows = MapRows {
         dexterity: &mut maps.dexterity,
         stiffness_index: &mut maps.stiffness_index,
         stiffness_magnitude: &mut maps.stiffness_magnitude,
         wrench_closure: &mut maps.wrench_closure,
+        forces: forces::rows(&mut maps.wrench_feasible, &mut maps.capacity_margin),
     };
     let acc = kernel(robot, grid, 0..grid.ny, Some(rows));
     (maps, acc)

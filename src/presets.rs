@@ -239,8 +239,8 @@ const G: f64 = 9.81;
 /// Fig. 3b's cables in a vertical plane carrying a 5 kg payload (49.05 N down) with motors
 /// that hold each actuator's tension between 5 N (cables kept taut) and 80 N, and a
 /// disturbance box of +-2 N each way. The robot cannot hold the load near the top edge (the
-/// upper cables pull almost sideways there) nor near the sides: about 64 % of the frame is
-/// wrench-feasible (0.645 on the 101 x 101 grid).
+/// upper cables pull almost sideways there) nor near the sides: 65 % of the frame is
+/// wrench-feasible (WFW 0.653 on its 101 x 101 grid, mean capacity margin 44.3 N).
 pub fn payload_3b() -> Design {
     let mut d = fig3b();
     d.name = "Fig. 3b carrying 5 kg, tensions 5..80 N".to_string();
@@ -265,8 +265,8 @@ pub fn payload_3b() -> Design {
 /// [`rigid_parallelogram`] in a vertical plane carrying 5 kg whose centre of mass sits 0.04 m
 /// to the right of the platform's reference point (so the weight also turns the platform:
 /// -1.96 N m at phi = 0), tensions 5..50 N, a tolerance of +-2 N and +-0.5 N m. The
-/// wrench-feasible workspace (0.69 of the 101 x 101 grid) loses the top band, more of it on the
-/// right: the moment makes it lopsided.
+/// wrench-feasible workspace (WFW 0.697 on its 101 x 101 grid, mean capacity margin 30.9 N)
+/// loses the top band, more of it on the right: the moment makes it lopsided.
 pub fn rigid_parallelogram_load() -> Design {
     let mut d = rigid_parallelogram();
     d.name = "Rigid 4 parallelogram pairs carrying 5 kg off centre".to_string();

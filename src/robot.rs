@@ -89,6 +89,7 @@ pub struct Robot {
     stiffness: Vec<f64>,
     length_scale: f64,
     zero_length2: f64,
+    forces: Option<crate::forces::ForceSpec>,
 }
 
 /// Scratch space for one pose; on the stack, sized by the design caps.
@@ -281,7 +282,13 @@ impl Robot {
             stiffness: design.axial_stiffness.values(m),
             length_scale: design.characteristic_length(),
             zero_length2: zero_length2(design),
+            forces: crate::forces::ForceSpec::compile(design),
         })
+    }
+
+    /// The design's compiled `forces` section, if it has one.
+    pub fn forces(&self) -> Option<&crate::forces::ForceSpec> {
+        self.forces.as_ref()
     }
 
     /// The design this robot was compiled from.
@@ -544,6 +551,8 @@ pub(crate) struct PointLanes {
     /// (a_j,y - y)^2 of the current row, per leg.
     dy2: [f64; limits::MAX_CABLES],
     closure: closure::ClosureLanes,
+    /// A cable of zero length in the last chunk.
+    bad: Mask,
 }
 
 impl PointLanes {
@@ -558,7 +567,15 @@ impl PointLanes {
             dy: [0.0; limits::MAX_CABLES],
             dy2: [0.0; limits::MAX_CABLES],
             closure: closure::ClosureLanes::new(),
+            bad: Mask::splat(false),
         })
+    }
+
+    /// The columns of A of the last chunk (cx, cy of the first `m` actuators) and whether a
+    /// cable had zero length there, for the force maps.
+    #[inline(always)]
+    pub(crate) fn columns(&self, m: usize) -> (&[Real], &[Real], Mask) {
+        (&self.cx[..m], &self.cy[..m], self.bad)
     }
 }
 
@@ -605,6 +622,7 @@ impl Robot {
             s.cy[i] = cy;
             s.lt[i] = lt;
         }
+        s.bad = bad;
         let m = self.m;
         let cols = [&s.cx[..m], &s.cy[..m], &s.lt[..m]];
         point_indices_lanes(cols, &self.stiffness, bad, &mut s.closure)

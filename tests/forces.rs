@@ -1341,3 +1341,284 @@ fn the_force_presets_add_only_a_forces_section() {
         assert_eq!((spec.tmin.len(), spec.tmax.len()), (4, 4), "{id}");
     }
 }
+
+// The force maps of a grid
+
+use cdpr::grid::{self, AverageOver, Grid, Maps};
+use cdpr::lanes::Kernel;
+
+/// A design with a variant of the force presets' sections on other cables: payload3b's
+/// section on Fig. 3a (m = 3) and Fig. 4b (m = 4, one cable per actuator).
+fn point_force_designs() -> Vec<(String, Design)> {
+    let f = presets::payload_3b().forces;
+    let mut out = vec![("payload3b".to_string(), presets::payload_3b())];
+    for (id, mut d) in [("fig3a", presets::fig3a()), ("fig4b", presets::fig4b())] {
+        d.forces = f.clone();
+        out.push((format!("{id}+forces"), d));
+    }
+    out
+}
+
+/// Grids that reach the hard cases: the design's own (rows longer than a lane chunk), a
+/// larger square reaching outside the frame, and the row y = 1 through the anchor (0, 1)
+/// (x = 0 exactly at column 16: a cable of zero length) where Fig. 3b's actuator 1 pulls in
+/// balance (a zero column).
+fn force_grids(r: &Robot) -> [Grid; 3] {
+    [
+        Grid {
+            nx: 53,
+            ny: 31,
+            ..Grid::of(r)
+        },
+        Grid {
+            x: [-0.5, 1.5],
+            y: [-0.5, 1.5],
+            nx: 45,
+            ny: 41,
+            phi: r.design().workspace.phi,
+        },
+        Grid {
+            x: [-0.5, 0.5],
+            y: [0.5, 1.5],
+            nx: 33,
+            ny: 1,
+            phi: r.design().workspace.phi,
+        },
+    ]
+}
+
+/// Every cell of the force maps against [`forces::pose_margin`] at its pose: the margin's f32
+/// bits (NaN exactly where undefined) and feasibility. Returns (feasible, undefined) counts.
+fn assert_force_maps_per_pose(id: &str, r: &Robot, g: &Grid, maps: &Maps) -> (usize, usize) {
+    assert_eq!(maps.wrench_feasible.len(), g.poses(), "{id}");
+    assert_eq!(maps.capacity_margin.len(), g.poses(), "{id}");
+    let (mut feasible, mut undefined) = (0, 0);
+    for row in 0..g.ny {
+        for col in 0..g.nx {
+            let q = row * g.nx + col;
+            let want = forces::pose_margin(r, g.x_at(col), g.y_at(row), g.phi);
+            let got = maps.capacity_margin[q];
+            match want {
+                Some(s) => assert_eq!(got.to_bits(), (s as f32).to_bits(), "{id} {g:?} {q}"),
+                None => assert!(got.is_nan(), "{id} {q}: {got}"),
+            }
+            let ok = forces::wrench_feasible(want);
+            assert_eq!(maps.wrench_feasible[q], ok as u8, "{id} {q}");
+            feasible += ok as usize;
+            undefined += want.is_none() as usize;
+        }
+    }
+    (feasible, undefined)
+}
+
+/// The point-platform lane kernel, in every build this CPU runs and as dispatched, gives at
+/// every cell the bits of the per-pose margin, which is `ForceSpec::margin_2d` of the pose's
+/// columns; the undefined cells include the zero-length cable and the WFW / capacity are the
+/// recount of the per-pose values (capacity to 1e-12 relative: the lanes sum in another
+/// order). The other four maps are those of the design without forces, bit for bit.
+#[test]
+fn point_force_maps_equal_the_per_pose_margin_in_every_kernel_build() {
+    let (mut seen_feasible, mut seen_infeasible, mut seen_undefined) = (0, 0, 0);
+    for (id, d) in point_force_designs() {
+        let r = Robot::new(&d).unwrap();
+        let mut bare = d.clone();
+        bare.forces = None;
+        let rb = Robot::new(&bare).unwrap();
+        for g in force_grids(&r) {
+            let (plain, pacc) = grid::evaluate(&rb, &g);
+            assert!(plain.wrench_feasible.is_empty() && plain.capacity_margin.is_empty());
+            let builds = Kernel::ALL
+                .iter()
+                .filter_map(|&k| grid::evaluate_with_kernel(&r, &g, k));
+            for (maps, acc) in builds.chain([grid::evaluate(&r, &g)]) {
+                let (feasible, undefined) = assert_force_maps_per_pose(&id, &r, &g, &maps);
+                seen_feasible += feasible;
+                seen_infeasible += g.poses() - feasible - undefined;
+                seen_undefined += undefined;
+                assert_eq!(acc.forces.poses, g.poses());
+                assert_eq!(acc.forces.feasible, feasible, "{id}");
+                let recount = recount(&r, &g);
+                let gi = acc.global(AverageOver::Wcw);
+                assert_eq!(gi.wfw, Some(feasible as f64 / g.poses() as f64));
+                assert_capacity(gi.capacity, recount, &id);
+                let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&maps.dexterity), bits(&plain.dexterity), "{id}");
+                assert_eq!(
+                    bits(&maps.stiffness_magnitude),
+                    bits(&plain.stiffness_magnitude)
+                );
+                assert_eq!(maps.wrench_closure, plain.wrench_closure);
+                assert_eq!((acc.grid, acc.wcw), (pacc.grid, pacc.wcw), "{id}");
+            }
+        }
+    }
+    assert!(
+        seen_feasible > 1000 && seen_infeasible > 1000,
+        "{seen_feasible} {seen_infeasible}"
+    );
+    assert!(seen_undefined >= 3, "{seen_undefined}");
+}
+
+/// (feasible poses, sum of their margins) by the per-pose margin, pose by pose.
+fn recount(r: &Robot, g: &Grid) -> (usize, f64) {
+    let (mut n, mut sum) = (0, 0.0);
+    for row in 0..g.ny {
+        for col in 0..g.nx {
+            let s = forces::pose_margin(r, g.x_at(col), g.y_at(row), g.phi);
+            if forces::wrench_feasible(s) {
+                n += 1;
+                sum += s.unwrap();
+            }
+        }
+    }
+    (n, sum)
+}
+
+fn assert_capacity(got: Option<f64>, (n, sum): (usize, f64), id: &str) {
+    match got {
+        None => assert_eq!(n, 0, "{id}"),
+        Some(c) => {
+            let want = sum / n as f64;
+            assert!((c - want).abs() <= 1e-12 * want.abs(), "{id}: {c} {want}");
+        }
+    }
+}
+
+/// The per-pose margin is the margin of the columns `Robot::analyse` reports (its own
+/// products, so to 1e-9 N: the columns agree to rounding, about 1e-16 relative, times the
+/// margin's scale of sum_i |a_i| (tau_max - tau_min) < 1e3 N).
+#[test]
+fn the_per_pose_margin_is_the_margin_of_the_analysed_columns() {
+    for id in ["payload3b", "rigid8p-load"] {
+        let d = presets::get(id).unwrap();
+        let r = Robot::new(&d).unwrap();
+        let spec = ForceSpec::new(&d).unwrap().unwrap();
+        let mut rng = Rng(5);
+        for _ in 0..300 {
+            let (x, y) = (rng.range(0.12, 0.88), rng.range(0.12, 0.88));
+            let phi = if spec.dof == 3 {
+                rng.range(-0.3, 0.3)
+            } else {
+                0.0
+            };
+            let got = forces::pose_margin(&r, x, y, phi).unwrap();
+            let want = if spec.dof == 2 {
+                spec.margin_2d(&columns2(&d, x, y))
+            } else {
+                spec.margin_3d(&columns3(&d, x, y, phi), phi)
+            }
+            .unwrap();
+            assert!(
+                (got - want).abs() <= 1e-9,
+                "{id} ({x}, {y}, {phi}): {got} {want}"
+            );
+        }
+    }
+}
+
+/// A rigid platform's force maps (the per-pose path) against the per-pose margin at every
+/// cell, at phi = 0 and at a tilted phi (the load's moment changes with phi), and the WFW
+/// against the recount; the preset's own grid has both feasible and infeasible poses.
+#[test]
+fn rigid_force_maps_equal_the_per_pose_margin() {
+    let d = presets::rigid_parallelogram_load();
+    let r = Robot::new(&d).unwrap();
+    for phi in [0.0, 0.2] {
+        let g = Grid {
+            nx: 37,
+            ny: 29,
+            phi,
+            ..Grid::of(&r)
+        };
+        let (maps, acc) = grid::evaluate(&r, &g);
+        let (feasible, _) = assert_force_maps_per_pose("rigid8p-load", &r, &g, &maps);
+        assert!(feasible > 100 && feasible < g.poses() - 100, "{feasible}");
+        assert_eq!(acc.forces.feasible, feasible);
+        assert_capacity(
+            acc.global(AverageOver::Grid).capacity,
+            recount(&r, &g),
+            "rigid",
+        );
+        let gi = grid::global_indices(&r, &g, AverageOver::Wcw);
+        assert_eq!(gi.wfw, Some(feasible as f64 / g.poses() as f64));
+    }
+    let [_, outside, row] = force_grids(&r);
+    for g in [outside, row] {
+        let (maps, _) = grid::evaluate(&r, &g);
+        assert_force_maps_per_pose("rigid8p-load", &r, &g, &maps);
+    }
+}
+
+/// Without forces: empty force maps, no WFW or capacity; with a payload nothing can hold:
+/// WFW 0 and capacity `None`; both presets' WFW on their own 101 x 101 grids as reported in
+/// their docs (a regression check of the numbers chosen: between 0.6 and 0.75 of the frame).
+#[test]
+fn force_globals_without_forces_and_when_nothing_is_feasible() {
+    let r = Robot::new(&presets::fig3b()).unwrap();
+    let (maps, acc) = grid::evaluate(&r, &Grid::of(&r));
+    assert!(maps.wrench_feasible.is_empty() && maps.capacity_margin.is_empty());
+    assert_eq!(acc.forces, forces::ForceSums::default());
+    let gi = acc.global(AverageOver::Wcw);
+    assert_eq!((gi.wfw, gi.capacity), (None, None));
+    let mut d = presets::payload_3b();
+    d.forces.as_mut().unwrap().load.force = [0.0, -1000.0];
+    let r = Robot::new(&d).unwrap();
+    let gi = grid::global_indices(&r, &Grid::of(&r), AverageOver::Wcw);
+    assert_eq!((gi.wfw, gi.capacity), (Some(0.0), None));
+    for (id, lo, hi) in [("payload3b", 0.65, 0.66), ("rigid8p-load", 0.69, 0.70)] {
+        let r = Robot::new(&presets::get(id).unwrap()).unwrap();
+        let wfw = grid::global_indices(&r, &Grid::of(&r), AverageOver::Wcw)
+            .wfw
+            .unwrap();
+        assert!(wfw > lo && wfw < hi, "{id}: {wfw}");
+    }
+}
+
+fn cdpr_cli(args: &[&str], stdin: &str) -> (i32, String) {
+    let args: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+    let (mut out, mut err) = (Vec::new(), Vec::new());
+    let code = cdpr::cli::run(&args, &mut stdin.as_bytes(), &mut out, &mut err);
+    assert!(err.is_empty(), "{}", String::from_utf8_lossy(&err));
+    (code, String::from_utf8(out).unwrap())
+}
+
+/// `cdpr eval` of a design with forces: `wfw` and `capacity` in `global`, the two maps with
+/// --maps (null where undefined, the layout of the others), equal to the library's; without
+/// forces none of these keys; an unholdable payload gives "capacity": null.
+#[test]
+fn eval_reports_the_force_globals_and_maps() {
+    let d = presets::payload_3b();
+    let args = ["eval", "-", "--nx", "33", "--ny", "9", "--maps"];
+    let (code, out) = cdpr_cli(&args, &d.to_json());
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let mut e = d.clone();
+    (e.workspace.nx, e.workspace.ny) = (33, 9);
+    let r = Robot::new(&e).unwrap();
+    let (maps, acc) = grid::evaluate(&r, &Grid::of(&r));
+    let gi = acc.global(AverageOver::Wcw);
+    assert_eq!(v["global"]["wfw"].as_f64(), gi.wfw);
+    assert_eq!(v["global"]["capacity"].as_f64(), gi.capacity);
+    let m = &v["maps"];
+    let feasible: Vec<u8> = serde_json::from_value(m["wrench_feasible"].clone()).unwrap();
+    assert_eq!(feasible, maps.wrench_feasible);
+    let margin: Vec<Option<f32>> = serde_json::from_value(m["capacity_margin"].clone()).unwrap();
+    assert_eq!(margin.len(), m["dexterity"].as_array().unwrap().len());
+    for (a, b) in margin.iter().zip(&maps.capacity_margin) {
+        assert_eq!(a.map(f32::to_bits), (!b.is_nan()).then(|| b.to_bits()));
+    }
+    assert!(feasible.contains(&0) && feasible.contains(&1));
+    // without forces: no new keys
+    let (_, out) = cdpr_cli(&args, &presets::fig3b().to_json());
+    for key in ["wfw", "capacity", "wrench_feasible"] {
+        assert!(!out.contains(key), "{key}");
+    }
+    // nothing feasible: capacity is null, not missing
+    let mut heavy = d;
+    heavy.forces.as_mut().unwrap().load.force = [0.0, -1000.0];
+    let (_, out) = cdpr_cli(&["eval", "-", "--nx", "5", "--ny", "5"], &heavy.to_json());
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["global"]["wfw"].as_f64(), Some(0.0));
+    assert!(v["global"]["capacity"].is_null());
+    assert!(v["global"].as_object().unwrap().contains_key("capacity"));
+}

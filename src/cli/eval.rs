@@ -1,5 +1,7 @@
 //! `cdpr eval DESIGN.json [--nx N --ny N] [--maps] [--over wcw|grid]`: the global indices over
-//! the workspace grid and, with `--maps`, the four maps.
+//! the workspace grid and, with `--maps`, the four maps. A design with a `forces` section also
+//! gets `wfw` and `capacity` (null when no pose is wrench-feasible) in `global`, and the maps
+//! `wrench_feasible` (0/1) and `capacity_margin` (N, null where undefined).
 
 use super::args::EvalArgs;
 use super::{Io, Outcome, read_design, with_grid_flags, write_json};
@@ -34,6 +36,11 @@ struct GlobalOut {
     averaged_poses: usize,
     wrench_closure_poses: usize,
     undefined: Undefined,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    wfw: Option<f64>,
+    /// Present (possibly null) exactly when `wfw` is.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    capacity: Option<Option<f64>>,
 }
 
 #[derive(Serialize)]
@@ -42,6 +49,10 @@ struct MapsOut {
     stiffness_index: Vec<Option<f32>>,
     stiffness_magnitude: Vec<Option<f32>>,
     wrench_closure: Vec<u8>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    wrench_feasible: Option<Vec<u8>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    capacity_margin: Option<Vec<Option<f32>>>,
 }
 
 #[derive(Serialize)]
@@ -85,6 +96,7 @@ pub fn run(a: &EvalArgs, io: &mut Io<'_>) -> Outcome {
     };
     let gi = acc.global(over);
     let rigid = design.platform == Platform::Rigid;
+    let forces = robot.forces().is_some();
     let out = EvalOut {
         name: &design.name,
         platform: design.platform,
@@ -114,12 +126,16 @@ pub fn run(a: &EvalArgs, io: &mut Io<'_>) -> Outcome {
                 stiffness_index: gi.undefined[1],
                 stiffness_magnitude: gi.undefined[2],
             },
+            wfw: gi.wfw,
+            capacity: gi.wfw.map(|_| gi.capacity),
         },
         maps: maps.as_ref().map(|m: &Maps| MapsOut {
             dexterity: optional(&m.dexterity),
             stiffness_index: optional(&m.stiffness_index),
             stiffness_magnitude: optional(&m.stiffness_magnitude),
             wrench_closure: m.wrench_closure.clone(),
+            wrench_feasible: forces.then(|| m.wrench_feasible.clone()),
+            capacity_margin: forces.then(|| optional(&m.capacity_margin)),
         }),
     };
     write_json(io.stdout, &out, maps.is_some())

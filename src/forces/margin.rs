@@ -16,6 +16,7 @@
 //! facets is the largest r with B + r (unit ball) in W (the facets of a polytope shifted inward
 //! by r bound its inner parallel body), the "distance between the box and the facets".
 
+use super::lanes::{Bounds2, Scratch2, margin_2d};
 use super::{TOL2, ZERO_COLUMN, cross3, dot};
 use crate::design::limits::MAX_ACTUATORS;
 
@@ -63,6 +64,9 @@ fn prepare<const N: usize>(
 /// h_W(c) - h_B(c) for the edge's unit outward normal c, with B the box of centre `centre` and
 /// half-widths `half`. `None` (undefined) when rank A < 2 or the input is not finite;
 /// O(m^2), no allocation. The margin is >= 0 exactly when B lies in W.
+///
+/// The grid's lane kernel computes the same function ([`super::lanes`]), so the maps hold
+/// these bits.
 pub fn capacity_margin_2d(
     cols: &[[f64; 2]],
     tmin: &[f64],
@@ -70,44 +74,14 @@ pub fn capacity_margin_2d(
     centre: [f64; 2],
     half: [f64; 2],
 ) -> Option<f64> {
-    let mut n2 = [0.0; MAX_ACTUATORS];
-    let mut rad = [0.0; MAX_ACTUATORS];
-    let (w0, max2) = prepare(cols, tmin, tmax, &mut n2, &mut rad)?;
-    if !(centre.iter().chain(&half).all(|v| v.is_finite())) {
-        return None;
+    let b = Bounds2::new(tmin, tmax, centre, half).filter(|b| b.m == cols.len())?;
+    let mut cx = [0.0; MAX_ACTUATORS];
+    let mut cy = [0.0; MAX_ACTUATORS];
+    for (i, a) in cols.iter().enumerate() {
+        (cx[i], cy[i]) = (a[0], a[1]);
     }
-    let m = cols.len();
-    let zero2 = ZERO_COLUMN * ZERO_COLUMN * max2;
-    // rank 2 unless every non-zero column is parallel to the longest
-    let l = n2[..m].iter().position(|&v| v == max2).unwrap_or(0);
-    let al = cols[l];
-    let full = (0..m).any(|k| {
-        let s = al[0] * cols[k][1] - al[1] * cols[k][0];
-        (n2[k] > zero2) & (s * s > TOL2 * max2 * n2[k])
-    });
-    if !full {
-        return None;
-    }
-    // R_i = sum_k |perp(a_i).a_k| rad_k; |a_i x a_k| is symmetric, so each pair once
-    let mut r = [0.0; MAX_ACTUATORS];
-    for i in 0..m {
-        for k in i + 1..m {
-            let x = (cols[i][0] * cols[k][1] - cols[i][1] * cols[k][0]).abs();
-            r[i] += x * rad[k];
-            r[k] += x * rad[i];
-        }
-    }
-    let dw = [w0[0] - centre[0], w0[1] - centre[1]];
-    let mut margin = f64::INFINITY;
-    for i in 0..m {
-        if n2[i] <= zero2 {
-            continue;
-        }
-        let c = [-cols[i][1], cols[i][0]];
-        let slack = r[i] - c[0].abs() * half[0] - c[1].abs() * half[1] - dot(&c, &dw).abs();
-        margin = margin.min(slack / n2[i].sqrt());
-    }
-    Some(margin)
+    let s = margin_2d(&cx, &cy, &b, &mut Scratch2::new());
+    (!s.is_nan()).then_some(s)
 }
 
 /// Capacity margin (N) of a rigid platform (columns with the moment row over L): the smallest,

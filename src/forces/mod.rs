@@ -11,6 +11,9 @@
 //! - [`capacity_margin_2d`], [`capacity_margin_3d`]: hyperplane shifting, O(m^2) / O(m^3),
 //!   no allocation; [`wrench_feasible`].
 //! - [`tensions`], [`tension_margin`]: an exact active-set QP.
+//! - [`pose_margin`], [`ForceSums`], [`ForceRows`]: the force maps of a grid
+//!   ([`crate::grid::Maps::wrench_feasible`], [`crate::grid::Maps::capacity_margin`]), the
+//!   point-platform lane kernel computing the 2-D margin from its columns (same bits).
 //! - [`wrench_polygon_2d`], [`wrench_slice_3d`], [`tension_polygon`]: the pictures of the page.
 //!
 //! # Tolerances
@@ -29,10 +32,14 @@
 //!
 //! The same ANGLE_TOL and ZERO_COLUMN as the wrench-closure tests of [`crate::closure`].
 
+mod lanes;
+mod maps;
 mod margin;
 mod qp;
 mod sets;
 
+pub(crate) use maps::{ForceLanes, ForcePoses, new_maps, rows};
+pub use maps::{ForceRows, ForceSums, pose_margin};
 pub use margin::{capacity_margin_2d, capacity_margin_3d, wrench_feasible};
 pub use qp::{FEASIBILITY_TOL, tension_margin, tensions};
 pub use sets::{TensionPolygon, tension_polygon, wrench_polygon_2d, wrench_slice_3d};
@@ -89,16 +96,19 @@ impl ForceSpec {
     /// design does not validate.
     pub fn new(design: &Design) -> Result<Option<ForceSpec>> {
         design.validate()?;
-        let Some(f) = &design.forces else {
-            return Ok(None);
-        };
+        Ok(ForceSpec::compile(design))
+    }
+
+    /// As [`ForceSpec::new`] for a design already validated ([`crate::Robot::new`]).
+    pub(crate) fn compile(design: &Design) -> Option<ForceSpec> {
+        let f = design.forces.as_ref()?;
         let m = design.actuator_count();
         let inv_l = match design.platform {
             Platform::Point => 0.0,
             Platform::Rigid => 1.0 / design.characteristic_length(),
         };
         let dm = f.tolerance.moment.unwrap_or(0.0);
-        Ok(Some(ForceSpec {
+        Some(ForceSpec {
             dof: design.platform.dof(),
             tmin: f.tension.min.values(m),
             tmax: f.tension.max.values(m),
@@ -107,7 +117,7 @@ impl ForceSpec {
             moment: f.load.moment.unwrap_or(0.0),
             tolerance: [f.tolerance.force[0], f.tolerance.force[1], dm * inv_l],
             inv_l,
-        }))
+        })
     }
 
     /// The required box at orientation `phi` (ignored for a point platform): the load's moment

@@ -209,6 +209,7 @@ impl Slot {
                     stiffness_index: &mut self.maps.stiffness_index,
                     stiffness_magnitude: &mut self.maps.stiffness_magnitude,
                     wrench_closure: &mut self.maps.wrench_closure,
+                    forces: None,
                 }),
             )
         } else {

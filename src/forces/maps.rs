@@ -1,0 +1,234 @@
+//! The force maps of a grid (wrench-feasible poses and the capacity margin) and their sums,
+//! computed by the grid's kernels beside the paper's four maps when the design has forces:
+//!
+//! - the point-platform lane kernel hands [`ForceLanes::chunk`] the columns of A it has just
+//!   built ([`super::lanes::margin_2d`] over [`Real`], the bits of
+//!   [`super::capacity_margin_2d`]);
+//! - the per-pose path (rigid platforms) calls [`ForcePoses::pose`], which builds the columns
+//!   again and calls [`super::capacity_margin_3d`] (or the 2-D margin).
+//!
+//! Either way a map cell holds, as f32, the bits of [`pose_margin`] at that pose.
+
+use super::lanes::{Bounds2, Scratch2, feasible, margin_2d};
+use super::{ForceSpec, Required, capacity_margin_3d, wrench_feasible};
+use crate::grid::Grid;
+use crate::lanes::{LANES, Mask, Real};
+use crate::robot::{Robot, Scratch};
+
+/// Sums of the force maps over a set of poses, mergeable across row bands. All zero for a
+/// design without forces.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ForceSums {
+    /// Poses evaluated with forces (0: the design has none).
+    pub poses: usize,
+    /// Wrench-feasible poses among them.
+    pub feasible: usize,
+    /// Sum of the capacity margin (N) over the wrench-feasible poses.
+    pub margin_sum: f64,
+}
+
+impl ForceSums {
+    /// Adds another band's sums.
+    pub fn merge(&mut self, o: &ForceSums) {
+        self.poses += o.poses;
+        self.feasible += o.feasible;
+        self.margin_sum += o.margin_sum;
+    }
+
+    /// Wrench-feasible poses / poses; `None` without forces.
+    pub fn wfw(&self) -> Option<f64> {
+        (self.poses > 0).then(|| self.feasible as f64 / self.poses as f64)
+    }
+
+    /// Mean capacity margin (N) over the wrench-feasible poses; `None` when there are none.
+    pub fn capacity(&self) -> Option<f64> {
+        (self.feasible > 0).then(|| self.margin_sum / self.feasible as f64)
+    }
+
+    #[inline]
+    fn add(&mut self, margin: Option<f64>) {
+        self.poses += 1;
+        if let Some(s) = margin.filter(|_| wrench_feasible(margin)) {
+            self.feasible += 1;
+            self.margin_sum += s;
+        }
+    }
+}
+
+/// Mutable views of the rows of the force maps a band writes.
+pub struct ForceRows<'a> {
+    /// 1 where wrench-feasible.
+    pub wrench_feasible: &'a mut [u8],
+    /// The capacity margin, N; NaN where undefined.
+    pub capacity_margin: &'a mut [f32],
+}
+
+/// Empty maps for a design without forces, else a map of zeros and one of NaNs for `grid`.
+pub(crate) fn new_maps(robot: &Robot, grid: &Grid) -> (Vec<u8>, Vec<f32>) {
+    match robot.forces() {
+        None => (Vec::new(), Vec::new()),
+        Some(_) => (vec![0; grid.poses()], vec![f32::NAN; grid.poses()]),
+    }
+}
+
+/// Rows of the force maps, `None` when they are empty (a design without forces).
+pub(crate) fn rows<'a>(feasible: &'a mut [u8], margin: &'a mut [f32]) -> Option<ForceRows<'a>> {
+    (!feasible.is_empty()).then_some(ForceRows {
+        wrench_feasible: feasible,
+        capacity_margin: margin,
+    })
+}
+
+/// The capacity margin (N) at one pose through the columns the grid's kernels use (moment row
+/// over L for a rigid platform): the value the force maps hold. `None` where undefined (a
+/// cable of zero length, rank A < n) or when the design has no forces.
+pub fn pose_margin(robot: &Robot, x: f64, y: f64, phi: f64) -> Option<f64> {
+    let spec = robot.forces()?;
+    let mut s = Scratch::new();
+    margin_with(
+        robot,
+        spec,
+        &spec.required(phi),
+        x,
+        y,
+        phi.cos(),
+        phi.sin(),
+        &mut s,
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn margin_with(
+    robot: &Robot,
+    spec: &ForceSpec,
+    req: &Required,
+    x: f64,
+    y: f64,
+    cos: f64,
+    sin: f64,
+    s: &mut Scratch,
+) -> Option<f64> {
+    let m = robot.actuators();
+    if spec.dof == 2 {
+        robot.columns2(x, y, s).then_some(())?;
+        spec.margin_2d(&s.c2[..m])
+    } else {
+        robot.columns3(x, y, cos, sin, s).then_some(())?;
+        capacity_margin_3d(&s.c3[..m], &spec.tmin, &spec.tmax, req.centre, req.half)
+    }
+}
+
+/// The force maps of the per-pose path, for one band.
+pub(crate) struct ForcePoses {
+    spec: ForceSpec,
+    req: Required,
+    scratch: Box<Scratch>,
+    pub sums: ForceSums,
+}
+
+impl ForcePoses {
+    /// `None` for a design without forces.
+    pub fn new(robot: &Robot, grid: &Grid) -> Option<ForcePoses> {
+        let spec = robot.forces()?.clone();
+        Some(ForcePoses {
+            req: spec.required(grid.phi),
+            spec,
+            scratch: Box::new(Scratch::new()),
+            sums: ForceSums::default(),
+        })
+    }
+
+    /// Evaluates pose (x, y) at the grid's orientation (cos, sin), writing cell `p` of `out`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn pose(
+        &mut self,
+        robot: &Robot,
+        x: f64,
+        y: f64,
+        cos: f64,
+        sin: f64,
+        out: Option<&mut ForceRows<'_>>,
+        p: usize,
+    ) {
+        let margin = margin_with(
+            robot,
+            &self.spec,
+            &self.req,
+            x,
+            y,
+            cos,
+            sin,
+            &mut self.scratch,
+        );
+        self.sums.add(margin);
+        if let Some(o) = out {
+            o.wrench_feasible[p] = wrench_feasible(margin) as u8;
+            o.capacity_margin[p] = margin.map_or(f32::NAN, |v| v as f32);
+        }
+    }
+}
+
+/// The force maps of the point-platform lane kernel, for one band.
+pub(crate) struct ForceLanes {
+    bounds: Bounds2,
+    scratch: Scratch2<Real>,
+    poses: Real,
+    feasible: Real,
+    sum: Real,
+}
+
+impl ForceLanes {
+    /// `None` for a design without forces (or with a rigid platform).
+    pub fn new(robot: &Robot) -> Option<Box<ForceLanes>> {
+        let spec = robot.forces().filter(|s| s.dof == 2)?;
+        let r = spec.required(0.0);
+        Some(Box::new(ForceLanes {
+            bounds: Bounds2::new(&spec.tmin, &spec.tmax, r.centre2(), r.half2())?,
+            scratch: Scratch2::new(),
+            poses: Real::ZERO,
+            feasible: Real::ZERO,
+            sum: Real::ZERO,
+        }))
+    }
+
+    /// One chunk of poses from its columns (cx, cy) and `bad` (a cable of zero length);
+    /// `take`: the lanes that are poses of the grid (the first `valid`), written from cell `q`.
+    #[inline(always)]
+    pub fn chunk(
+        &mut self,
+        (cx, cy, bad): (&[Real], &[Real], Mask),
+        take: Mask,
+        out: Option<&mut ForceRows<'_>>,
+        q: usize,
+        valid: usize,
+    ) {
+        let (one, zero) = (Real::splat(1.0), Real::ZERO);
+        let margin = bad.select(
+            Real::splat(f64::NAN),
+            margin_2d(cx, cy, &self.bounds, &mut self.scratch),
+        );
+        let ok = take & feasible(margin);
+        self.poses += take.select(one, zero);
+        self.feasible += ok.select(one, zero);
+        self.sum += ok.select(margin, zero);
+        if let Some(o) = out {
+            let ok = ok.to_array();
+            let v = margin.to_f32();
+            for p in 0..valid.min(LANES) {
+                o.wrench_feasible[q + p] = ok[p] as u8;
+                o.capacity_margin[q + p] = v[p];
+            }
+        }
+    }
+
+    /// Adds the band's lanes to `into`.
+    pub fn reduce(&self, into: &mut ForceSums) {
+        // counts below 2^53 are exact in f64
+        let count = |r: Real| r.to_array().iter().map(|&c| c as usize).sum::<usize>();
+        into.poses += count(self.poses);
+        into.feasible += count(self.feasible);
+        self.sum.add_lanes_to(&mut into.margin_sum);
+    }
+}
