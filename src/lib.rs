@@ -9,6 +9,8 @@
 //! - [`grid`]: maps over the workspace grid and the global indices.
 //! - [`lanes`]: the lane type of the SIMD kernels and the kernel builds ([`lanes::Kernel`]).
 //! - [`presets`]: the paper's designs and ours, and the paper's Table 1.
+//! - [`session`]: the designer's state (edits, undo, compare, autosave, links) the page drives.
+//! - [`report`]: the texts shown about a design (summary, hover readout, inspector, CSV).
 #![warn(missing_docs)]
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -23,7 +25,9 @@ pub mod lanes;
 pub mod link;
 pub mod presets;
 pub mod render;
+pub mod report;
 pub mod robot;
+pub mod session;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
