@@ -232,3 +232,85 @@ impl ForceLanes {
         self.sum.add_lanes_to(&mut into.margin_sum);
     }
 }
+
+/// What the grid's lane kernels hand the force maps: a point platform's scratch gives the
+/// columns of its last chunk; a rigid platform's none (its margin is taken per pose).
+pub(crate) trait LaneColumns {
+    /// (cx, cy, a cable of zero length) of the first `m` actuators, point platforms only.
+    fn point_columns(&self, m: usize) -> Option<(&[Real], &[Real], Mask)>;
+}
+
+impl LaneColumns for crate::robot::PointLanes {
+    #[inline(always)]
+    fn point_columns(&self, m: usize) -> Option<(&[Real], &[Real], Mask)> {
+        Some(self.columns(m))
+    }
+}
+
+impl LaneColumns for crate::robot::RigidLanes {
+    #[inline(always)]
+    fn point_columns(&self, _: usize) -> Option<(&[Real], &[Real], Mask)> {
+        None
+    }
+}
+
+/// The force maps of one band of a lane kernel: in lanes from the kernel's columns (point
+/// platform) or per pose (rigid platform, [`ForcePoses`]).
+pub(crate) enum ForceBand<'a> {
+    Lanes(&'a Robot, Box<ForceLanes>),
+    Poses(&'a Robot, Box<ForcePoses>, [f64; 2]),
+}
+
+impl<'a> ForceBand<'a> {
+    /// `None` for a design without forces.
+    pub fn new(robot: &'a Robot, grid: &Grid) -> Option<ForceBand<'a>> {
+        match robot.forces()?.dof {
+            2 => Some(ForceBand::Lanes(robot, ForceLanes::new(robot)?)),
+            _ => {
+                let poses = Box::new(ForcePoses::new(robot, grid)?);
+                Some(ForceBand::Poses(
+                    robot,
+                    poses,
+                    [grid.phi.cos(), grid.phi.sin()],
+                ))
+            }
+        }
+    }
+
+    /// The chunk of poses (xs, y) the kernel has just evaluated with scratch `s`: `take` its
+    /// first `valid` lanes, written from cell `q` of `out`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub fn chunk<S: LaneColumns>(
+        &mut self,
+        s: &S,
+        xs: Real,
+        y: f64,
+        take: Mask,
+        mut out: Option<&mut ForceRows<'_>>,
+        q: usize,
+        valid: usize,
+    ) {
+        match self {
+            ForceBand::Lanes(robot, f) => {
+                if let Some(cols) = s.point_columns(robot.actuators()) {
+                    f.chunk(cols, take, out, q, valid);
+                }
+            }
+            ForceBand::Poses(robot, f, [cos, sin]) => {
+                for p in 0..valid.min(LANES) {
+                    let o = out.as_deref_mut();
+                    f.pose(robot, xs.lane(p), y, *cos, *sin, o, q + p);
+                }
+            }
+        }
+    }
+
+    /// Adds the band's sums to `into`.
+    pub fn reduce(&self, into: &mut ForceSums) {
+        match self {
+            ForceBand::Lanes(_, f) => f.reduce(into),
+            ForceBand::Poses(_, f, _) => into.merge(&f.sums),
+        }
+    }
+}

@@ -38,7 +38,9 @@ mod margin;
 mod qp;
 mod sets;
 
-pub(crate) use maps::{ForceLanes, ForcePoses, new_maps, rows};
+#[cfg(test)]
+pub(crate) use maps::ForcePoses;
+pub(crate) use maps::{ForceBand, LaneColumns, new_maps, rows};
 pub use maps::{ForceRows, ForceSums, pose_margin};
 pub use margin::{capacity_margin_2d, capacity_margin_3d, wrench_feasible};
 pub use qp::{FEASIBILITY_TOL, tension_margin, tensions};
