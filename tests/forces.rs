@@ -1622,3 +1622,52 @@ fn eval_reports_the_force_globals_and_maps() {
     assert!(v["global"]["capacity"].is_null());
     assert!(v["global"].as_object().unwrap().contains_key("capacity"));
 }
+
+/// Issue 9's speed target: Fig. 3b's cables with payload3b's forces section on a 1024 x 1024
+/// grid, one thread, against the same design without it (target: at most 2x), both for the
+/// global indices alone (`cdpr eval`) and with the maps (`cdpr eval --maps`); best of 5 runs.
+/// `cargo test --release --test forces bench_force_grid -- --ignored --nocapture`
+#[test]
+#[ignore]
+fn bench_force_grid() {
+    use std::time::Instant;
+    let with = presets::payload_3b();
+    let mut without = with.clone();
+    without.forces = None;
+    let best = |d: &Design, maps: bool| {
+        let r = Robot::new(d).unwrap();
+        let g = Grid {
+            nx: 1024,
+            ny: 1024,
+            ..Grid::of(&r)
+        };
+        let mut best = f64::INFINITY;
+        let mut check = 0.0;
+        for _ in 0..5 {
+            let t = Instant::now();
+            let acc = if maps {
+                let (m, acc) = grid::evaluate(&r, &g);
+                check += m.dexterity[g.poses() / 2] as f64;
+                acc
+            } else {
+                grid::evaluate_rows(&r, &g, 0..g.ny, None)
+            };
+            best = best.min(t.elapsed().as_secs_f64());
+            check += acc.grid.sum[0] + acc.forces.margin_sum;
+        }
+        (best, check)
+    };
+    println!("point kernel: {}", grid::point_kernel());
+    for maps in [false, true] {
+        let (a, ca) = best(&without, maps);
+        let (b, cb) = best(&with, maps);
+        println!(
+            "fig3b 1024 x 1024{}: without forces {:.1} ms, with forces {:.1} ms, ratio {:.2} \
+             [checksums {ca:.3} {cb:.3}]",
+            if maps { " with maps" } else { "" },
+            a * 1e3,
+            b * 1e3,
+            b / a
+        );
+    }
+}
