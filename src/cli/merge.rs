@@ -10,9 +10,9 @@
 //! the design with the same anchors are interchangeable), as `cdpr explore --distinct` does.
 
 use super::args::MergeArgs;
-use super::explore::{Selection, write_candidates};
+use super::explore::{refuse_forces_without_forces, selection_of, write_candidates};
 use super::{Failure, Io, Outcome, Source, one_line, printable, read_capped, usage};
-use crate::explore::{self, Candidate, Filter};
+use crate::explore::{self, Candidate};
 use std::io::Read;
 
 /// Largest part read, bytes (a whole k = 12, m = 5 run with `--top 0` is about 250 MB).
@@ -38,11 +38,13 @@ fn read_part(path: &str, stdin: &mut dyn Read) -> Result<Vec<Candidate>, Failure
             && c.transmission
                 .iter()
                 .all(|r| r.len() <= crate::design::limits::MAX_CABLES && r.iter().all(|&v| v <= 1))
-            && (0.0..=1.0).contains(&c.global.wcw);
+            && (0.0..=1.0).contains(&c.global.wcw)
+            && c.global.wfw.is_none_or(|v| (0.0..=1.0).contains(&v))
+            && c.global.capacity.is_none_or(f64::is_finite);
         if !ok {
             return Err(usage(format!(
-                "PART.json: candidate {} in {shown} is not a 0/1 transmission with a WCW ratio \
-                 in [0, 1]: give the unedited output of `cdpr explore`",
+                "PART.json: candidate {} in {shown} is not a 0/1 transmission with WCW (and \
+                 WFW) ratios in [0, 1]: give the unedited output of `cdpr explore`",
                 c.index
             )));
         }
@@ -57,16 +59,17 @@ pub fn run(args: &MergeArgs, io: &mut Io<'_>) -> Outcome {
             "arguments: - (standard input) given twice: give it at most once",
         ));
     }
-    let sel = Selection::of(&args.selection);
+    let sel = selection_of(&args.selection, args.distinct.is_some());
     let mut parts = Vec::with_capacity(args.parts.len());
     for p in &args.parts {
         parts.push(read_part(p, io.stdin)?);
     }
-    // everything of every part, deduplicated and checked; then the same selection as explore
-    let mut all = explore::merge(parts, &sel.rank, &Filter::default(), None)?;
+    // everything of every part, deduplicated and checked; then the one selection pipeline
+    let all = explore::merge_parts(parts)?;
+    let mut legs = Vec::new();
     if let Some(path) = &args.distinct {
         let design = super::read_design(path, io.stdin)?;
-        let legs = explore::legs_of(&design);
+        legs = explore::legs_of(&design);
         if let Some(c) = all.iter().find(|c| c.transmission[0].len() != legs.len()) {
             return Err(usage(format!(
                 "--distinct: '{}' has {} cables but candidate {} has {}: give the design the \
@@ -77,7 +80,16 @@ pub fn run(args: &MergeArgs, io: &mut Io<'_>) -> Outcome {
                 c.transmission[0].len()
             )));
         }
-        all = explore::distinct(all, &legs);
     }
-    write_candidates(io.stdout, &sel.apply(all), sel.csv)
+    // the parts of a design with forces carry wfw (a ratio, always defined there)
+    let forces = all.iter().any(|c| c.global.wfw.is_some());
+    if !forces && !all.is_empty() {
+        refuse_forces_without_forces(
+            &sel,
+            "no candidate of the parts has wfw: explore a design with a forces section, or \
+             select by gdi, gsi, gsm or wcw",
+        )?;
+    }
+    let kept = sel.apply(all, &legs);
+    write_candidates(io.stdout, &kept.candidates, args.selection.csv, forces)
 }
