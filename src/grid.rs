@@ -15,6 +15,7 @@
 //! out of that index's average and counted in [`GlobalIndices::undefined`].
 
 use crate::design::Platform;
+use crate::forces::{self, ForceBand, ForceRows, ForceSums, LaneColumns};
 use crate::lanes::{Float, Kernel, LANES, Mask, Real};
 use crate::robot::{Indices, PointLanes, RigidLanes, Robot};
 use serde::{Deserialize, Serialize};
@@ -171,6 +172,8 @@ pub struct Accumulator {
     pub grid: Sums,
     /// The wrench-closure poses.
     pub wcw: Sums,
+    /// The force maps' sums (zero without forces).
+    pub forces: ForceSums,
 }
 
 impl Accumulator {
@@ -178,6 +181,7 @@ impl Accumulator {
     pub fn merge(&mut self, o: &Accumulator) {
         self.grid.merge(&o.grid);
         self.wcw.merge(&o.wcw);
+        self.forces.merge(&o.forces);
     }
 
     /// The global indices averaged over `over`.
@@ -203,6 +207,8 @@ impl Accumulator {
                 s.poses - s.defined[1],
                 s.poses - s.defined[2],
             ],
+            wfw: self.forces.wfw(),
+            capacity: self.forces.capacity(),
         }
     }
 }
@@ -226,6 +232,13 @@ pub struct GlobalIndices {
     pub averaged_over: AverageOver,
     /// Poses of that set left out of GDI, GSI, GSM because the index is undefined there.
     pub undefined: [usize; 3],
+    /// Wrench-feasible poses / grid poses; `None` without forces.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wfw: Option<f64>,
+    /// Mean capacity margin (N) over the wrench-feasible poses; `None` without forces or
+    /// when there are none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub capacity: Option<f64>,
 }
 
 /// The four maps, row-major with x fastest, y from y_min. NaN marks an undefined value in the
@@ -242,6 +255,10 @@ pub struct Maps {
     pub stiffness_magnitude: Vec<f32>,
     /// 1 where wrench closure.
     pub wrench_closure: Vec<u8>,
+    /// 1 where wrench-feasible; empty without forces.
+    pub wrench_feasible: Vec<u8>,
+    /// Capacity margin, N; NaN where undefined; empty without forces.
+    pub capacity_margin: Vec<f32>,
 }
 
 /// One of the four maps.
@@ -321,6 +338,8 @@ impl Maps {
             stiffness_index: vec![f32::NAN; n],
             stiffness_magnitude: vec![f32::NAN; n],
             wrench_closure: vec![0; n],
+            wrench_feasible: Vec::new(),
+            capacity_margin: Vec::new(),
         }
     }
 
@@ -353,6 +372,8 @@ pub struct MapRows<'a> {
     pub stiffness_magnitude: &'a mut [f32],
     /// wrench closure rows
     pub wrench_closure: &'a mut [u8],
+    /// the force maps' rows, when the design has forces
+    pub forces: Option<ForceRows<'a>>,
 }
 
 #[cfg(test)]
@@ -388,10 +409,15 @@ pub(crate) fn evaluate_rows_general(
     let mut s = crate::robot::Scratch::new();
     let (cos, sin) = (grid.phi.cos(), grid.phi.sin());
     let xs: Vec<f64> = (0..grid.nx).map(|i| grid.x_at(i)).collect();
+    let mut forces = forces::ForcePoses::new(robot, grid);
     for (band_row, r) in rows.enumerate() {
         let y = grid.y_at(r);
         for (i, &x) in xs.iter().enumerate() {
             let li = robot.indices_with(x, y, cos, sin, &mut s);
+            if let Some(fp) = forces.as_mut() {
+                let o = out.as_mut().and_then(|o| o.forces.as_mut());
+                fp.pose(robot, x, y, cos, sin, o, band_row * grid.nx + i);
+            }
             acc.grid.add(&li);
             if li.wrench_closure {
                 acc.wcw.add(&li);
@@ -405,6 +431,7 @@ pub(crate) fn evaluate_rows_general(
             }
         }
     }
+    acc.forces = forces.map_or_else(ForceSums::default, |fp| fp.sums);
     acc
 }
 
@@ -449,8 +476,10 @@ fn evaluate_rows_by(
 /// [`LANES`] poses along x.
 trait RowLanes {
     /// Per-band scratch space.
-    type Scratch;
+    type Scratch: LaneColumns;
     fn scratch(&self) -> Box<Self::Scratch>;
+    /// The robot (for the force maps).
+    fn robot(&self) -> &Robot;
     /// Prepares row ordinate `y`.
     fn row(&self, y: f64, s: &mut Self::Scratch);
     /// The indices at the poses (xs, y) of the row prepared last.
@@ -464,6 +493,9 @@ impl RowLanes for PointRows<'_> {
     type Scratch = PointLanes;
     fn scratch(&self) -> Box<PointLanes> {
         PointLanes::new()
+    }
+    fn robot(&self) -> &Robot {
+        self.0
     }
     #[inline(always)]
     fn row(&self, y: f64, s: &mut PointLanes) {
@@ -486,6 +518,9 @@ impl RowLanes for RigidRows<'_> {
     type Scratch = RigidLanes;
     fn scratch(&self) -> Box<RigidLanes> {
         RigidLanes::new()
+    }
+    fn robot(&self) -> &Robot {
+        self.robot
     }
     #[inline(always)]
     fn row(&self, y: f64, s: &mut RigidLanes) {
@@ -560,6 +595,7 @@ fn evaluate_rows_impl<K: RowLanes>(
     mut out: Option<MapRows<'_>>,
 ) -> Accumulator {
     let mut lanes = kernel.scratch();
+    let mut forces = ForceBand::new(kernel.robot(), grid);
     let (mut all, mut wcw) = (LaneSums::new(), LaneSums::new());
     let nx = grid.nx;
     // x of every cell, padded to whole chunks with the last x (padding lanes are discarded)
@@ -576,6 +612,11 @@ fn evaluate_rows_impl<K: RowLanes>(
             let v = [res.dexterity, res.stiffness_index, res.stiffness_magnitude];
             all.add(&v, take);
             wcw.add(&v, take & res.wrench_closure);
+            if let Some(fb) = forces.as_mut() {
+                let o = out.as_mut().and_then(|o| o.forces.as_mut());
+                let q = band_row * nx + c * LANES;
+                fb.chunk(&*lanes, x, grid.y_at(r), take, o, q, valid);
+            }
             if let Some(o) = out.as_mut() {
                 let q = band_row * nx + c * LANES;
                 store(&mut o.dexterity[q..], v[0], valid);
@@ -591,6 +632,9 @@ fn evaluate_rows_impl<K: RowLanes>(
     let mut acc = Accumulator::default();
     all.reduce(&mut acc.grid);
     wcw.reduce(&mut acc.wcw);
+    if let Some(fb) = &forces {
+        fb.reduce(&mut acc.forces);
+    }
     acc
 }
 
@@ -601,11 +645,13 @@ fn evaluate_by(
     kernel: impl FnOnce(&Robot, &Grid, Range<usize>, Option<MapRows<'_>>) -> Accumulator,
 ) -> (Maps, Accumulator) {
     let mut maps = Maps::new(*grid);
+    (maps.wrench_feasible, maps.capacity_margin) = forces::new_maps(robot, grid);
     let rows = MapRows {
         dexterity: &mut maps.dexterity,
         stiffness_index: &mut maps.stiffness_index,
         stiffness_magnitude: &mut maps.stiffness_magnitude,
         wrench_closure: &mut maps.wrench_closure,
+        forces: forces::rows(&mut maps.wrench_feasible, &mut maps.capacity_margin),
     };
     let acc = kernel(robot, grid, 0..grid.ny, Some(rows));
     (maps, acc)
