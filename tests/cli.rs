@@ -717,7 +717,7 @@ fn explore_refuses_a_run_above_the_cap_at_once() {
         .concat(),
         fig3a.as_bytes(),
     );
-    assert_eq!((code, err.as_str()), (0, ""));
+    assert_explored(code, &err);
     assert_eq!(json(&out).as_array().unwrap().len(), 850);
     assert_bad(
         &[&small[..], &["--max-candidates", "0"]].concat(),
@@ -726,8 +726,8 @@ fn explore_refuses_a_run_above_the_cap_at_once() {
     );
 }
 
-/// A small run is quiet on standard error; with `--progress` it prints the count and the
-/// estimate first and the time taken last, and its answer is the same.
+/// A small run prints only the count and the estimate on standard error; with `--progress` it
+/// also prints the time taken last, and its answer is the same.
 #[test]
 fn explore_prints_count_and_estimate() {
     let fig3a = preset_json("fig3a");
@@ -744,7 +744,7 @@ fn explore_prints_count_and_estimate() {
         "0",
     ];
     let (code, quiet, err) = cdpr(&small, fig3a.as_bytes());
-    assert_eq!((code, err.as_str()), (0, ""));
+    assert_explored(code, &err);
     let (code, loud, err) = cdpr(&[&small[..], &["--progress"]].concat(), fig3a.as_bytes());
     assert_eq!(code, 0, "{err}");
     assert_eq!(loud, quiet);
@@ -792,7 +792,7 @@ fn selection_flags_match_a_brute_force_reference() {
     let base = ["explore", "-", "--actuators", "3", "--nx", "7", "--ny", "7"];
     let run = |extra: &[&str]| {
         let (code, out, err) = cdpr(&[&base[..], extra].concat(), fig3a.as_bytes());
-        assert_eq!((code, err.as_str()), (0, ""), "{extra:?}");
+        assert_explored(code, &err);
         out
     };
     let all = gdi_gsi_wcw(&run(&["--top", "0"]));
@@ -1340,7 +1340,7 @@ fn explore_and_merge_by_wfw_and_capacity() {
         &[&small[..], &["--rank", "wfw"]].concat(),
         loaded.as_bytes(),
     );
-    assert_eq!((code, err.as_str()), (0, ""));
+    assert_explored(code, &err);
     let list = json(&out);
     assert_eq!(list.as_array().unwrap().len(), 20);
     for c in list.as_array().unwrap() {
@@ -1411,4 +1411,16 @@ fn pose_prints_interference_and_platform_crossing() {
         (pairs, crossing),
         (serde_json::json!([]), serde_json::json!([]))
     );
+}
+
+/// An explore run that succeeded: status 0, and standard error holds only its own lines (the
+/// count and estimate first, then progress lines if the run was estimated as long).
+fn assert_explored(code: i32, err: &str) {
+    assert_eq!(code, 0, "{err}");
+    let first = err.lines().next().unwrap_or_default();
+    assert!(
+        first.starts_with("explore: ") && first.contains(" candidates, about "),
+        "{err}"
+    );
+    assert!(err.lines().all(|l| l.starts_with("explore: ")), "{err}");
 }

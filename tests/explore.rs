@@ -577,7 +577,7 @@ fn command_line_explore_shards_and_merge() {
         "16",
     ];
     let (code, whole, err) = cdpr(&[&base[..], &["--top", "0"]].concat(), &fig3a);
-    assert_eq!((code, err.as_str()), (0, ""));
+    assert_explored(code, &err, 1701);
     let list: Vec<Candidate> = serde_json::from_str(&whole).unwrap();
     assert_eq!(list.len(), 1701);
     // best first by GDI (the default)
@@ -592,9 +592,9 @@ fn command_line_explore_shards_and_merge() {
             &[&base[..], &["--top", "0", "--shard", &shard]].concat(),
             &fig3a,
         );
-        assert_eq!((code, err.as_str()), (0, ""));
-        let got: Vec<Candidate> = serde_json::from_str(&part).unwrap();
         let want = Enumeration::new(8, 4, false).unwrap().shard(i - 1, 3);
+        assert_explored(code, &err, want.end - want.start);
+        let got: Vec<Candidate> = serde_json::from_str(&part).unwrap();
         assert!(got.iter().all(|c| want.contains(&c.index)));
         assert_eq!(got.len() as u64, want.end - want.start);
         let p = dir.join(format!("part{i}.json"));
@@ -764,4 +764,13 @@ fn every_kernel_build_gives_the_same_candidates() {
         }
     }
     assert!(builds > 100, "{builds}");
+}
+
+/// An explore run that succeeded: status 0, and standard error holds only its own lines (the
+/// count and estimate first, then progress lines if the run was estimated as long).
+fn assert_explored(code: i32, err: &str, candidates: u64) {
+    assert_eq!(code, 0, "{err}");
+    let first = format!("explore: {candidates} candidates, about ");
+    assert!(err.starts_with(&first), "{err}");
+    assert!(err.lines().all(|l| l.starts_with("explore: ")), "{err}");
 }

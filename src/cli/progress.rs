@@ -1,8 +1,8 @@
-//! How long a long run takes: [`evaluate`] times the first candidates on one thread, prints
-//! the count and an estimate on standard error when the run will take more than
-//! [`LONG_RUN_SECONDS`] (or always with `--progress`), then evaluates the rest in slices and
-//! shows the progress: an `indicatif` bar when standard error is a terminal, else a line at
-//! each quarter. A short run writes nothing on standard error.
+//! How long a long run takes: [`evaluate`] times the first candidates on one thread and prints
+//! the count and an estimate on standard error (one line, `explore: N candidates, about T ...`);
+//! when the run will take more than [`LONG_RUN_SECONDS`] (or always with `--progress`) it then
+//! evaluates the rest in slices and shows the progress: an `indicatif` bar when standard error
+//! is a terminal, else a line at each quarter.
 
 use super::{Failure, Io};
 use crate::explore::{Candidate, Explorer};
@@ -59,10 +59,6 @@ pub fn evaluate(
     let threads = pool.current_num_threads().max(1);
     let per = t0.elapsed().as_secs_f64() / sampled.max(1) as f64;
     let estimate = per * (range.end - at) as f64 / threads as f64;
-    if !(always || estimate > LONG_RUN_SECONDS) {
-        all.extend(pool.install(|| explorer.evaluate_range_parallel(at..range.end)));
-        return Ok(all);
-    }
     writeln!(
         io.stderr,
         "explore: {total} candidates, about {} on {threads} thread{} (timed on the first \
@@ -71,6 +67,10 @@ pub fn evaluate(
         if threads == 1 { "" } else { "s" }
     )
     .map_err(Failure::Output)?;
+    if !(always || estimate > LONG_RUN_SECONDS) {
+        all.extend(pool.install(|| explorer.evaluate_range_parallel(at..range.end)));
+        return Ok(all);
+    }
     let mut shown = Shown::new(total, sampled, io.stderr_is_terminal);
     let step = (range.end - at).div_ceil(SLICES).max(1);
     while at < range.end {
