@@ -11,6 +11,7 @@
 //! - [`interference`]: cables touching each other or crossing the platform at a pose, and the
 //!   interference-free map.
 //! - [`orientation`]: orientation workspaces of a rigid platform over a range of phi.
+//! - [`lanes`]: the lane type of the SIMD kernels and the kernel builds ([`lanes::Kernel`]).
 //! - [`presets`]: the paper's designs and ours, and the paper's Table 1.
 //! - [`session`]: the designer's state (edits, undo, compare, autosave, links) the page drives.
 //! - [`report`]: the texts shown about a design (summary, hover readout, inspector, CSV).
@@ -25,6 +26,7 @@ pub mod explore;
 pub mod forces;
 pub mod grid;
 pub mod interference;
+pub mod lanes;
 pub mod link;
 pub mod orientation;
 pub mod presets;

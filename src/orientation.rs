@@ -19,7 +19,7 @@
 //!
 //! [`Workspace::phi_samples`]: crate::design::Workspace::phi_samples
 
-use crate::forces::{self, ForceSpec};
+use crate::forces::ForceRows;
 use crate::grid::{self, Grid, MapRows};
 use crate::robot::Robot;
 use serde::Serialize;
@@ -133,64 +133,41 @@ struct Band {
     stiffness_index: Vec<f32>,
     stiffness_magnitude: Vec<f32>,
     wrench_closure: Vec<u8>,
+    /// Empty when wrench feasibility is not computed.
     wrench_feasible: Vec<u8>,
+    capacity_margin: Vec<f32>,
 }
 
 impl Band {
     fn new(n: usize, forces: bool) -> Band {
+        let f = if forces { n } else { 0 };
         Band {
             dexterity: vec![0.0; n],
             stiffness_index: vec![0.0; n],
             stiffness_magnitude: vec![0.0; n],
             wrench_closure: vec![0; n],
-            wrench_feasible: vec![0; if forces { n } else { 0 }],
+            wrench_feasible: vec![0; f],
+            capacity_margin: vec![0.0; f],
         }
     }
 }
 
-/// The band at one orientation (`grid.phi`): wrench closure into `band.wrench_closure` by the
-/// grid's kernel and, with `spec`, wrench feasibility into `band.wrench_feasible`.
-///
-/// HOOK(forces): the single place that knows where wrench feasibility comes from. Until the
-/// grid's maps carry it (`Maps.wrench_feasible`, the force maps of issue 9), it is taken here
-/// per pose from the capacity margin of [`Robot::analyse`]'s wrench matrix (the moment row
-/// over L, as [`crate::statics::pose_forces`] does). When `MapRows` gains the force rows,
-/// pass `band.wrench_feasible` to `evaluate_rows` in them and drop the per-pose loop.
-fn band_at(robot: &Robot, grid: &Grid, rows: Range<usize>, spec: Option<&ForceSpec>, b: &mut Band) {
+/// The band at one orientation (`grid.phi`) by the grid's kernel: wrench closure into
+/// `band.wrench_closure` and, when the band has room for them (a design with forces, asked
+/// for), wrench feasibility into `band.wrench_feasible` (the grid's force maps, issue 9).
+fn band_at(robot: &Robot, grid: &Grid, rows: Range<usize>, b: &mut Band) {
+    let forces = (!b.wrench_feasible.is_empty()).then_some(ForceRows {
+        wrench_feasible: &mut b.wrench_feasible,
+        capacity_margin: &mut b.capacity_margin,
+    });
     let out = MapRows {
         dexterity: &mut b.dexterity,
         stiffness_index: &mut b.stiffness_index,
         stiffness_magnitude: &mut b.stiffness_magnitude,
         wrench_closure: &mut b.wrench_closure,
+        forces,
     };
-    grid::evaluate_rows(robot, grid, rows.clone(), Some(out));
-    let Some(spec) = spec else { return };
-    for (band_row, r) in rows.enumerate() {
-        let y = grid.y_at(r);
-        for i in 0..grid.nx {
-            b.wrench_feasible[band_row * grid.nx + i] =
-                pose_feasible(robot, spec, grid.x_at(i), y, grid.phi) as u8;
-        }
-    }
-}
-
-/// Wrench feasibility at one pose from the capacity margin (the per-pose path of the hook).
-fn pose_feasible(robot: &Robot, spec: &ForceSpec, x: f64, y: f64, phi: f64) -> bool {
-    let Ok(a) = robot.analyse(x, y, phi) else {
-        return false;
-    };
-    let w = &a.wrench_matrix;
-    let margin = if w.nrows() == 2 {
-        let cols: Vec<[f64; 2]> = (0..w.ncols()).map(|i| [w[(0, i)], w[(1, i)]]).collect();
-        spec.margin_2d(&cols)
-    } else {
-        let inv_l = 1.0 / robot.characteristic_length();
-        let cols: Vec<[f64; 3]> = (0..w.ncols())
-            .map(|i| [w[(0, i)], w[(1, i)], w[(2, i)] * inv_l])
-            .collect();
-        spec.margin_3d(&cols, phi)
-    };
-    forces::wrench_feasible(margin)
+    grid::evaluate_rows(robot, grid, rows, Some(out));
 }
 
 /// Counts rows `rows` of `grid` over the orientations `phis` (`grid.phi` is ignored): for each
@@ -208,20 +185,17 @@ pub fn orientation_rows(
     out: OrientationRows<'_>,
 ) -> OrientationCounts {
     let n = rows.len() * grid.nx;
-    let spec = match out.feasible {
-        Some(_) => ForceSpec::new(robot.design()).ok().flatten(),
-        None => None,
-    };
     let closure = &mut out.closure[..n];
     closure.fill(0);
-    let mut feasible = out.feasible.filter(|_| spec.is_some()).map(|f| &mut f[..n]);
+    let has_forces = robot.forces().is_some();
+    let mut feasible = out.feasible.filter(|_| has_forces).map(|f| &mut f[..n]);
     if let Some(f) = feasible.as_mut() {
         f.fill(0);
     }
-    let mut band = Band::new(n, spec.is_some());
+    let mut band = Band::new(n, feasible.is_some());
     for &phi in phis {
         let g = Grid { phi, ..*grid };
-        band_at(robot, &g, rows.clone(), spec.as_ref(), &mut band);
+        band_at(robot, &g, rows.clone(), &mut band);
         for (c, &w) in closure.iter_mut().zip(&band.wrench_closure) {
             *c += w as u32;
         }
@@ -298,7 +272,7 @@ impl OrientationMaps {
 /// The orientation counts and tallies over the whole `grid`, single-threaded.
 pub fn evaluate(robot: &Robot, grid: &Grid, phis: &[f64]) -> (OrientationMaps, OrientationCounts) {
     let n = grid.poses();
-    let has_forces = robot.design().forces.is_some();
+    let has_forces = robot.forces().is_some();
     let mut closure = vec![0u32; n];
     let mut feasible = vec![0u32; if has_forces { n } else { 0 }];
     let out = OrientationRows {

@@ -485,16 +485,16 @@ fn stored_v2(body: &[u8]) -> String {
 
 #[test]
 fn v2_costs_one_byte_for_a_design_without_new_fields() {
-    // rigid4x carries layers and an orientation range: its own link is v2
-    let (plain, layered): (Vec<_>, Vec<_>) = presets::all()
+    // rigid4x carries layers and an orientation range, the force presets forces: their links
+    // are v2
+    let (plain, extended): (Vec<_>, Vec<_>) = presets::all()
         .into_iter()
         .partition(|p| !needs_v2(&p.design));
-    assert_eq!(
-        layered.iter().map(|p| p.id).collect::<Vec<_>>(),
-        ["rigid4x"]
-    );
-    let text = link::encode(&LinkState::of(layered[0].design.clone()));
-    assert!(text.starts_with("v2."), "{text}");
+    assert!(extended.iter().any(|p| p.id == "rigid4x"));
+    for p in &extended {
+        let text = link::encode(&LinkState::of(p.design.clone()));
+        assert!(text.starts_with("v2."), "{}: {text}", p.id);
+    }
     for p in plain {
         let body = v2_of_plain(&p.design);
         let state = link::decode(&stored_v2(&body)).unwrap();
