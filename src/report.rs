@@ -247,3 +247,32 @@ impl From<crate::robot::LocalIndices> for Local {
         }
     }
 }
+
+/// The forces at one pose as plain text: feasibility and margin, the tensions against their
+/// bounds (or that none hold the load) and their margin.
+pub fn forces_text(v: &crate::render::forces::ForceView) -> String {
+    let f = &v.forces;
+    let mut out = match f.capacity_margin {
+        Some(m) if f.wrench_feasible => format!("wrench-feasible: capacity margin {m:.3} N\n"),
+        Some(m) => format!(
+            "NOT wrench-feasible: the required box sticks out of W by {:.3} N\n",
+            -m
+        ),
+        None => "NOT wrench-feasible: W is flat here (rank A < n)\n".to_string(),
+    };
+    match (&f.tensions, f.tension_margin) {
+        (Some(t), Some(tm)) => {
+            for (i, t) in t.iter().enumerate() {
+                out.push_str(&format!(
+                    "τ{} = {t:.3} N in [{}, {}]\n",
+                    i + 1,
+                    v.tmin[i],
+                    v.tmax[i]
+                ));
+            }
+            out.push_str(&format!("tension margin {tm:.3} N"));
+        }
+        _ => out.push_str("infeasible: no tensions within the bounds hold the load"),
+    }
+    out
+}

@@ -522,3 +522,202 @@ fn an_explore_run_is_counted_and_timed_before_it_starts() {
         0.0
     );
 }
+
+/// The unit square with a point platform at its centre, one cable per actuator, bounds
+/// [5, 50] N, a weight of 49.05 N and a tolerance of 2 N each way (src/statics.rs works its
+/// centre by hand).
+const SQUARE_FORCES: &str = r#"{"name": "square with a load", "platform": "point",
+    "cables": [{"base": [0, 0]}, {"base": [1, 0]}, {"base": [1, 1]}, {"base": [0, 1]}],
+    "transmission": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+    "workspace": {"x": [0.1, 0.9], "y": [0.1, 0.9], "nx": 9, "ny": 9},
+    "forces": {"tension": {"min": 5, "max": 50}, "load": {"force": [0, -49.05]},
+               "tolerance": {"force": [2, 2]}}}"#;
+
+/// A rigid platform with every optional field: layers, an orientation range, L, per-actuator
+/// bounds, a load acting off the reference point with a moment, and a moment tolerance.
+const RIGID_ALL_FIELDS: &str = r#"{"name": "every field", "platform": "rigid",
+    "cables": [{"base": [0, 0], "platform": [-0.1, -0.1]},
+               {"base": [1, 0], "platform": [0.1, -0.1], "layer": 1},
+               {"base": [1, 1], "platform": [0.1, 0.1]},
+               {"base": [0, 1], "platform": [-0.1, 0.1], "layer": 2}],
+    "transmission": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+    "axial_stiffness": [1000, 2000, 3000, 4000],
+    "workspace": {"x": [0.3, 0.7], "y": [0.3, 0.7], "nx": 5, "ny": 5, "phi": 0.1,
+                  "phi_range": [-0.2, 0.2], "nphi": 3},
+    "characteristic_length": 0.15,
+    "forces": {"tension": {"min": [1, 2, 3, 4], "max": 60},
+               "load": {"force": [1, -20], "at": [0.02, -0.01], "moment": 0.3},
+               "tolerance": {"force": [0.5, 1], "moment": 0.05}}}"#;
+
+#[test]
+fn every_design_field_survives_an_import_and_an_edit() {
+    let mut s = fig3a();
+    s.import_json(RIGID_ALL_FIELDS).unwrap();
+    let original = Design::from_json(RIGID_ALL_FIELDS).unwrap();
+    assert_eq!(s.design(), &original);
+    s.set_field("cables[0].base[0]", "0.01").unwrap();
+    s.checkpoint();
+    let mut want = original.clone();
+    want.cables[0].base[0] = 0.01;
+    // layers, phi_range, nphi, L and the whole forces section are kept, not only carried
+    assert_eq!(s.design(), &want);
+    // the autosave and the share link keep them too
+    let mut t = fig3a();
+    t.restore_state(&s.save_state()).unwrap();
+    assert_eq!(t.design(), &want);
+    let mut u = fig3a();
+    u.open_link(&s.share_link(Embed::default())).unwrap();
+    assert_eq!(u.design(), &want);
+    assert!(s.share_link(Embed::default()).starts_with("v2."));
+    // and an edit of the edit state gives the same design back
+    assert_eq!(cdpr::session::Edit::of(&want).design().unwrap(), want);
+}
+
+#[test]
+fn the_forces_fields_are_edited_as_text_and_marked_with_the_cores_message() {
+    let mut s = fig3a();
+    s.import_json(SQUARE_FORCES).unwrap();
+    let problem = |s: &mut Session, field: &str, text: &str| {
+        let e = s.set_field(field, text).unwrap_err();
+        let p: Vec<Problem> = e.problems().iter().map(Problem::from).collect();
+        assert_eq!(p.len(), 1, "{p:?}");
+        (p[0].field.clone(), p[0].message.clone())
+    };
+    let (f, m) = problem(&mut s, "forces.tension.max", "lots");
+    assert_eq!(f, "forces.tension.max");
+    assert!(
+        m.contains("\"lots\" is not a number") && m.contains("newtons"),
+        "{m}"
+    );
+    assert_eq!(s.edit().forces.max, vec!["lots"; 4], "kept as typed");
+    assert_eq!(
+        s.design().forces.as_ref().unwrap().tension.max,
+        cdpr::design::PerActuator::Uniform(50.0)
+    );
+    // the core's check: max not above min
+    let (f, m) = problem(&mut s, "forces.tension.max", "4");
+    assert_eq!(f, "forces.tension.max");
+    assert!(m.contains("max 4 N is not above min 5 N"), "{m}");
+    s.set_field("forces.tension.max", "60").unwrap();
+    // per actuator: a negative bound names its entry
+    s.set_field("forces.tension.per_actuator", "true").unwrap();
+    let (f, m) = problem(&mut s, "forces.tension.min[2]", "-1");
+    assert_eq!(f, "forces.tension.min[2]");
+    assert!(m.contains("-1"), "{m}");
+    s.set_field("forces.tension.min[2]", "7").unwrap();
+    let t = &s.design().forces.as_ref().unwrap().tension;
+    assert_eq!(
+        t.min,
+        cdpr::design::PerActuator::List(vec![5.0, 5.0, 7.0, 5.0])
+    );
+    // equal entries are one number, as the design file allows
+    assert_eq!(t.max, cdpr::design::PerActuator::Uniform(60.0));
+    // a negative tolerance, a huge force
+    let (f, _) = problem(&mut s, "forces.tolerance.force[1]", "-2");
+    assert_eq!(f, "forces.tolerance.force[1]");
+    s.set_field("forces.tolerance.force[1]", "2").unwrap();
+    let (f, _) = problem(&mut s, "forces.load.force[0]", "1e300");
+    assert_eq!(f, "forces.load.force[0]");
+    s.set_field("forces.load.force[0]", "0").unwrap();
+    // the payload shortcut fills the weight; a bad mass is marked at the shortcut
+    s.set_field("forces.payload", "2").unwrap();
+    assert_eq!(
+        s.design().forces.as_ref().unwrap().load.force,
+        [0.0, -19.62]
+    );
+    let (f, m) = problem(&mut s, "forces.payload", "two");
+    assert_eq!(f, "forces.payload");
+    assert!(m.contains("kilograms"), "{m}");
+    s.set_field("forces.payload", "5").unwrap();
+    assert_eq!(s.edit().forces.force, ["0", "-49.05"]);
+    // at and moment are a rigid platform's: on a point platform they are kept, not sent
+    s.set_field("forces.load.at[0]", "0.1").unwrap();
+    s.set_field("forces.load.moment", "1").unwrap();
+    assert_eq!(s.design().forces.as_ref().unwrap().load.at, None);
+    assert_eq!(s.design().forces.as_ref().unwrap().load.moment, None);
+    assert!(
+        s.set_field("forces.load.shear", "1").is_err(),
+        "an unknown field"
+    );
+    assert!(
+        s.set_field("forces.tension.min[9]", "1").is_err(),
+        "no actuator 10"
+    );
+}
+
+#[test]
+fn forces_off_is_the_design_without_its_section_and_undo_brings_it_back() {
+    let mut s = fig3a();
+    s.import_json(SQUARE_FORCES).unwrap();
+    let with = s.design().clone();
+    assert!(s.has_forces());
+    s.set_forces(false).unwrap();
+    assert!(!s.has_forces());
+    let mut without = with.clone();
+    without.forces = None;
+    assert_eq!(s.design(), &without);
+    assert!(s.forces_at_pose().is_none());
+    assert_eq!(s.forces_text(), "");
+    assert!(s.undo().unwrap());
+    assert_eq!(s.design(), &with);
+    assert!(s.redo().unwrap());
+    assert_eq!(s.design(), &without);
+    // switching on again brings the values typed before
+    s.set_forces(true).unwrap();
+    assert_eq!(s.design(), &with);
+    // a preset without forces switched on gets default bounds, one per actuator
+    let mut p = fig3a();
+    p.set_forces(true).unwrap();
+    let f = p.design().forces.clone().unwrap();
+    assert_eq!(f.tension.min.values(4), vec![5.0; 4]);
+    assert_eq!(p.edit().forces.min.len(), presets::fig3a().actuator_count());
+    // adding and removing an actuator keeps one bound per actuator
+    p.set_field("forces.tension.per_actuator", "true").unwrap();
+    p.add_actuator().unwrap_err(); // it drives no cable yet: kept as typed
+    assert_eq!(p.edit().forces.min.len(), p.edit().transmission.len());
+    let last = p.edit().transmission.len() - 1;
+    p.remove_actuator(last).unwrap();
+    assert_eq!(p.edit().forces.max.len(), p.edit().transmission.len());
+}
+
+#[test]
+fn the_forces_at_the_pose_of_the_square_are_the_hand_values() {
+    let mut s = fig3a();
+    s.import_json(SQUARE_FORCES).unwrap();
+    s.set_pose(0.5, 0.5).unwrap();
+    let v = s.forces_at_pose().unwrap();
+    let r2 = std::f64::consts::SQRT_2;
+    // W is the square of half-diagonal 45 N about A mid = 0 (see src/statics.rs)
+    let margin = 45.0 - 53.05 / r2;
+    assert!((v.forces.capacity_margin.unwrap() - margin).abs() < 1e-12);
+    let b = 5.0 + 49.05 / r2;
+    let t = v.forces.tensions.clone().unwrap();
+    for (got, want) in t.iter().zip([5.0, 5.0, b, b]) {
+        assert!((got - want).abs() < 1e-12, "{t:?}");
+    }
+    // W's vertices: A mid +- 45 sqrt(2) along the axes (the diagonals' sums), 4 of them
+    assert_eq!(v.wrench_set.len(), 4);
+    for p in &v.wrench_set {
+        let r = p[0].hypot(p[1]);
+        assert!((r - 45.0 * r2).abs() < 1e-9, "{p:?}");
+    }
+    // m = n + 2: the tension polygon, the chosen point inside it
+    let (poly, z) = v.tension_polygon.clone().unwrap();
+    assert!(poly.len() >= 3 && z.is_some());
+    let text = s.forces_text();
+    assert!(
+        text.starts_with("wrench-feasible: capacity margin"),
+        "{text}"
+    );
+    assert!(
+        text.contains(&format!("τ3 = {b:.3} N in [5, 50]")),
+        "{text}"
+    );
+    // 100 kg cannot be held: said plainly
+    s.set_field("forces.payload", "100").unwrap();
+    let text = s.forces_text();
+    assert!(
+        text.contains("NOT wrench-feasible") && text.contains("infeasible"),
+        "{text}"
+    );
+}

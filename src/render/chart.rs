@@ -308,11 +308,11 @@ fn draw_colour_bar<DB: DrawingBackend>(
     let at = |t: f64| b.y + ((1.0 - t) * (b.h - 1) as f64).round() as i32;
     let mut unit = frame.unit.to_string();
     match frame.cmap {
-        Colormap::Wcw => {
+        Colormap::Wcw | Colormap::Wfw => {
             label(at(0.75), "in".to_string())?;
             label(at(0.25), "out".to_string())?;
         }
-        Colormap::Viridis => {
+        Colormap::Viridis | Colormap::Diverging => {
             let (lo, hi) = (frame.lo, frame.hi);
             if hi > lo && (hi - lo).is_finite() {
                 // Numbers too large or too small for the margin are printed as multiples of a

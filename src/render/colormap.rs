@@ -25,7 +25,17 @@ pub enum Colormap {
     Viridis,
     /// Two colours: t < 0.5 is outside the WCW, t >= 0.5 inside.
     Wcw,
+    /// Diverging, red (0) through white (0.5) to blue (1): the capacity margin with 0 at
+    /// t = 0.5, so that negative (infeasible) poses read red ([`colorous::RED_BLUE`]).
+    Diverging,
+    /// Two colours for the wrench-feasible workspace: t < 0.5 outside, t >= 0.5 inside.
+    Wfw,
 }
+
+/// Outside the wrench-feasible workspace.
+pub const WFW_OUT: [u8; 3] = [240, 228, 228];
+/// Inside the wrench-feasible workspace.
+pub const WFW_IN: [u8; 3] = [33, 102, 172];
 
 impl Colormap {
     /// The colour at `t` (clamped to [0, 1]); NaN gives [`NAN_GREY`].
@@ -52,6 +62,19 @@ impl Colormap {
             Colormap::Wcw => {
                 static LUT: OnceLock<[[u8; 3]; 256]> = OnceLock::new();
                 LUT.get_or_init(|| std::array::from_fn(|i| if i < 128 { WCW_OUT } else { WCW_IN }))
+            }
+            Colormap::Diverging => {
+                static LUT: OnceLock<[[u8; 3]; 256]> = OnceLock::new();
+                LUT.get_or_init(|| {
+                    std::array::from_fn(|i| {
+                        let c = colorous::RED_BLUE.eval_rational(i, 256);
+                        [c.r, c.g, c.b]
+                    })
+                })
+            }
+            Colormap::Wfw => {
+                static LUT: OnceLock<[[u8; 3]; 256]> = OnceLock::new();
+                LUT.get_or_init(|| std::array::from_fn(|i| if i < 128 { WFW_OUT } else { WFW_IN }))
             }
         }
     }
@@ -84,9 +107,29 @@ pub fn lightness(c: [u8; 3]) -> f64 {
     }
 }
 
+/// t of the diverging map for value `v` on a scale symmetric about 0 with half-range
+/// `half` (> 0): 0.5 + v / (2 half), so 0 is always the middle (white).
+pub fn diverging_t(v: f64, half: f64) -> f64 {
+    0.5 + v / (2.0 * half)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_diverging_map_is_red_below_white_at_and_blue_above_zero() {
+        let lut = Colormap::Diverging.lut();
+        let [r0, _, b0] = lut[0];
+        let [r1, _, b1] = lut[255];
+        assert!(r0 > 100 && r0 > 2 * b0, "{:?}", lut[0]);
+        assert!(b1 > 50 && b1 > 2 * r1, "{:?}", lut[255]);
+        // the middle is a near-white (RdBu's centre is #f7f7f7)
+        let mid = Colormap::Diverging.rgb(diverging_t(0.0, 3.0));
+        assert!(mid.iter().all(|&c| c >= 240), "{mid:?}");
+        assert_eq!(diverging_t(-3.0, 3.0), 0.0);
+        assert_eq!(diverging_t(3.0, 3.0), 1.0);
+    }
 
     #[test]
     fn the_table_is_viridis() {

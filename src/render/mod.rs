@@ -20,6 +20,7 @@ pub mod chart;
 pub mod colormap;
 pub mod contour;
 pub mod figure;
+pub mod forces;
 pub mod heatmap;
 pub mod palette;
 pub mod png;

@@ -5,6 +5,7 @@
 //! `axial_stiffness[0]`, `workspace.nx`, ...), the same strings the core's errors name, so the
 //! page marks the input whose `data-field` matches an error.
 
+use super::forces::ForcesEdit;
 use crate::design::{AxialStiffness, Cable, Design, Platform, Workspace, limits};
 use crate::error::Error;
 use serde::{Deserialize, Serialize};
@@ -16,6 +17,9 @@ pub struct CableEdit {
     pub base: [String; 2],
     /// Platform point x, y as typed (used when the platform is rigid).
     pub platform: [String; 2],
+    /// The cable's layer, kept from the design file (not edited on the page).
+    #[serde(default)]
+    pub layer: u32,
 }
 
 /// The workspace inputs as typed.
@@ -31,6 +35,16 @@ pub struct WorkspaceEdit {
     pub ny: String,
     /// Orientation, degrees (the slider's unit; the design file holds radians).
     pub phi_deg: String,
+    /// The design's phi in radians, used while `phi_deg` still shows it (so that an
+    /// orientation that is not a whole millionth of a degree is kept exactly).
+    #[serde(default)]
+    pub phi: Option<f64>,
+    /// The orientation range, kept from the design file (rigid platforms only).
+    #[serde(default)]
+    pub phi_range: Option<[f64; 2]>,
+    /// Its number of samples, kept from the design file.
+    #[serde(default)]
+    pub nphi: Option<usize>,
 }
 
 /// Everything the design panel shows, as typed.
@@ -51,6 +65,13 @@ pub struct Edit {
     /// L, kept from the design file (not edited on the page).
     #[serde(default)]
     pub characteristic_length: Option<f64>,
+    /// The `forces` section as typed.
+    #[serde(default = "no_forces")]
+    pub forces: ForcesEdit,
+}
+
+fn no_forces() -> ForcesEdit {
+    ForcesEdit::of(None, 0)
 }
 
 /// The text shown for a number: the shortest that reads back as the same f64, except that
@@ -77,6 +98,11 @@ pub fn num(v: f64) -> String {
     }
 }
 
+/// Radians as degrees rounded to the millionth (the text of the orientation input).
+fn deg6(r: f64) -> f64 {
+    (r.to_degrees() * 1.0e6).round() / 1.0e6
+}
+
 impl Edit {
     /// The edit state showing a design.
     pub fn of(d: &Design) -> Edit {
@@ -92,6 +118,7 @@ impl Edit {
                     CableEdit {
                         base: [num(c.base[0]), num(c.base[1])],
                         platform: [num(b[0]), num(b[1])],
+                        layer: c.layer,
                     }
                 })
                 .collect(),
@@ -102,9 +129,13 @@ impl Edit {
                 y: [num(d.workspace.y[0]), num(d.workspace.y[1])],
                 nx: d.workspace.nx.to_string(),
                 ny: d.workspace.ny.to_string(),
-                phi_deg: num((d.workspace.phi.to_degrees() * 1.0e6).round() / 1.0e6),
+                phi_deg: num(deg6(d.workspace.phi)),
+                phi: Some(d.workspace.phi),
+                phi_range: d.workspace.phi_range,
+                nphi: d.workspace.nphi,
             },
             characteristic_length: d.characteristic_length,
+            forces: ForcesEdit::of(d.forces.as_ref(), m),
         }
     }
 
@@ -123,7 +154,7 @@ impl Edit {
             cables.push(Cable {
                 base,
                 platform,
-                layer: 0,
+                layer: c.layer,
             });
         }
         let stiffness: Vec<f64> = (self.stiffness.iter().enumerate())
@@ -135,6 +166,7 @@ impl Edit {
         let phi_deg = p.number("workspace.phi".into(), &w.phi_deg, "an angle in degrees");
         let nx = p.cells("workspace.nx", &w.nx);
         let ny = p.cells("workspace.ny", &w.ny);
+        let forces = self.forces.section(&mut p, rigid);
         if !p.problems.is_empty() {
             return Err(Error::Invalid(p.problems));
         }
@@ -151,14 +183,17 @@ impl Edit {
             workspace: Workspace {
                 x,
                 y,
-                phi: phi_deg.to_radians(),
+                phi: match w.phi {
+                    Some(r) if num(deg6(r)) == w.phi_deg.trim() => r,
+                    _ => phi_deg.to_radians(),
+                },
                 nx,
                 ny,
-                phi_range: None,
-                nphi: None,
+                phi_range: w.phi_range.filter(|_| rigid),
+                nphi: w.nphi.filter(|_| rigid),
             },
             characteristic_length: self.characteristic_length,
-            forces: None,
+            forces,
         };
         design.validate().map_err(|e| Error::Invalid(vec![e]))?;
         Ok(design)
@@ -199,6 +234,12 @@ impl Edit {
             };
             *slot = text;
             return Ok(());
+        }
+        if let Some(rest) = field.strip_prefix("forces.") {
+            return match self.forces.set(rest, text) {
+                true => Ok(()),
+                false => Err(super::forces::unknown(field)),
+            };
         }
         if let Some(rest) = field.strip_prefix("axial_stiffness[") {
             let i = index(rest.strip_suffix(']').ok_or_else(bad)?).ok_or_else(bad)?;
@@ -248,6 +289,7 @@ impl Edit {
         let template = self.cables.last().cloned().unwrap_or(CableEdit {
             base: ["0".into(), "0".into()],
             platform: ["0".into(), "0".into()],
+            layer: 0,
         });
         self.cables.push(template);
         let m = self.transmission.len();
@@ -289,6 +331,7 @@ impl Edit {
         self.transmission.push(vec![0; self.cables.len()]);
         let es = self.stiffness.last().cloned().unwrap_or_else(|| "1".into());
         self.stiffness.push(es);
+        self.forces.add_actuator();
         Ok(())
     }
 
@@ -305,6 +348,7 @@ impl Edit {
         }
         self.transmission.remove(i);
         self.stiffness.remove(i);
+        self.forces.remove_actuator(i);
         Ok(())
     }
 }
@@ -314,12 +358,12 @@ const STIFFNESS: &str = "a positive axial stiffness E S in newtons";
 
 /// Reads the numbers of an edit, collecting a problem for every one that does not read.
 #[derive(Default)]
-struct Parser {
+pub(crate) struct Parser {
     problems: Vec<Error>,
 }
 
 impl Parser {
-    fn number(&mut self, field: String, text: &str, what: &str) -> f64 {
+    pub(crate) fn number(&mut self, field: String, text: &str, what: &str) -> f64 {
         let t = text.trim();
         if t.is_empty() {
             self.problems
@@ -352,7 +396,7 @@ fn index(s: &str) -> Option<usize> {
 }
 
 /// At most 40 characters of user text, for messages.
-fn short(s: &str) -> String {
+pub(crate) fn short(s: &str) -> String {
     let mut out: String = s.chars().take(40).collect();
     if s.chars().count() > 40 {
         out.push('…');

@@ -14,6 +14,7 @@
 
 pub mod edit;
 mod explore;
+pub mod forces;
 mod history;
 pub mod panel;
 mod saved;
@@ -23,6 +24,7 @@ pub use edit::{CableEdit, Edit, WorkspaceEdit, num};
 pub use explore::{
     ExploreRun, Named, Plot, Row, RunSpec, Sample, Selection, axis_label, options, parse_index,
 };
+pub use forces::ForcesEdit;
 pub use history::History;
 pub use saved::Opened;
 pub use slot::{Clock, Slot};

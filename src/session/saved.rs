@@ -70,6 +70,8 @@ impl Session {
                 "saved state: its C matrix does not match its cables; it was not restored",
             ));
         }
+        let mut s = s;
+        s.edit.forces.fit(s.edit.transmission.len());
         if let Some(d) = s.design
             && d.validate().is_ok()
             && d != self.primary.design
