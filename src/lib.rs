@@ -9,6 +9,7 @@
 //! - [`statics`]: the force analysis at one pose ([`statics::pose_forces`]).
 //! - [`grid`]: maps over the workspace grid and the global indices.
 //! - [`interference`]: cables touching each other or crossing the platform at a pose.
+//! - [`lanes`]: the lane type of the SIMD kernels and the kernel builds ([`lanes::Kernel`]).
 //! - [`presets`]: the paper's designs and ours, and the paper's Table 1.
 //! - [`session`]: the designer's state (edits, undo, compare, autosave, links) the page drives.
 //! - [`report`]: the texts shown about a design (summary, hover readout, inspector, CSV).
@@ -23,6 +24,7 @@ pub mod explore;
 pub mod forces;
 pub mod grid;
 pub mod interference;
+pub mod lanes;
 pub mod link;
 pub mod presets;
 pub mod render;

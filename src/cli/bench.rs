@@ -7,6 +7,7 @@
 use super::args::BenchArgs;
 use super::{Io, Outcome, printable, usage, write_json};
 use crate::grid::{self, Grid};
+use crate::lanes::Kernel;
 use crate::presets;
 use crate::robot::Robot;
 use serde::Serialize;
@@ -24,18 +25,18 @@ struct Figure {
 
 /// `cdpr bench`.
 pub fn run(args: &BenchArgs, io: &mut Io<'_>) -> Outcome {
-    let kernel = args
+    let parsed = args
         .kernel
-        .clone()
-        .unwrap_or_else(|| grid::point_kernel().to_string());
-    if !grid::kernel_available(&kernel) {
+        .as_deref()
+        .map_or(Ok(grid::point_kernel()), str::parse::<Kernel>);
+    let Some(kernel) = parsed.ok().filter(|&k| grid::kernel_available(k)) else {
         return Err(usage(format!(
             "--kernel: '{}' is not a kernel build this CPU runs: use portable, avx2 or avx512 \
              (this CPU's widest: {})",
-            printable(&kernel),
+            printable(args.kernel.as_deref().unwrap_or_default()),
             grid::point_kernel()
         )));
-    }
+    };
     let (n, runs) = (args.n, args.repeat);
     let chosen: Vec<_> = presets::all()
         .into_iter()
@@ -59,7 +60,7 @@ pub fn run(args: &BenchArgs, io: &mut Io<'_>) -> Outcome {
         let mut checksum = 0.0;
         for _ in 0..runs {
             let t = Instant::now();
-            let Some((maps, acc)) = grid::evaluate_with_kernel(&robot, &g, &kernel) else {
+            let Some((maps, acc)) = grid::evaluate_with_kernel(&robot, &g, kernel) else {
                 return Err(usage("--kernel: not available on this CPU"));
             };
             let dt = t.elapsed().as_secs_f64().max(1e-9);
