@@ -69,6 +69,7 @@ function renderEditors() {
   setValue($("ws-ny"), w.ny);
   setValue($("ws-phi"), w.phi_deg);
   $("ws-phi-value").textContent = phiText(w.phi_deg);
+  window.dispatchEvent(new Event("cdpr-editors")); // the Forces panel (forces.js)
 }
 
 function phiText(t) {
@@ -228,7 +229,7 @@ function describeField(f) {
   }
   if ((m = /^axial_stiffness\[(\d+)\]$/.exec(f))) return `E S of actuator ${+m[1] + 1}`;
   if ((m = /^transmission\[(\d+)\]$/.exec(f))) return `row ${+m[1] + 1} of C`;
-  if (f.startsWith("workspace")) return "";
+  if (f.startsWith("workspace") || f.startsWith("forces")) return "";
   if (f === "cables" || f === "transmission" || f === "axial_stiffness" || f === "name") return "";
   return f;
 }
@@ -803,6 +804,9 @@ async function boot() {
       return act(() => app.setPartnerJson(text), { layout: true });
     },
     actuatorColour: (i) => cdpr.actuatorColour(i),
+    act: (fn, opts) => act(fn, opts),
+    readOnly: () => readOnly,
+    layout: () => relayout(),
   };
   window.cdprReady = true;
   window.dispatchEvent(new CustomEvent("cdpr-ready"));

@@ -28,6 +28,9 @@ pub const SET_FILL: RGBColor = RGBColor(198, 219, 239);
 /// The outline of W and of the tension polygon.
 pub const SET_LINE: RGBColor = RGBColor(33, 102, 172);
 
+/// The feasible tension polygon in null-space coordinates (N) and the chosen tensions' point.
+pub type TensionPicture = (Vec<[f64; 2]>, Option<[f64; 2]>);
+
 /// The force analysis at one pose, as the pictures need it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ForceView {
@@ -46,7 +49,7 @@ pub struct ForceView {
     pub required: Required,
     /// For m = n + 2: the feasible tension polygon in null-space coordinates (N) and the
     /// chosen tensions' point in it (when there are tensions).
-    pub tension_polygon: Option<(Vec<[f64; 2]>, Option<[f64; 2]>)>,
+    pub tension_polygon: Option<TensionPicture>,
 }
 
 impl ForceView {
@@ -412,6 +415,9 @@ pub fn draw_cable_tensions<DB: DrawingBackend>(
     };
     let s = view.scale;
     let mut labelled = vec![false; tau.len()];
+    // the label spots taken, as (base, platform point, count): coincident cables of two
+    // actuators get their labels at different places along the line
+    let mut spots: Vec<([f64; 2], [f64; 2], usize)> = Vec::new();
     for j in 0..design.cables.len() {
         let Some(i) = actuator_of(design, j).filter(|&i| i < tau.len()) else {
             continue;
@@ -428,15 +434,28 @@ pub fn draw_cable_tensions<DB: DrawingBackend>(
         };
         let ip = |p: (f64, f64)| (p.0.round() as i32, p.1.round() as i32);
         root.draw(&PathElement::new(vec![ip(pa), ip(pb)], style))?;
-        if !labelled[i] {
-            labelled[i] = true;
-            let m = (0.6 * pb.0 + 0.4 * pa.0, 0.6 * pb.1 + 0.4 * pa.1);
-            root.draw(&Text::new(
-                format!("{:.1} N", tau[i]),
-                ip(m),
-                bold_style(10.0 * s, RGBColor(r, g, bl), HPos::Left, VPos::Bottom),
-            ))?;
+        if labelled[i] {
+            continue;
         }
+        labelled[i] = true;
+        let near = |p: [f64; 2], q: [f64; 2]| (p[0] - q[0]).abs() + (p[1] - q[1]).abs() < 1e-9;
+        let taken = match spots.iter_mut().find(|(sa, sb, _)| near(*sa, a) && near(*sb, b)) {
+            Some(spot) => {
+                spot.2 += 1;
+                spot.2 - 1
+            }
+            None => {
+                spots.push((a, b, 1));
+                0
+            }
+        };
+        let f = 0.3 + 0.25 * (taken % 3) as f64;
+        let m = (pb.0 + f * (pa.0 - pb.0), pb.1 + f * (pa.1 - pb.1));
+        root.draw(&Text::new(
+            format!("{:.1} N", tau[i]),
+            ip(m),
+            bold_style(10.0 * s, RGBColor(r, g, bl), HPos::Left, VPos::Bottom),
+        ))?;
     }
     Ok(())
 }

@@ -149,7 +149,9 @@ impl App {
 
     fn draw_robot(&mut self) -> Result<(), JsValue> {
         let ((x, y), phi) = (self.s.pose(), self.s.design().workspace.phi);
-        (self.robot).draw(self.s.design(), (x, y, phi), self.s.selected())
+        let f = self.s.forces_at_pose();
+        (self.robot).draw(self.s.design(), (x, y, phi), self.s.selected(), f.as_ref())?;
+        f.map_or(Ok(()), |v| view::draw_forces_canvas(&v))
     }
 
     /// Redraws the robot view and the maps (frames only where their key changed, or all when
@@ -251,6 +253,8 @@ forward! {
     redo fn redo() -> bool;
     /// Restores a state of `saveState` (an invalid edit is restored as typed, and throws).
     restoreState fn restore_state(text: &str) -> ();
+    /// Switches the design's forces section on or off.
+    setForces fn set_forces(on: bool) -> ();
 }
 
 reads! {
@@ -303,6 +307,10 @@ reads! {
     }
     /// The inspector's text at the pose.
     [js_name = inspect] fn inspect(self) -> String { self.s.inspect() }
+    /// The forces at the pose as text ("" without a forces section).
+    [js_name = forcesText] fn forces_text(self) -> String { self.s.forces_text() }
+    /// Whether the design has a forces section.
+    [getter, js_name = hasForces] fn has_forces(self) -> bool { self.s.has_forces() }
     /// The figure as SVG (both designs in compare mode).
     [js_name = figureSvg] fn figure_svg(self) -> String { self.s.figure_svg() }
     /// The edited design's maps as CSV.

@@ -7,6 +7,7 @@ use super::js_error;
 use crate::design::Design;
 use crate::grid::{Grid, MapKind, Maps};
 use crate::render::chart::{MapLayout, draw_map_frame, draw_overlay};
+use crate::render::forces::{ForceView, draw_cable_tensions, draw_forces};
 use crate::render::robot::{RobotView, draw_robot};
 use crate::session::{Slot, panel};
 use plotters::prelude::*;
@@ -271,12 +272,13 @@ impl RobotCanvas {
         self.view.as_ref().map(|v| v.to_m(px, py))
     }
 
-    /// Draws the robot at `pose`, ringing the anchor picked.
+    /// Draws the robot at `pose`, ringing the anchor picked, the cables' tensions over it.
     pub(crate) fn draw(
         &mut self,
         d: &Design,
         pose: (f64, f64, f64),
         picked: Option<usize>,
+        forces: Option<&ForceView>,
     ) -> Result<(), JsValue> {
         match self.view.as_mut() {
             Some(v) if self.frozen => v.update_anchors(d),
@@ -290,6 +292,9 @@ impl RobotCanvas {
         };
         let root = backend(&self.canvas)?.into_drawing_area();
         draw_robot(&root, view, d, pose).map_err(draw_error)?;
+        if let Some(v) = forces {
+            draw_cable_tensions(&root, view, d, pose, v).map_err(draw_error)?;
+        }
         root.present().map_err(draw_error)?;
         if let Some(c) = picked.and_then(|j| d.cables.get(j)) {
             let (x, y) = view.to_px(c.base[0], c.base[1]);
@@ -304,4 +309,19 @@ impl RobotCanvas {
         }
         Ok(())
     }
+}
+
+/// Draws the forces at the pose on `#forces-canvas` (as wide as its box, 250 CSS px tall).
+pub(crate) fn draw_forces_canvas(v: &ForceView) -> Result<(), JsValue> {
+    let Ok(c) = canvas_by_id("forces-canvas") else {
+        return Ok(());
+    };
+    let (w, s) = (f64::from(c.client_width()), dpr());
+    if w >= 20.0 {
+        size_canvas(&c, w, 250.0, s);
+        let root = backend(&c)?.into_drawing_area();
+        draw_forces(&root, v, s).map_err(draw_error)?;
+        root.present().map_err(draw_error)?;
+    }
+    Ok(())
 }
