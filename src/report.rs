@@ -40,6 +40,10 @@ pub struct GlobalView {
     pub gsm: String,
     /// WCW ratio.
     pub wcw: String,
+    /// WFW ratio ("—" without forces).
+    pub wfw: String,
+    /// Mean capacity margin over the WFW, N ("—" without forces or without a WFW).
+    pub capacity: String,
     /// Grid poses (0 for a ratio).
     pub poses: usize,
     /// Wrench-closure poses (0 for a ratio).
@@ -54,6 +58,8 @@ impl GlobalView {
             gsi: fmt4(g.gsi),
             gsm: fmt4(g.gsm),
             wcw: fmt4(Some(g.wcw)),
+            wfw: fmt4(g.wfw),
+            capacity: fmt4(g.capacity),
             poses: g.poses,
             wrench_closure_poses: g.wrench_closure_poses,
         }
@@ -70,6 +76,8 @@ impl GlobalView {
             gsi: fmt4(r(a.gsi, b.gsi)),
             gsm: fmt4(r(a.gsm, b.gsm)),
             wcw: fmt4(r(Some(a.wcw), Some(b.wcw))),
+            wfw: fmt4(r(a.wfw, b.wfw)),
+            capacity: fmt4(r(a.capacity, b.capacity)),
             poses: 0,
             wrench_closure_poses: 0,
         }
@@ -121,7 +129,7 @@ pub fn hover(maps: &Maps, x: f64, y: f64, norm: f64, label: &str) -> String {
         Some(mv) if norm > 0.0 => format!("{mv:.3} N/m ({:.3} of max)", mv / norm),
         other => f3(other),
     };
-    format!(
+    let mut out = format!(
         "{label}x = {x:.3} m, y = {y:.3} m · 1/κ(J) = {} · 1/κ(K) = {} · M = {mag} · {}",
         f3(v(MapKind::Dexterity)),
         f3(v(MapKind::StiffnessIndex)),
@@ -130,7 +138,20 @@ pub fn hover(maps: &Maps, x: f64, y: f64, norm: f64, label: &str) -> String {
         } else {
             "not wrench closure"
         }
-    )
+    );
+    if let (Some(&w), Some(&s)) = (maps.wrench_feasible.get(p), maps.capacity_margin.get(p)) {
+        let s = if s.is_nan() { None } else { Some(f64::from(s)) };
+        out.push_str(&format!(
+            " · {} · capacity margin {} N",
+            if w == 1 {
+                "wrench-feasible"
+            } else {
+                "NOT wrench-feasible"
+            },
+            f3(s)
+        ));
+    }
+    out
 }
 
 fn list(v: &[f64]) -> String {
@@ -195,11 +216,18 @@ pub fn inspect(robot: &Robot, x: f64, y: f64) -> String {
 }
 
 /// The maps as CSV: a header, then x, y and every index, one line per pose (rows of y from
-/// y_min, x fastest); an undefined value is an empty cell.
+/// y_min, x fastest); an undefined value is an empty cell. With a force analysis two more
+/// columns: wrench_feasible (0/1) and capacity_margin (N).
 pub fn csv(maps: &Maps) -> String {
     let g = &maps.grid;
     let mut out = String::with_capacity(g.poses() * 48);
-    out.push_str("x,y,dexterity,stiffness_index,stiffness_magnitude,wrench_closure\n");
+    let forces = maps.wrench_feasible.len() == g.poses() && maps.capacity_margin.len() == g.poses();
+    out.push_str("x,y,dexterity,stiffness_index,stiffness_magnitude,wrench_closure");
+    out.push_str(if forces {
+        ",wrench_feasible,capacity_margin\n"
+    } else {
+        "\n"
+    });
     let cell = |v: f32| {
         if v.is_nan() {
             String::new()
@@ -211,7 +239,7 @@ pub fn csv(maps: &Maps) -> String {
         for i in 0..g.nx {
             let p = r * g.nx + i;
             out.push_str(&format!(
-                "{},{},{},{},{},{}\n",
+                "{},{},{},{},{},{}",
                 g.x_at(i),
                 g.y_at(r),
                 cell(maps.dexterity[p]),
@@ -219,6 +247,11 @@ pub fn csv(maps: &Maps) -> String {
                 cell(maps.stiffness_magnitude[p]),
                 maps.wrench_closure[p]
             ));
+            if forces {
+                let (w, s) = (maps.wrench_feasible[p], cell(maps.capacity_margin[p]));
+                out.push_str(&format!(",{w},{s}"));
+            }
+            out.push('\n');
         }
     }
     out

@@ -721,3 +721,94 @@ fn the_forces_at_the_pose_of_the_square_are_the_hand_values() {
         "{text}"
     );
 }
+
+#[test]
+fn the_force_maps_reach_the_table_the_hover_the_csv_and_the_figure() {
+    let mut s = Session::new("payload3b").unwrap();
+    let robot = Robot::new(s.design()).unwrap();
+    let (maps, acc) = grid::evaluate(&robot, &Grid::of(&robot));
+    let g = acc.global(AverageOver::Wcw);
+    let wfw = g.wfw.unwrap();
+    assert!(
+        wfw > 0.1 && wfw < 0.95,
+        "payload3b holds its load on part of the grid: {wfw}"
+    );
+    let sum = s.summary(0.0, 0.0);
+    assert_eq!(sum.global.wfw, format!("{wfw:.4}"));
+    assert_eq!(sum.global.capacity, format!("{:.4}", g.capacity.unwrap()));
+    // the CSV: two more columns; the share of 1s is the WFW ratio, the mean margin over them
+    // the capacity
+    let csv = s.csv();
+    let mut lines = csv.lines();
+    assert!(
+        lines
+            .next()
+            .unwrap()
+            .ends_with(",wrench_closure,wrench_feasible,capacity_margin")
+    );
+    let (mut n, mut feasible, mut sum_margin) = (0usize, 0usize, 0.0f64);
+    for l in lines {
+        let cells: Vec<&str> = l.split(',').collect();
+        assert_eq!(cells.len(), 8, "{l}");
+        n += 1;
+        if cells[6] == "1" {
+            feasible += 1;
+            sum_margin += cells[7].parse::<f64>().unwrap();
+            assert!(cells[7].parse::<f64>().unwrap() >= 0.0, "{l}");
+        }
+    }
+    assert_eq!(n, maps.grid.poses());
+    assert_eq!(feasible as f64 / n as f64, wfw);
+    // the CSV prints the f32 margins: their mean agrees to f32 precision (relative 1e-6)
+    let mean = sum_margin / feasible as f64;
+    assert!(
+        (mean - g.capacity.unwrap()).abs() < 1e-5 * mean.abs().max(1.0),
+        "{mean}"
+    );
+    // the hover says whether the cell is wrench-feasible and its margin
+    let (x, y) = (maps.grid.x_at(0), maps.grid.y_at(0));
+    let h = s.hover(0, x, y);
+    let want = if maps.wrench_feasible[0] == 1 {
+        " · wrench-feasible"
+    } else {
+        " · NOT wrench-feasible"
+    };
+    assert!(h.contains(want), "{h}");
+    assert!(
+        h.contains(&format!("capacity margin {:.3} N", maps.capacity_margin[0])),
+        "{h}"
+    );
+    // the figure has a row of the two force maps under the four
+    let svg = s.figure_svg();
+    assert!(svg.contains("Wrench-feasible workspace") && svg.contains("Capacity margin s"));
+    assert!(svg.contains("Dexterity"));
+    assert_eq!(svg.matches("<image").count(), 6);
+    let height: u32 = svg
+        .split("height=\"")
+        .nth(1)
+        .unwrap()
+        .split('"')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        height > 2 * 380,
+        "the four maps' figure and the force row under it: {height}"
+    );
+    // without forces: the page's texts as before
+    s.set_forces(false).unwrap();
+    assert!(s.csv().lines().next().unwrap().ends_with(",wrench_closure"));
+    assert_eq!(s.summary(0.0, 0.0).global.wfw, "—");
+    assert_eq!(s.figure_svg().matches("<image").count(), 4);
+    // compare mode: both rows, and the ratios
+    let mut c = Session::new("payload3b").unwrap();
+    c.set_partner("rigid8p-load").unwrap();
+    let sum = c.summary(0.0, 0.0);
+    let (a, b) = (
+        c.primary().global.wfw.unwrap(),
+        c.partner().unwrap().global.wfw.unwrap(),
+    );
+    assert_eq!(sum.ratio.unwrap().wfw, format!("{:.4}", a / b));
+    assert_eq!(c.figure_svg().matches("<image").count(), 12);
+}

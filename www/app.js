@@ -260,7 +260,7 @@ function refresh() {
   const comparing = app.comparing;
   document.body.classList.toggle("comparing", comparing);
   $("compare").checked = comparing;
-  for (const k of ["gdi", "gsi", "gsm", "wcw"]) {
+  for (const k of ["gdi", "gsi", "gsm", "wcw", "wfw", "capacity"]) {
     $("g-" + k).textContent = s.global[k];
     $("g2-" + k).textContent = s.partner ? s.partner[k] : "";
     $("gr-" + k).textContent = s.ratio ? s.ratio[k] : "";
@@ -366,9 +366,14 @@ function fileStem() {
   return n.slice(0, 60) || "design";
 }
 
+// The maps shown: the paper's four, and the two force maps with a forces section.
+function shownMaps() {
+  return app.hasForces ? [...MAPS, "wrench_feasible", "capacity_margin"] : MAPS;
+}
+
 function mapCanvases() {
-  const rows = [MAPS.map((m) => $("map-" + m))];
-  if (app.comparing) rows.push(MAPS.map((m) => $("map2-" + m)));
+  const rows = [shownMaps().map((m) => $("map-" + m))];
+  if (app.comparing) rows.push(shownMaps().map((m) => $("map2-" + m)));
   return rows;
 }
 
@@ -376,7 +381,7 @@ function figureCanvas() {
   const rows = mapCanvases();
   const w = rows[0][0].width;
   const h = rows[0][0].height;
-  const out = el("canvas", { width: w * 4, height: h * rows.length });
+  const out = el("canvas", { width: w * rows[0].length, height: h * rows.length });
   const ctx = out.getContext("2d");
   ctx.fillStyle = "#fff";
   ctx.fillRect(0, 0, out.width, out.height);
@@ -591,7 +596,7 @@ function wire() {
   });
   $("export-maps-png").addEventListener("click", () => {
     mapCanvases().forEach((row, r) => row.forEach((c, i) => {
-      c.toBlob((b) => b && download(`${fileStem()}${r ? "-compare" : ""}-${MAPS[i]}.png`, b), "image/png");
+      c.toBlob((b) => b && download(`${fileStem()}${r ? "-compare" : ""}-${shownMaps()[i]}.png`, b), "image/png");
     }));
     closeMenu();
   });

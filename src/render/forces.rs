@@ -4,16 +4,26 @@
 //! polygon for m = n + 2 ([`draw_tension_polygon`]), all three side by side
 //! ([`draw_forces`]), and the cables' tensions over the robot view ([`draw_cable_tensions`]).
 //!
+//! Beside the paper's four maps, the two force maps ([`ForceMap`]: the wrench-feasible
+//! workspace and the capacity margin on a diverging scale centred on 0), their dashed
+//! boundary ([`wfw_boundary`]) and their SVG row for the exported figure ([`force_maps_svg`]).
+//!
 //! [`ForceView`] holds what they draw, computed by [`ForceView::at`] from the core
 //! ([`crate::statics::pose_forces`], [`crate::forces`]); tests build one by hand.
 
+use super::chart::{MapFrame, MapLayout, draw_map_frame, draw_overlay};
+use super::colormap::Colormap;
+use super::contour::wcw_boundary;
+use super::heatmap::{ColourScale, fill_pixels};
 use super::palette::actuator_rgb;
+use super::png::data_url_rgb;
 use super::robot::{RobotView, actuator_of, platform_point_at};
 use super::{
     DrawResult, GREY, INK, Shift, bold_style, format_tick, nice_ticks, stroke, text_style,
 };
 use crate::design::Design;
 use crate::forces::{self, ForceSpec, Required};
+use crate::grid::Maps;
 use crate::robot::Robot;
 use crate::statics::{PoseForces, pose_forces};
 use plotters::prelude::*;
@@ -439,7 +449,10 @@ pub fn draw_cable_tensions<DB: DrawingBackend>(
         }
         labelled[i] = true;
         let near = |p: [f64; 2], q: [f64; 2]| (p[0] - q[0]).abs() + (p[1] - q[1]).abs() < 1e-9;
-        let taken = match spots.iter_mut().find(|(sa, sb, _)| near(*sa, a) && near(*sb, b)) {
+        let taken = match spots
+            .iter_mut()
+            .find(|(sa, sb, _)| near(*sa, a) && near(*sb, b))
+        {
             Some(spot) => {
                 spot.2 += 1;
                 spot.2 - 1
@@ -458,4 +471,172 @@ pub fn draw_cable_tensions<DB: DrawingBackend>(
         ))?;
     }
     Ok(())
+}
+
+// ---------------------------------------------------------------- the two force maps
+
+/// The two maps of the force analysis beside the paper's four.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ForceMap {
+    /// 1 where the pose is wrench-feasible (`Maps::wrench_feasible`).
+    WrenchFeasible,
+    /// The capacity margin, N (`Maps::capacity_margin`), on a diverging scale centred on 0.
+    CapacityMargin,
+}
+
+impl ForceMap {
+    /// Both, in the page's order.
+    pub const ALL: [ForceMap; 2] = [ForceMap::WrenchFeasible, ForceMap::CapacityMargin];
+
+    /// The name used in files and on the page (as the grid's JSON names the maps).
+    pub fn name(self) -> &'static str {
+        match self {
+            ForceMap::WrenchFeasible => "wrench_feasible",
+            ForceMap::CapacityMargin => "capacity_margin",
+        }
+    }
+
+    /// The map's title.
+    pub fn title(self) -> &'static str {
+        match self {
+            ForceMap::WrenchFeasible => "Wrench-feasible workspace",
+            ForceMap::CapacityMargin => "Capacity margin s",
+        }
+    }
+
+    /// Title, scale, colour map and unit: the WFW in two colours; the margin from -h to h N
+    /// with h the largest |s| over the map, so that 0 is the middle of the diverging map and
+    /// an infeasible pose (s < 0) reads red.
+    pub fn frame(self, maps: &Maps) -> MapFrame<'_> {
+        let (lo, hi, cmap, unit) = match self {
+            ForceMap::WrenchFeasible => (0.0, 1.0, Colormap::Wfw, ""),
+            ForceMap::CapacityMargin => {
+                let h = capacity_half_range(maps);
+                (-h, h, Colormap::Diverging, "N")
+            }
+        };
+        MapFrame {
+            title: self.title(),
+            grid: &maps.grid,
+            lo,
+            hi,
+            cmap,
+            unit,
+        }
+    }
+
+    /// Writes the map's pixels (`C` = 3 or 4 bytes a pixel, top row first, see
+    /// [`fill_pixels`]); nothing when the maps have no force analysis.
+    pub fn pixels<const C: usize>(self, maps: &Maps, out: &mut [u8]) {
+        let (nx, ny) = (maps.grid.nx, maps.grid.ny);
+        let f = self.frame(maps);
+        let scale = ColourScale {
+            lo: f.lo,
+            hi: f.hi,
+            cmap: f.cmap,
+        };
+        match self {
+            ForceMap::WrenchFeasible => {
+                let v: Vec<f32> = maps.wrench_feasible.iter().map(|&w| f32::from(w)).collect();
+                fill_pixels::<C>(&v, (nx, ny), scale, out);
+            }
+            ForceMap::CapacityMargin => {
+                fill_pixels::<C>(&maps.capacity_margin, (nx, ny), scale, out)
+            }
+        }
+    }
+}
+
+/// The largest |capacity margin| over the map (1 N when there is none), the half-range of
+/// its colour scale.
+pub fn capacity_half_range(maps: &Maps) -> f64 {
+    let m = maps
+        .capacity_margin
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, |a, &v| a.max(f64::from(v).abs()));
+    if m > 0.0 { m } else { 1.0 }
+}
+
+/// The dashed boundary of the wrench-feasible workspace (empty without forces).
+pub fn wfw_boundary(maps: &Maps) -> Vec<[[f64; 2]; 2]> {
+    if maps.wrench_feasible.len() != maps.grid.poses() {
+        return Vec::new();
+    }
+    wcw_boundary(&maps.wrench_feasible, &maps.grid)
+}
+
+/// The two force maps side by side as SVG (frames and colour bars vector, the cells as PNG
+/// images, the WFW boundary dashed over both), `None` without forces.
+pub fn force_maps_svg(maps: &Maps) -> Option<String> {
+    if maps.wrench_feasible.len() != maps.grid.poses() {
+        return None;
+    }
+    let (pw, ph) = (420u32, 380u32);
+    let layout = MapLayout::new(pw, ph).fit_to(&maps.grid);
+    let segments = wfw_boundary(maps);
+    let (nx, ny) = (maps.grid.nx, maps.grid.ny);
+    let mut rgb = vec![0u8; 3 * nx * ny];
+    let mut out = format!(
+        "<svg width=\"{}\" height=\"{ph}\" viewBox=\"0 0 {} {ph}\" \
+         xmlns=\"http://www.w3.org/2000/svg\">\n",
+        2 * pw,
+        2 * pw
+    );
+    for (q, map) in ForceMap::ALL.iter().enumerate() {
+        let mut frame = String::new();
+        let mut over = String::new();
+        {
+            let root = SVGBackend::with_string(&mut frame, (pw, ph)).into_drawing_area();
+            let _ = draw_map_frame(&root, &layout, &map.frame(maps));
+            let _ = root.present();
+            let root = SVGBackend::with_string(&mut over, (pw, ph)).into_drawing_area();
+            let _ = draw_overlay(&root, &layout, &maps.grid, &segments, None);
+            let _ = root.present();
+        }
+        map.pixels::<3>(maps, &mut rgb);
+        let p = layout.plot;
+        let image = format!(
+            "<image x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" preserveAspectRatio=\"none\" \
+             style=\"image-rendering:pixelated\" href=\"{}\"/>\n",
+            p.x,
+            p.y,
+            p.w,
+            p.h,
+            data_url_rgb(&rgb, nx as u32, ny as u32)
+        );
+        out.push_str(&format!(
+            "<g transform=\"translate({} 0)\">\n",
+            q as u32 * pw
+        ));
+        out.push_str(svg_body(&frame));
+        out.push_str(&image);
+        out.push_str(svg_body(&over));
+        out.push_str("</g>\n");
+    }
+    out.push_str("</svg>\n");
+    Some(out)
+}
+
+/// What lies between an SVG document's opening tag and its `</svg>`.
+fn svg_body(doc: &str) -> &str {
+    let open = doc
+        .find("<svg")
+        .and_then(|i| doc[i..].find('>').map(|j| i + j + 1));
+    let open = open.unwrap_or(0);
+    let close = doc.rfind("</svg>").unwrap_or(doc.len()).max(open);
+    &doc[open..close]
+}
+
+/// Two SVG documents one above the other (`top` is `top_h` px tall), in one document as wide
+/// as the wider (`width`).
+pub fn stack_svg(top: &str, top_h: u32, bottom: &str, bottom_h: u32, width: u32) -> String {
+    let h = top_h + bottom_h;
+    format!(
+        "<svg width=\"{width}\" height=\"{h}\" viewBox=\"0 0 {width} {h}\" \
+         xmlns=\"http://www.w3.org/2000/svg\">\n<rect width=\"{width}\" height=\"{h}\" \
+         fill=\"#ffffff\"/>\n<g>\n{}</g>\n<g transform=\"translate(0 {top_h})\">\n{}</g>\n</svg>\n",
+        svg_body(top),
+        svg_body(bottom)
+    )
 }

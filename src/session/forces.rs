@@ -266,3 +266,26 @@ pub(crate) fn unknown(field: &str) -> Error {
         short(field)
     ))
 }
+
+/// The figure `doc` with, under it, a row of the two force maps for each slot that has them
+/// (the figure itself when none has).
+pub(crate) fn with_force_maps(doc: String, slots: &[&super::Slot]) -> String {
+    use crate::render::forces::{force_maps_svg, stack_svg};
+    let size = |d: &str, key: &str| -> u32 {
+        let open = &d[..d.find('>').unwrap_or(0)];
+        let v = open.split(&format!("{key}=\"")).nth(1).unwrap_or("0");
+        v.split('"')
+            .next()
+            .and_then(|t| t.parse().ok())
+            .unwrap_or(0)
+    };
+    let mut out = doc;
+    for s in slots {
+        if let Some(row) = force_maps_svg(&s.maps) {
+            let (w, h) = (size(&out, "width"), size(&out, "height"));
+            let (rw, rh) = (size(&row, "width"), size(&row, "height"));
+            out = stack_svg(&out, h, &row, rh, w.max(rw));
+        }
+    }
+    out
+}

@@ -653,9 +653,10 @@ impl Session {
             }
         }
         let p = &self.primary;
-        match self.slot(1) {
-            Some(q) => compare_svg(&[row(p), row(q)]),
-            None => figure_svg(&p.design, &p.maps, &p.global),
-        }
+        let (doc, rows) = match self.slot(1) {
+            Some(q) => (compare_svg(&[row(p), row(q)]), vec![p, q]),
+            None => (figure_svg(&p.design, &p.maps, &p.global), vec![p]),
+        };
+        forces::with_force_maps(doc, &rows)
     }
 }

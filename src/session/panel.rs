@@ -5,7 +5,98 @@
 use crate::grid::{Grid, MapKind, Maps};
 use crate::render::chart::{MARGINS, MapFrame};
 use crate::render::colormap::Colormap;
+use crate::render::forces::ForceMap;
 use crate::render::heatmap::{fill_rgba, fill_rgba_wcw};
+
+/// One map panel of a row: one of the paper's four, or one of the two force maps (shown when
+/// the design has a `forces` section).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Panel {
+    /// One of the paper's maps.
+    Index(MapKind),
+    /// A force map.
+    Force(ForceMap),
+}
+
+impl Panel {
+    /// The six, in the page's order.
+    pub const ALL: [Panel; 6] = [
+        Panel::Index(MapKind::Dexterity),
+        Panel::Index(MapKind::StiffnessIndex),
+        Panel::Index(MapKind::StiffnessMagnitude),
+        Panel::Index(MapKind::WrenchClosure),
+        Panel::Force(ForceMap::WrenchFeasible),
+        Panel::Force(ForceMap::CapacityMargin),
+    ];
+
+    /// The name of its canvas (`#map-<name>`) and of its file.
+    pub fn name(self) -> &'static str {
+        match self {
+            Panel::Index(k) => k.name(),
+            Panel::Force(f) => f.name(),
+        }
+    }
+
+    /// Whether `maps` have this panel (the force maps only with a force analysis).
+    pub fn shown(self, maps: &Maps) -> bool {
+        match self {
+            Panel::Index(_) => true,
+            Panel::Force(_) => maps.wrench_feasible.len() == maps.grid.poses(),
+        }
+    }
+
+    /// The page's title.
+    pub fn title(self) -> String {
+        match self {
+            Panel::Index(k) => title(k),
+            Panel::Force(f) => f.title().to_string(),
+        }
+    }
+
+    /// The frame (title given, see [`Panel::title`]).
+    pub fn frame<'a>(self, title: &'a str, maps: &'a Maps) -> MapFrame<'a> {
+        match self {
+            Panel::Index(k) => frame(k, title, &maps.grid),
+            Panel::Force(f) => MapFrame {
+                title,
+                ..f.frame(maps)
+            },
+        }
+    }
+
+    /// The RGBA pixels (see [`rgba`]).
+    pub fn rgba(self, maps: &Maps, norm: f64, out: &mut Vec<u8>) {
+        match self {
+            Panel::Index(k) => rgba(k, maps, norm, out),
+            Panel::Force(f) => {
+                out.resize(4 * maps.grid.poses(), 0);
+                f.pixels::<4>(maps, out);
+            }
+        }
+    }
+
+    /// The dashed boundary drawn over it: the WCW's over the dexterity, the WFW's over both
+    /// force maps.
+    pub fn segments<'a>(
+        self,
+        wcw: &'a [[[f64; 2]; 2]],
+        wfw: &'a [[[f64; 2]; 2]],
+    ) -> &'a [[[f64; 2]; 2]] {
+        match self {
+            Panel::Index(MapKind::Dexterity) => wcw,
+            Panel::Force(_) => wfw,
+            Panel::Index(_) => &[],
+        }
+    }
+
+    /// What besides the maps' generation changes its pixels: M's normalisation.
+    pub fn norm_key(self, norm: f64) -> u64 {
+        match self {
+            Panel::Index(MapKind::StiffnessMagnitude) => norm.to_bits(),
+            _ => 0,
+        }
+    }
+}
 
 /// The page's title of a panel: [`MapKind::title`], M with "/ max M" since the page shows M
 /// divided by its largest value.

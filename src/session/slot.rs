@@ -27,6 +27,8 @@ pub struct Slot {
     pub global: GlobalIndices,
     /// The dashed boundary of the wrench-closure workspace.
     pub segments: Vec<[[f64; 2]; 2]>,
+    /// The dashed boundary of the wrench-feasible workspace (empty without forces).
+    pub wfw_segments: Vec<[[f64; 2]; 2]>,
     /// The largest M over the map.
     pub m_max: f64,
     /// Identifies the maps' values (unique within a session), so that a panel refills its
@@ -50,6 +52,7 @@ impl Slot {
             over,
             global: acc.global(over),
             segments: Vec::new(),
+            wfw_segments: Vec::new(),
             m_max: 0.0,
             maps,
             generation,
@@ -70,6 +73,7 @@ impl Slot {
         self.segments =
             crate::render::contour::wcw_boundary(&self.maps.wrench_closure, &self.maps.grid);
         self.m_max = self.maps.max(MapKind::StiffnessMagnitude);
+        self.wfw_segments = crate::render::forces::wfw_boundary(&self.maps);
     }
 
     /// Recomputes for a new design; reuses the map buffers when the grid size is unchanged.

@@ -404,12 +404,12 @@ impl DesignHandle {
     /// Draws one map (`dexterity`, ...) with its frame onto a canvas.
     #[wasm_bindgen(js_name = drawMap)]
     pub fn draw_map(&self, canvas: web_sys::HtmlCanvasElement, kind: &str) -> Result<(), JsValue> {
-        let kind: MapKind = kind.parse()?;
+        let kind = crate::session::panel::Panel::Index(kind.parse::<MapKind>()?);
         let (maps, _) = grid::evaluate(&self.0, &grid::Grid::of(&self.0));
         let mut c = MapCanvas::new(canvas)?;
         c.fit(&maps.grid, None);
-        let segments = crate::render::contour::wcw_boundary(&maps.wrench_closure, &maps.grid);
+        let wcw = crate::render::contour::wcw_boundary(&maps.wrench_closure, &maps.grid);
         let norm = maps.max(MapKind::StiffnessMagnitude);
-        c.draw(kind, &maps, &segments, norm, None, true, 0)
+        c.draw(kind, &maps, kind.segments(&wcw, &[]), norm, None, true, 0)
     }
 }

@@ -5,11 +5,12 @@
 
 use super::js_error;
 use crate::design::Design;
-use crate::grid::{Grid, MapKind, Maps};
+use crate::grid::{Grid, Maps};
 use crate::render::chart::{MapLayout, draw_map_frame, draw_overlay};
 use crate::render::forces::{ForceView, draw_cable_tensions, draw_forces};
 use crate::render::robot::{RobotView, draw_robot};
-use crate::session::{Slot, panel};
+use crate::session::Slot;
+use crate::session::panel::{self, Panel};
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
 use wasm_bindgen::{Clamped, JsCast, JsValue};
@@ -65,7 +66,7 @@ fn size_canvas(c: &Canvas, css_w: f64, css_h: f64, scale: f64) -> bool {
     changed
 }
 
-type FrameKey = (u32, u32, [f64; 2], [f64; 2], MapKind);
+type FrameKey = (u32, u32, [f64; 2], [f64; 2], Panel, u64);
 
 /// One map panel: its canvas, the offscreen canvas of its cells, and what they show.
 pub(crate) struct MapCanvas {
@@ -128,12 +129,12 @@ impl MapCanvas {
         self.layout(grid).to_pose(px, py, grid)
     }
 
-    /// Draws the panel of `kind`; the cells' pixels are refilled only when `generation` or
-    /// `norm` changed, the frame when its key changed or `force_frame`.
+    /// Draws `panel`; the cells' pixels are refilled only when `generation` or `norm`
+    /// changed, the frame when its key changed or `force_frame`.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn draw(
         &mut self,
-        kind: MapKind,
+        kind: Panel,
         maps: &Maps,
         segments: &[[[f64; 2]; 2]],
         norm: f64,
@@ -143,23 +144,21 @@ impl MapCanvas {
     ) -> Result<(), JsValue> {
         let g = &maps.grid;
         let layout = self.layout(g);
-        let key = (self.canvas.width(), self.canvas.height(), g.x, g.y, kind);
+        let title = kind.title();
+        let spec = kind.frame(&title, maps);
+        let (w, h) = (self.canvas.width(), self.canvas.height());
+        let key = (w, h, g.x, g.y, kind, spec.hi.to_bits());
         if force_frame || self.frame != Some(key) {
             let root = backend(&self.canvas)?.into_drawing_area();
-            let title = panel::title(kind);
-            draw_map_frame(&root, &layout, &panel::frame(kind, &title, g)).map_err(draw_error)?;
+            draw_map_frame(&root, &layout, &spec).map_err(draw_error)?;
             root.present().map_err(draw_error)?;
             self.frame = Some(key);
         }
         let (nx, ny) = (g.nx as u32, g.ny as u32);
-        let norm_key = if kind == MapKind::StiffnessMagnitude {
-            norm.to_bits()
-        } else {
-            0
-        };
+        let norm_key = kind.norm_key(norm);
         let resized = self.image.width() != nx || self.image.height() != ny;
         if self.pixels != Some((generation, norm_key)) || resized {
-            panel::rgba(kind, maps, norm, &mut self.rgba);
+            kind.rgba(maps, norm, &mut self.rgba);
             if resized {
                 self.image.set_width(nx);
                 self.image.set_height(ny);
@@ -175,30 +174,25 @@ impl MapCanvas {
         let (x, y, w, h) = (f64::from(x), f64::from(y), f64::from(w), f64::from(h));
         (self.ctx).draw_image_with_html_canvas_element_and_dw_and_dh(&self.image, x, y, w, h)?;
         let root = backend(&self.canvas)?.into_drawing_area();
-        let segs = if kind == MapKind::Dexterity {
-            segments
-        } else {
-            &[]
-        };
-        draw_overlay(&root, &layout, g, segs, pose).map_err(draw_error)?;
+        draw_overlay(&root, &layout, g, segments, pose).map_err(draw_error)?;
         root.present().map_err(draw_error)
     }
 }
 
-/// One row of four panels.
+/// One row of panels, [`Panel::ALL`].
 pub(crate) struct MapRow(pub(crate) Vec<MapCanvas>);
 
 impl MapRow {
-    /// The panels `#<prefix><kind>` of the page.
+    /// The panels `#<prefix><name>` of the page.
     pub(crate) fn by_prefix(prefix: &str) -> Result<MapRow, JsValue> {
-        let ids = MapKind::ALL.map(|k| format!("{prefix}{}", k.name()));
+        let ids = Panel::ALL.map(|k| format!("{prefix}{}", k.name()));
         ids.iter()
             .map(|id| MapCanvas::by_id(id))
             .collect::<Result<_, _>>()
             .map(MapRow)
     }
 
-    /// Draws a slot's four maps.
+    /// Draws a slot's maps (the force maps only when it has them).
     pub(crate) fn draw(
         &mut self,
         s: &Slot,
@@ -207,8 +201,11 @@ impl MapRow {
         frames: bool,
     ) -> Result<(), JsValue> {
         for (k, c) in self.0.iter_mut().enumerate() {
-            let (segs, g) = (&s.segments, s.generation);
-            c.draw(MapKind::ALL[k], &s.maps, segs, norm, Some(pose), frames, g)?;
+            let p = Panel::ALL[k];
+            if p.shown(&s.maps) {
+                let segs = p.segments(&s.segments, &s.wfw_segments);
+                c.draw(p, &s.maps, segs, norm, Some(pose), frames, s.generation)?;
+            }
         }
         Ok(())
     }
