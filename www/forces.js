@@ -107,10 +107,17 @@ function sync() {
   const on = app().hasForces;
   const was = document.body.classList.contains("forces");
   document.body.classList.toggle("forces", on);
-  if (was !== on) window.cdprPage.layout(); // the maps' grid and the forces box changed
+  // the maps' grid and the forces box changed: size the canvases again (at start-up, once
+  // the page is ready)
+  if (was !== on) {
+    if (window.cdprPage) window.cdprPage.layout();
+    else pendingLayout = true;
+  }
   const text = $("forces-text");
   if (text) text.textContent = on ? app().forcesText() : "";
 }
+
+let pendingLayout = false;
 
 function wire() {
   const box = $("forces-panel");
@@ -137,5 +144,6 @@ if (window.cdprReady) {
     wire();
     render();
     sync();
+    if (pendingLayout) window.cdprPage.layout();
   }, { once: true });
 }
