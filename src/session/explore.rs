@@ -376,3 +376,97 @@ impl Sample {
         per * count as f64 / workers.max(1) as f64 / 1e3
     }
 }
+
+/// A candidate number sent by a front end (a whole number of the enumeration's range).
+pub fn candidate_index(v: f64, what: &str) -> Result<u64> {
+    let ok = v.is_finite() && v >= 0.0 && v <= explore::MAX_CANDIDATES as f64 && v.fract() == 0.0;
+    ok.then_some(v as u64)
+        .ok_or_else(|| Error::Usage(format!("explore: {what} {v} is not a candidate number")))
+}
+
+/// A run's size before it starts: the candidates, a timed sample, the estimated seconds.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Estimate {
+    /// Candidates of the enumeration.
+    pub count: u64,
+    /// The timed sample.
+    #[serde(flatten)]
+    pub sample: Sample,
+    /// Estimated seconds of the whole run.
+    pub seconds: f64,
+}
+
+/// The scatter plot's axes and size: `{x, y, width, height, scale}` (CSS px, device pixels
+/// per CSS px).
+#[derive(Debug, Clone, Deserialize)]
+pub struct PlotSpec {
+    /// The index on x (gdi, gsi, ...).
+    pub x: String,
+    /// The index on y.
+    pub y: String,
+    /// CSS px.
+    pub width: f64,
+    /// CSS px.
+    pub height: f64,
+    /// Device pixels per CSS px.
+    pub scale: f64,
+}
+
+impl PlotSpec {
+    /// The device pixels (each side 100 to 4000 CSS px) and the scale (1 to 3; 1 when bad).
+    pub fn device(&self) -> (u32, u32, f64) {
+        let scale = if self.scale.is_finite() && self.scale > 0.0 {
+            self.scale.min(3.0)
+        } else {
+            1.0
+        };
+        let px = |v: f64| (v.clamp(100.0, 4000.0) * scale).round() as u32;
+        (px(self.width), px(self.height), scale)
+    }
+}
+
+impl ExploreRun {
+    /// Times a sample of the run for about `budget_ms` on `clock` and estimates the whole
+    /// run on `workers` workers.
+    pub fn estimate(
+        &self,
+        clock: super::Clock,
+        budget_ms: f64,
+        workers: usize,
+    ) -> Result<Estimate> {
+        let sample = Sample::measure(&self.explorer()?, clock, budget_ms);
+        let count = self.count();
+        Ok(Estimate {
+            count,
+            sample,
+            seconds: sample.estimate_seconds(count, workers),
+        })
+    }
+
+    /// Draws the last selection on `root` (of [`PlotSpec::device`]'s size) with the axes of
+    /// `spec`: the Pareto front joined, the named candidates ringed. Returns the layout (for
+    /// [`ExploreRun::pick`]) and the size of the front.
+    pub fn draw_scatter<DB: plotters::prelude::DrawingBackend>(
+        &mut self,
+        root: &plotters::prelude::DrawingArea<DB, crate::render::Shift>,
+        spec: &PlotSpec,
+    ) -> Result<(ScatterLayout, usize)> {
+        let (xi, yi) = (parse_index(&spec.x)?, parse_index(&spec.y)?);
+        let (w, h, scale) = spec.device();
+        let plot = self.plot((xi, yi));
+        let layout = ScatterLayout::new(w, h, scale, plot.points);
+        let (p, f, l) = (plot.points, &plot.front, &plot.labels);
+        crate::render::scatter::draw_scatter_in(
+            root,
+            &layout,
+            p,
+            f,
+            l,
+            axis_label(xi),
+            axis_label(yi),
+        )
+        .and_then(|_| root.present())
+        .map_err(|e| Error::Usage(format!("drawing failed: {e:?}")))?;
+        Ok((layout, plot.front.len()))
+    }
+}

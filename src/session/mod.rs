@@ -22,7 +22,8 @@ mod slot;
 
 pub use edit::{CableEdit, Edit, WorkspaceEdit, num};
 pub use explore::{
-    ExploreRun, Named, Plot, Row, RunSpec, Sample, Selection, axis_label, options, parse_index,
+    Estimate, ExploreRun, Named, Plot, PlotSpec, Row, RunSpec, Sample, Selection, axis_label,
+    candidate_index, options, parse_index,
 };
 pub use forces::ForcesEdit;
 pub use history::History;
@@ -76,6 +77,53 @@ impl From<&Error> for Problem {
             actuator: e.actuator(),
         }
     }
+}
+
+/// What a front end attaches to an error as data: the field path ("" when none), the cable
+/// and actuator it names (from 0) and every problem.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ErrorData {
+    /// Design-file path of the field, "" when none.
+    pub field: String,
+    /// The cable named.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cable: Option<usize>,
+    /// The actuator named.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub actuator: Option<usize>,
+    /// Every problem.
+    pub problems: Vec<Problem>,
+}
+
+impl ErrorData {
+    /// The data of `e`.
+    pub fn of(e: &Error) -> ErrorData {
+        ErrorData {
+            field: e.field_name().unwrap_or("").to_string(),
+            cable: e.cable(),
+            actuator: e.actuator(),
+            problems: e.problems().iter().map(Problem::from).collect(),
+        }
+    }
+}
+
+/// `{id, name}` of a preset, for a front end's list.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PresetName {
+    /// Its id.
+    pub id: &'static str,
+    /// The design's name.
+    pub name: String,
+}
+
+/// Every preset's id and name, the paper's first.
+pub fn preset_names() -> Vec<PresetName> {
+    let list = presets::all().into_iter();
+    list.map(|p| PresetName {
+        id: p.id,
+        name: p.design.name,
+    })
+    .collect()
 }
 
 /// Milliseconds since the first call (`Instant`; 0 on wasm, where the page passes its own).

@@ -6,25 +6,18 @@
 //! - [`ExploreResults`] (the panel, `www/explore.js`): an [`ExploreRun`]; counts and times a
 //!   run before it starts, filters and ranks the candidates, draws the scatter plot.
 
-use super::view::{backend, draw_error};
+use super::view::backend;
 use super::{js_error, now, to_js};
-use crate::explore::{self, Candidate, Explorer};
-use crate::render::scatter::{ScatterLayout, draw_scatter_in};
-use crate::session::{ExploreRun, RunSpec, Sample, Selection, axis_label, parse_index};
+use crate::explore::{Candidate, Explorer};
+use crate::render::scatter::ScatterLayout;
+use crate::session::{ExploreRun, PlotSpec, RunSpec, Selection, candidate_index};
 use plotters::prelude::*;
-use serde::Serialize;
 use serde::de::DeserializeOwned;
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
 fn from_js<T: DeserializeOwned>(v: JsValue, what: &str) -> Result<T, JsValue> {
     serde_wasm_bindgen::from_value(v).map_err(|e| js_error(&format!("explore: {what}: {e}")))
-}
-
-fn index_arg(v: f64, what: &str) -> Result<u64, JsValue> {
-    let ok = v.is_finite() && v >= 0.0 && v <= explore::MAX_CANDIDATES as f64 && v.fract() == 0.0;
-    ok.then_some(v as u64)
-        .ok_or_else(|| js_error(&format!("explore: {what} {v} is not a candidate number")))
 }
 
 /// The explorer of one design (worker side).
@@ -46,7 +39,10 @@ impl ExplorerHandle {
     /// Evaluates candidates `start..end` (clipped): JSON `[{index, transmission, global}]`.
     #[wasm_bindgen(js_name = evaluateRange)]
     pub fn evaluate_range(&self, start: f64, end: f64) -> Result<String, JsValue> {
-        let (s, e) = (index_arg(start, "start")?, index_arg(end, "end")?);
+        let (s, e) = (
+            candidate_index(start, "start")?,
+            candidate_index(end, "end")?,
+        );
         let list = self.0.evaluate_range(s..e);
         serde_json::to_string(&list).map_err(|e| js_error(&format!("internal: {e}")))
     }
@@ -58,26 +54,6 @@ pub struct ExploreResults {
     run: ExploreRun,
     /// The layout of the last scatter plot.
     layout: Option<ScatterLayout>,
-}
-
-/// A run's size before it starts.
-#[derive(Serialize)]
-struct Estimate {
-    count: u64,
-    #[serde(flatten)]
-    sample: Sample,
-    seconds: f64,
-}
-
-/// The scatter plot's axes and size: `{x, y, width, height, scale}` (CSS px, device pixels
-/// per CSS px).
-#[derive(serde::Deserialize)]
-struct PlotSpec {
-    x: String,
-    y: String,
-    width: f64,
-    height: f64,
-    scale: f64,
 }
 
 #[wasm_bindgen]
@@ -95,16 +71,7 @@ impl ExploreResults {
     /// `{count, candidates, ms, seconds}`: candidates timed here for about `budget_ms`, and
     /// the seconds the whole run would take on `workers` workers at that rate.
     pub fn estimate(&self, budget_ms: f64, workers: usize) -> Result<JsValue, JsValue> {
-        let sample = Sample::measure(&self.run.explorer()?, now, budget_ms);
-        let (count, seconds) = (
-            self.run.count(),
-            sample.estimate_seconds(self.run.count(), workers),
-        );
-        to_js(&Estimate {
-            count,
-            sample,
-            seconds,
-        })
+        to_js(&self.run.estimate(now, budget_ms, workers)?)
     }
     /// Candidates received so far.
     pub fn received(&self) -> usize {
@@ -140,35 +107,15 @@ impl ExploreResults {
         spec: JsValue,
     ) -> Result<usize, JsValue> {
         let p: PlotSpec = from_js(spec, "the plot")?;
-        let (xi, yi) = (parse_index(&p.x)?, parse_index(&p.y)?);
-        let scale = if p.scale.is_finite() && p.scale > 0.0 {
-            p.scale.min(3.0)
-        } else {
-            1.0
-        };
-        let px = |v: f64| (v.clamp(100.0, 4000.0) * scale).round() as u32;
-        let (w, h) = (px(p.width), px(p.height));
+        let (w, h, _) = p.device();
         if canvas.width() != w || canvas.height() != h {
             canvas.set_width(w);
             canvas.set_height(h);
         }
-        let plot = self.run.plot((xi, yi));
-        let layout = ScatterLayout::new(w, h, scale, plot.points);
         let root = backend(canvas)?.into_drawing_area();
-        let (xl, yl) = (axis_label(xi), axis_label(yi));
-        draw_scatter_in(
-            &root,
-            &layout,
-            plot.points,
-            &plot.front,
-            &plot.labels,
-            xl,
-            yl,
-        )
-        .map_err(draw_error)?;
-        root.present().map_err(draw_error)?;
+        let (layout, front) = self.run.draw_scatter(&root, &p)?;
         self.layout = Some(layout);
-        Ok(plot.front.len())
+        Ok(front)
     }
     /// The candidate index under device pixel (px, py) of the last plot, within 8 CSS px.
     pub fn pick(&self, px: f64, py: f64) -> Option<f64> {
@@ -177,6 +124,9 @@ impl ExploreResults {
     /// The design file of candidate `index`, on the grid of the design the run started from.
     #[wasm_bindgen(js_name = designJson)]
     pub fn design_json(&self, index: f64) -> Result<String, JsValue> {
-        Ok(self.run.design(index_arg(index, "candidate")?)?.to_json())
+        Ok(self
+            .run
+            .design(candidate_index(index, "candidate")?)?
+            .to_json())
     }
 }

@@ -18,7 +18,7 @@ use crate::grid::{self, AverageOver, MapKind};
 use crate::link::Embed;
 use crate::presets;
 use crate::robot::Robot;
-use crate::session::{Problem, Redraw, Session};
+use crate::session::{ErrorData, Problem, Redraw, Session};
 use serde::Serialize;
 use view::{MapCanvas, MapRow, RobotCanvas};
 use wasm_bindgen::prelude::*;
@@ -38,20 +38,13 @@ pub(crate) fn js_error(message: &str) -> JsValue {
     error_value(&Error::Usage(message.into()))
 }
 
-/// The core's error as a JS `Error` carrying its data.
+/// The core's error as a JS `Error` carrying its data ([`ErrorData`]).
 fn error_value(e: &Error) -> JsValue {
-    let v: JsValue = js_sys::Error::new(&e.to_string()).into();
-    set(&v, "field", &e.field_name().unwrap_or("").into());
-    for (key, i) in [("cable", e.cable()), ("actuator", e.actuator())] {
-        if let Some(i) = i {
-            set(&v, key, &(i as f64).into());
-        }
+    let v = js_sys::Error::new(&e.to_string());
+    if let Ok(data) = to_js(&ErrorData::of(e)) {
+        js_sys::Object::assign(&v, &data.into());
     }
-    let problems: Vec<Problem> = e.problems().iter().map(Problem::from).collect();
-    if let Ok(p) = to_js(&problems) {
-        set(&v, "problems", &p);
-    }
-    v
+    v.into()
 }
 
 impl From<Error> for JsValue {
@@ -73,16 +66,7 @@ fn now() -> f64 {
 /// `{id, name}` of every preset, the paper's first.
 #[wasm_bindgen]
 pub fn presets() -> Result<JsValue, JsValue> {
-    #[derive(Serialize)]
-    struct P {
-        id: &'static str,
-        name: String,
-    }
-    let list = presets::all().into_iter().map(|p| P {
-        id: p.id,
-        name: p.design.name,
-    });
-    to_js(&list.collect::<Vec<_>>())
+    to_js(&crate::session::preset_names())
 }
 
 /// The colour of actuator i as "#rrggbb" (the robot view's and the C editor's).

@@ -224,7 +224,6 @@ impl MapRow {
 /// The robot view canvas.
 pub(crate) struct RobotCanvas {
     canvas: Canvas,
-    ctx: Ctx,
     view: Option<RobotView>,
     /// Keeps the current transform while an anchor is dragged.
     pub(crate) frozen: bool,
@@ -234,10 +233,9 @@ pub(crate) struct RobotCanvas {
 impl RobotCanvas {
     pub(crate) fn by_id(id: &str) -> Result<RobotCanvas, JsValue> {
         let canvas = canvas_by_id(id)?;
-        let (ctx, view, frozen, scale) = (context(&canvas)?, None, false, 1.0);
+        let (view, frozen, scale) = (None, false, 1.0);
         Ok(RobotCanvas {
             canvas,
-            ctx,
             view,
             frozen,
             scale,
@@ -292,19 +290,14 @@ impl RobotCanvas {
         if let Some(v) = forces {
             draw_cable_tensions(&root, view, d, pose, v).map_err(draw_error)?;
         }
-        root.present().map_err(draw_error)?;
         if let Some(c) = picked.and_then(|j| d.cables.get(j)) {
+            let (r, w) = ((12.0 * self.scale) as i32, (2.0 * self.scale) as u32);
+            let ring = RGBColor(0xd6, 0x27, 0x28).stroke_width(w.max(1));
             let (x, y) = view.to_px(c.base[0], c.base[1]);
-            let ctx = &self.ctx;
-            ctx.save();
-            ctx.set_line_width(2.0 * self.scale);
-            ctx.set_stroke_style_str("#d62728");
-            ctx.begin_path();
-            ctx.arc(x, y, 12.0 * self.scale, 0.0, std::f64::consts::TAU)?;
-            ctx.stroke();
-            ctx.restore();
+            let at = (x.round() as i32, y.round() as i32);
+            root.draw(&Circle::new(at, r, ring)).map_err(draw_error)?;
         }
-        Ok(())
+        root.present().map_err(draw_error)
     }
 }
 
