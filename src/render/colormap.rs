@@ -124,9 +124,11 @@ mod tests {
         let [r1, _, b1] = lut[255];
         assert!(r0 > 100 && r0 > 2 * b0, "{:?}", lut[0]);
         assert!(b1 > 50 && b1 > 2 * r1, "{:?}", lut[255]);
-        // the middle is a near-white (RdBu's centre is #f7f7f7)
+        // the middle is a near-white grey: RdBu's centre is #f7f7f7, and entry 128 (t = 0.502,
+        // where 0 falls after rounding) lies a step towards the blue end, a few levels off it
         let mid = Colormap::Diverging.rgb(diverging_t(0.0, 3.0));
-        assert!(mid.iter().all(|&c| c >= 240), "{mid:?}");
+        let (lo, hi) = (mid.iter().min().unwrap(), mid.iter().max().unwrap());
+        assert!(*lo >= 230 && hi - lo <= 8, "{mid:?}");
         assert_eq!(diverging_t(-3.0, 3.0), 0.0);
         assert_eq!(diverging_t(3.0, 3.0), 1.0);
     }
