@@ -222,18 +222,23 @@ test('performance (printed, not asserted): six maps at 256 x 256 recomputed and 
     await page.press(id, 'Enter');
   }
   await settle(page);
+  await page.$eval('#robot', (e) => e.scrollIntoView({ block: 'center' }));
+  await settle(page);
   const box = await (await page.$('#robot')).boundingBox();
   const a = await page.evaluate(() => window.cdprApp.anchorPx(4));
   const [x0, y0] = [box.x + a[0], box.y + a[1]];
   const frames = [];
   await page.mouse.move(x0, y0);
   await page.mouse.down();
+  assert.equal(await page.evaluate(() => window.cdprApp.selected), 4, 'the drag grabbed anchor 5');
+  const before = await page.evaluate(() => window.cdprApp.designJson());
   for (let k = 1; k <= 30; k++) {
     await page.mouse.move(x0 - k, y0 + k / 2);
     await settle(page);
     frames.push(await page.evaluate(() => window.cdprLastFrameMs));
   }
   await page.mouse.up();
+  assert.notEqual(await page.evaluate(() => window.cdprApp.designJson()), before, 'the drag moved the anchor');
   log(
     `PERF payload, six maps 256x256 drag, recompute+redraw (cdprLastFrameMs) over ${frames.length} moves: ` +
       `median ${median(frames).toFixed(1)} ms, p90 ${percentile(frames, 0.9).toFixed(1)} ms (one 60 Hz frame: 16.7 ms)`,
