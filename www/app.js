@@ -69,6 +69,7 @@ function renderEditors() {
   setValue($("ws-ny"), w.ny);
   setValue($("ws-phi"), w.phi_deg);
   $("ws-phi-value").textContent = phiText(w.phi_deg);
+  window.dispatchEvent(new Event("cdpr-editors")); // the Forces panel (forces.js)
 }
 
 function phiText(t) {
@@ -228,7 +229,7 @@ function describeField(f) {
   }
   if ((m = /^axial_stiffness\[(\d+)\]$/.exec(f))) return `E S of actuator ${+m[1] + 1}`;
   if ((m = /^transmission\[(\d+)\]$/.exec(f))) return `row ${+m[1] + 1} of C`;
-  if (f.startsWith("workspace")) return "";
+  if (f.startsWith("workspace") || f.startsWith("forces")) return "";
   if (f === "cables" || f === "transmission" || f === "axial_stiffness" || f === "name") return "";
   return f;
 }
@@ -259,7 +260,7 @@ function refresh() {
   const comparing = app.comparing;
   document.body.classList.toggle("comparing", comparing);
   $("compare").checked = comparing;
-  for (const k of ["gdi", "gsi", "gsm", "wcw"]) {
+  for (const k of ["gdi", "gsi", "gsm", "wcw", "wfw", "capacity"]) {
     $("g-" + k).textContent = s.global[k];
     $("g2-" + k).textContent = s.partner ? s.partner[k] : "";
     $("gr-" + k).textContent = s.ratio ? s.ratio[k] : "";
@@ -365,9 +366,14 @@ function fileStem() {
   return n.slice(0, 60) || "design";
 }
 
+// The maps shown: the paper's four, and the two force maps with a forces section.
+function shownMaps() {
+  return app.hasForces ? [...MAPS, "wrench_feasible", "capacity_margin"] : MAPS;
+}
+
 function mapCanvases() {
-  const rows = [MAPS.map((m) => $("map-" + m))];
-  if (app.comparing) rows.push(MAPS.map((m) => $("map2-" + m)));
+  const rows = [shownMaps().map((m) => $("map-" + m))];
+  if (app.comparing) rows.push(shownMaps().map((m) => $("map2-" + m)));
   return rows;
 }
 
@@ -375,7 +381,7 @@ function figureCanvas() {
   const rows = mapCanvases();
   const w = rows[0][0].width;
   const h = rows[0][0].height;
-  const out = el("canvas", { width: w * 4, height: h * rows.length });
+  const out = el("canvas", { width: w * rows[0].length, height: h * rows.length });
   const ctx = out.getContext("2d");
   ctx.fillStyle = "#fff";
   ctx.fillRect(0, 0, out.width, out.height);
@@ -590,7 +596,7 @@ function wire() {
   });
   $("export-maps-png").addEventListener("click", () => {
     mapCanvases().forEach((row, r) => row.forEach((c, i) => {
-      c.toBlob((b) => b && download(`${fileStem()}${r ? "-compare" : ""}-${MAPS[i]}.png`, b), "image/png");
+      c.toBlob((b) => b && download(`${fileStem()}${r ? "-compare" : ""}-${shownMaps()[i]}.png`, b), "image/png");
     }));
     closeMenu();
   });
@@ -803,6 +809,9 @@ async function boot() {
       return act(() => app.setPartnerJson(text), { layout: true });
     },
     actuatorColour: (i) => cdpr.actuatorColour(i),
+    act: (fn, opts) => act(fn, opts),
+    readOnly: () => readOnly,
+    layout: () => relayout(),
   };
   window.cdprReady = true;
   window.dispatchEvent(new CustomEvent("cdpr-ready"));

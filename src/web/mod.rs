@@ -18,7 +18,7 @@ use crate::grid::{self, AverageOver, MapKind};
 use crate::link::Embed;
 use crate::presets;
 use crate::robot::Robot;
-use crate::session::{Problem, Redraw, Session};
+use crate::session::{ErrorData, Problem, Redraw, Session};
 use serde::Serialize;
 use view::{MapCanvas, MapRow, RobotCanvas};
 use wasm_bindgen::prelude::*;
@@ -38,20 +38,13 @@ pub(crate) fn js_error(message: &str) -> JsValue {
     error_value(&Error::Usage(message.into()))
 }
 
-/// The core's error as a JS `Error` carrying its data.
+/// The core's error as a JS `Error` carrying its data ([`ErrorData`]).
 fn error_value(e: &Error) -> JsValue {
-    let v: JsValue = js_sys::Error::new(&e.to_string()).into();
-    set(&v, "field", &e.field_name().unwrap_or("").into());
-    for (key, i) in [("cable", e.cable()), ("actuator", e.actuator())] {
-        if let Some(i) = i {
-            set(&v, key, &(i as f64).into());
-        }
+    let v = js_sys::Error::new(&e.to_string());
+    if let Ok(data) = to_js(&ErrorData::of(e)) {
+        js_sys::Object::assign(&v, &data.into());
     }
-    let problems: Vec<Problem> = e.problems().iter().map(Problem::from).collect();
-    if let Ok(p) = to_js(&problems) {
-        set(&v, "problems", &p);
-    }
-    v
+    v.into()
 }
 
 impl From<Error> for JsValue {
@@ -73,16 +66,7 @@ fn now() -> f64 {
 /// `{id, name}` of every preset, the paper's first.
 #[wasm_bindgen]
 pub fn presets() -> Result<JsValue, JsValue> {
-    #[derive(Serialize)]
-    struct P {
-        id: &'static str,
-        name: String,
-    }
-    let list = presets::all().into_iter().map(|p| P {
-        id: p.id,
-        name: p.design.name,
-    });
-    to_js(&list.collect::<Vec<_>>())
+    to_js(&crate::session::preset_names())
 }
 
 /// The colour of actuator i as "#rrggbb" (the robot view's and the C editor's).
@@ -149,7 +133,9 @@ impl App {
 
     fn draw_robot(&mut self) -> Result<(), JsValue> {
         let ((x, y), phi) = (self.s.pose(), self.s.design().workspace.phi);
-        (self.robot).draw(self.s.design(), (x, y, phi), self.s.selected())
+        let f = self.s.forces_at_pose();
+        (self.robot).draw(self.s.design(), (x, y, phi), self.s.selected(), f.as_ref())?;
+        f.map_or(Ok(()), |v| view::draw_forces_canvas(&v))
     }
 
     /// Redraws the robot view and the maps (frames only where their key changed, or all when
@@ -251,6 +237,8 @@ forward! {
     redo fn redo() -> bool;
     /// Restores a state of `saveState` (an invalid edit is restored as typed, and throws).
     restoreState fn restore_state(text: &str) -> ();
+    /// Switches the design's forces section on or off.
+    setForces fn set_forces(on: bool) -> ();
 }
 
 reads! {
@@ -303,6 +291,10 @@ reads! {
     }
     /// The inspector's text at the pose.
     [js_name = inspect] fn inspect(self) -> String { self.s.inspect() }
+    /// The forces at the pose as text ("" without a forces section).
+    [js_name = forcesText] fn forces_text(self) -> String { self.s.forces_text() }
+    /// Whether the design has a forces section.
+    [getter, js_name = hasForces] fn has_forces(self) -> bool { self.s.has_forces() }
     /// The figure as SVG (both designs in compare mode).
     [js_name = figureSvg] fn figure_svg(self) -> String { self.s.figure_svg() }
     /// The edited design's maps as CSV.
@@ -396,12 +388,12 @@ impl DesignHandle {
     /// Draws one map (`dexterity`, ...) with its frame onto a canvas.
     #[wasm_bindgen(js_name = drawMap)]
     pub fn draw_map(&self, canvas: web_sys::HtmlCanvasElement, kind: &str) -> Result<(), JsValue> {
-        let kind: MapKind = kind.parse()?;
+        let kind = crate::session::panel::Panel::Index(kind.parse::<MapKind>()?);
         let (maps, _) = grid::evaluate(&self.0, &grid::Grid::of(&self.0));
         let mut c = MapCanvas::new(canvas)?;
         c.fit(&maps.grid, None);
-        let segments = crate::render::contour::wcw_boundary(&maps.wrench_closure, &maps.grid);
+        let wcw = crate::render::contour::wcw_boundary(&maps.wrench_closure, &maps.grid);
         let norm = maps.max(MapKind::StiffnessMagnitude);
-        c.draw(kind, &maps, &segments, norm, None, true, 0)
+        c.draw(kind, &maps, kind.segments(&wcw, &[]), norm, None, true, 0)
     }
 }
