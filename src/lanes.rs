@@ -109,7 +109,7 @@ impl Real {
         std::array::from_fn(|p| self.0[p] as f32)
     }
 
-    /// `f` applied to each lane, one by one (for what has no SIMD instruction: acos, sin).
+    /// `f` applied to each lane, one by one (what the compiler vectorises if it can).
     #[inline(always)]
     pub fn map(self, f: impl Fn(f64) -> f64) -> Real {
         map(self, f)
@@ -324,10 +324,6 @@ pub trait Float:
     fn select(m: Self::Mask, yes: Self, no: Self) -> Self;
     /// [`f64::clamp`] to [lo, hi].
     fn clamp(self, lo: f64, hi: f64) -> Self;
-    /// [`f64::acos`] (lane by lane, libm's).
-    fn acos(self) -> Self;
-    /// [`f64::sin_cos`] (lane by lane, libm's).
-    fn sin_cos(self) -> (Self, Self);
 }
 
 impl Float for f64 {
@@ -376,14 +372,6 @@ impl Float for f64 {
     fn clamp(self, lo: f64, hi: f64) -> f64 {
         f64::clamp(self, lo, hi)
     }
-    #[inline(always)]
-    fn acos(self) -> f64 {
-        f64::acos(self)
-    }
-    #[inline(always)]
-    fn sin_cos(self) -> (f64, f64) {
-        f64::sin_cos(self)
-    }
 }
 
 impl Float for Real {
@@ -431,18 +419,6 @@ impl Float for Real {
     #[inline(always)]
     fn clamp(self, lo: f64, hi: f64) -> Real {
         map(self, |a| a.clamp(lo, hi))
-    }
-    #[inline(always)]
-    fn acos(self) -> Real {
-        map(self, f64::acos)
-    }
-    #[inline(always)]
-    fn sin_cos(self) -> (Real, Real) {
-        let (mut s, mut c) = (Real::ZERO, Real::ZERO);
-        for ((s, c), v) in s.0.iter_mut().zip(c.0.iter_mut()).zip(self.0) {
-            (*s, *c) = v.sin_cos();
-        }
-        (s, c)
     }
 }
 

@@ -147,31 +147,90 @@ pub fn eig2(a: f64, b: f64, c: f64) -> (f64, f64) {
 
 /// Eigenvalues (min, max) of the symmetric 3 x 3 matrix [[a, d, e], [d, b, f], [e, f, c]]
 /// in closed form (the trigonometric solution of the characteristic cubic): with
-/// q = tr/3, p = sqrt(|A - qI|_F^2 / 6) and r = det((A - qI)/p)/2, the eigenvalues are
-/// q + 2p cos(acos(r)/3 + 2 pi j/3), j = 0, 1, 2. Their absolute error is a few ulps of the
-/// largest; `(q, q)` when all three are equal, NaN for NaN input.
+/// q = tr/3, p = sqrt(|A - qI|_F^2 / 6) and r = det((A - qI)/p)/2, the eigenvalues of
+/// (A - qI)/p are the roots of beta^3 - 3 beta = 2r, 2 cos(acos(r)/3 + 2 pi j/3), j = 0, 1, 2,
+/// of which [`cubic_extreme_roots`] gives the largest and the smallest without trigonometric
+/// functions. Their absolute error is a few ulps of the largest; `(q, q)` when all three are
+/// equal, NaN for NaN input.
 pub fn eig3(a: f64, b: f64, c: f64, d: f64, e: f64, f: f64) -> (f64, f64) {
     eig3_of(a, b, c, d, e, f)
 }
 
-/// [`eig3`] for one pose or [`LANES`](crate::lanes::LANES), without branches.
+/// [`eig3`] for one pose or [`LANES`](crate::lanes::LANES), without branches (three divisions).
 #[inline(always)]
 fn eig3_of<T: Float>(a: T, b: T, c: T, d: T, e: T, f: T) -> (T, T) {
     let q = (a + b + c) / 3.0;
     let (aq, bq, cq) = (a - q, b - q, c - q);
     let p2 = aq * aq + bq * bq + cq * cq + (d * d + e * e + f * f) * 2.0;
-    let p = (p2 / 6.0).sqrt();
-    let (ba, bb, bc, bd, be, bf) = (aq / p, bq / p, cq / p, d / p, e / p, f / p);
+    let p = (p2 * (1.0 / 6.0)).sqrt();
+    let inv = T::splat(1.0) / p;
+    let (ba, bb, bc, bd, be, bf) = (aq * inv, bq * inv, cq * inv, d * inv, e * inv, f * inv);
     let det = ba * (bb * bc - bf * bf) - bd * (bd * bc - bf * be) + be * (bd * bf - bb * be);
-    let angle = (det * 0.5).clamp(-1.0, 1.0).acos() / 3.0;
-    let (sin, cos) = angle.sin_cos();
-    let max = q + p * 2.0 * cos;
-    // 2 cos(angle + 2 pi/3) = -cos(angle) - sqrt(3) sin(angle)
-    let min = q - p * (cos + sin * 3f64.sqrt());
+    let (top, bottom) = cubic_extreme_roots((det * 0.5).clamp(-1.0, 1.0));
+    let (max, min) = (q + p * top, q + p * bottom);
     // all three equal (p2 = 0): q; NaN input: NaN
     let (nan, flat) = (p2.is_nan(), p2.le(T::splat(0.0)));
     let pick = |v: T| T::select(nan, T::splat(f64::NAN), T::select(flat, q, v));
     (pick(min.min(max)), pick(max))
+}
+
+/// Initial guess of [`cubic_extreme_roots`]: u / w as a polynomial in w - 1 on w in [0, 2]
+/// (a degree-5 Chebyshev fit, relative error below 1.6e-6), constant term first.
+const CUBIC_GUESS: [f64; 6] = [
+    0.532089630440001,
+    -0.03727147838295,
+    0.006239184562471266,
+    -0.0013139736762258353,
+    0.00034554484576626576,
+    -8.957391385905344e-05,
+];
+
+/// The largest and the smallest roots of beta^3 - 3 beta = 2r for r in [-1, 1] (NaN for
+/// NaN): 2 cos(acos(r)/3) in [1, 2] and -2 cos(acos(-r)/3) in [-2, -1] (as
+/// 2 cos((acos(r) + 2 pi)/3) = -2 cos((pi - acos(r))/3) and pi - acos(r) = acos(-r)),
+/// without trigonometric functions or branches, for one value or
+/// [`LANES`](crate::lanes::LANES), with one division.
+///
+/// The largest root of beta^3 - 3 beta = 2s is 1 + u, u in [0, 1] the root of
+/// u^2 (3 + u) = t = 2 (1 + s): well conditioned in w = sqrt(t) (u sqrt(3 + u) = w has a
+/// derivative of at least sqrt(3)), and t is exact for s <= -1/2, where the root's own
+/// conditioning in s is poor. A polynomial in w gives u to 1.6e-6 relative, one Halley step
+/// on u^3 + 3u^2 - t (cubic convergence) the rest; s = r and s = -r give the two roots.
+/// Relative error at most 1.4e-16 against the exact roots for the rounded r (libm's
+/// 2 cos(acos(r)/3): 3.3e-16); tests/core.rs compares with libm.
+#[inline(always)]
+pub fn cubic_extreme_roots<T: Float>(r: T) -> (T, T) {
+    let (u1, num1, den1) = halley_parts(r);
+    let (u2, num2, den2) = halley_parts(-r);
+    // num1 / den1 and num2 / den2 with one division
+    let inv = T::splat(1.0) / (den1 * den2);
+    let top = u1 - num1 * den2 * inv + 1.0;
+    let bottom = -(u2 - num2 * den1 * inv + 1.0);
+    (top, bottom)
+}
+
+/// For [`cubic_extreme_roots`] at s: the guess u of the root of u^3 + 3u^2 = 2 (1 + s) and
+/// Halley's step num / den from it (den = 1 and num = u = 0 at s = -1, the root).
+#[inline(always)]
+fn halley_parts<T: Float>(s: T) -> (T, T, T) {
+    let t = (s + 1.0) * 2.0;
+    let w = t.sqrt();
+    let x = w - 1.0;
+    let mut g = T::splat(CUBIC_GUESS[5]);
+    for c in CUBIC_GUESS[..5].iter().rev() {
+        g = g * x + *c;
+    }
+    let u = w * g;
+    // Halley: u - 2 P P' / (2 P'^2 - P P''), P = u^3 + 3u^2 - t
+    let p = u * u * (u + 3.0) - t;
+    let d1 = u * (u * 3.0 + 6.0);
+    let d2 = u * 6.0 + 6.0;
+    let den = d1 * d1 * 2.0 - p * d2;
+    (
+        u,
+        p * d1 * 2.0,
+        T::select(t.le(T::splat(0.0)), T::splat(1.0), den),
+    )
 }
 
 /// (lambda_min clamped at 0, lambda_max) of the symmetric 3 x 3 matrix with upper triangle

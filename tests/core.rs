@@ -272,6 +272,62 @@ fn eig3_matches_nalgebra_symmetric_eigen() {
     assert!(robot::eig3(f64::NAN, 1.0, 1.0, 0.0, 0.0, 0.0).0.is_nan());
 }
 
+/// `cubic_extreme_roots` (eig3's trigonometry-free roots of beta^3 - 3 beta = 2r) against
+/// libm's: the largest 2 cos(acos(r) / 3), the smallest -(cos + sqrt(3) sin)(acos(r) / 3), over 2^20 + 1 evenly spaced r in [-1, 1], the 2 x 20,000
+/// doubles next to each end and r = +-(1 - 2^-k): relative difference at most 1e-15. Both are
+/// in [1, 2], where an ulp is 2.2e-16 absolute; against the exact roots (50-digit decimal
+/// arithmetic on a sample of 20,000 of these r) this function is within 1.4e-16 relative and
+/// libm's composition within 3.3e-16, so their difference stays below about 5e-16; the
+/// maximum found here is printed. The lane form gives the same bits lane by lane.
+#[test]
+fn cubic_extreme_roots_match_libm() {
+    use cdpr::lanes::Real;
+    let mut rs: Vec<f64> = (0..=1 << 20)
+        .map(|i| -1.0 + i as f64 / f64::from(1 << 19))
+        .collect();
+    for k in 0..20000 {
+        let step = f64::EPSILON / 2.0 * k as f64;
+        rs.extend([1.0 - step, -1.0 + step]);
+    }
+    for k in 1..=53 {
+        let v = 1.0 - 2f64.powi(-k);
+        rs.extend([v, -v]);
+    }
+    let (mut worst_max, mut worst_min) = (0.0f64, 0.0f64);
+    for &r in &rs {
+        let angle = r.acos() / 3.0;
+        let (sin, cos) = angle.sin_cos();
+        let (libm_max, libm_min) = (2.0 * cos, -(cos + sin * 3f64.sqrt()));
+        let (ours_max, ours_min) = robot::cubic_extreme_roots(r);
+        let (e_max, e_min) = (
+            (ours_max - libm_max).abs() / libm_max,
+            (ours_min - libm_min).abs() / libm_min.abs(),
+        );
+        assert!(e_max <= 1e-15, "r = {r:e}: {ours_max} vs libm {libm_max}");
+        assert!(e_min <= 1e-15, "r = {r:e}: {ours_min} vs libm {libm_min}");
+        worst_max = worst_max.max(e_max);
+        worst_min = worst_min.max(e_min);
+    }
+    println!(
+        "cubic_extreme_roots vs libm over {} r: largest root {worst_max:.2e}, smallest \
+         {worst_min:.2e} relative",
+        rs.len()
+    );
+    // the ends exactly: r = 1 gives the roots 2, -1, -1; r = -1 gives 1, 1, -2
+    assert_eq!(robot::cubic_extreme_roots(1.0), (2.0, -1.0));
+    assert_eq!(robot::cubic_extreme_roots(-1.0), (1.0, -2.0));
+    let (a, b) = robot::cubic_extreme_roots(f64::NAN);
+    assert!(a.is_nan() && b.is_nan());
+    for chunk in rs.chunks_exact(cdpr::lanes::LANES).step_by(997) {
+        let (top, bottom) = robot::cubic_extreme_roots(Real::from_fn(|p| chunk[p]));
+        for (p, &r) in chunk.iter().enumerate() {
+            let (a, b) = robot::cubic_extreme_roots(r);
+            assert_eq!(top.lane(p).to_bits(), a.to_bits());
+            assert_eq!(bottom.lane(p).to_bits(), b.to_bits());
+        }
+    }
+}
+
 /// A random point-platform design: k cables at random anchors, m actuators with random C
 /// (every row and column non-empty), random E S.
 fn random_point_design(rng: &mut Rng, k: usize, m: usize) -> Design {
