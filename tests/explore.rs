@@ -694,7 +694,7 @@ fn bench_explore_prints_its_figures() {
 
 /// Not a timed test (it asserts nothing about time): a benchmark that prints the explorer's
 /// time on one thread for rigid8p's cables (4 actuators, 64 x 64, 1,701 candidates) and for
-/// fig3a's, in the portable build and the widest this machine runs: wall time (precompute and
+/// fig3a's, and with forces (payload3b, rigid8p-load: the capacity margin per pose), in the portable build and the widest this machine runs: wall time (precompute and
 /// evaluation, best of 3) and CPU time of the thread (over the 3 runs), which a busy machine
 /// disturbs less. Run it with
 /// `cargo test --release --test explore -- --ignored --nocapture explorer_benchmark`.
@@ -712,6 +712,8 @@ fn explorer_benchmark() {
     for (id, d) in [
         ("rigid8p", presets::rigid_parallelogram()),
         ("fig3a", presets::fig3a()),
+        ("payload3b (forces)", presets::payload_3b()),
+        ("rigid8p-load (forces)", presets::rigid_parallelogram_load()),
     ] {
         let d = with_grid(d, 64);
         for kernel in [Kernel::Portable, Kernel::best()] {
@@ -773,4 +775,185 @@ fn assert_explored(code: i32, err: &str, candidates: u64) {
     let first = format!("explore: {candidates} candidates, about ");
     assert!(err.starts_with(&first), "{err}");
     assert!(err.lines().all(|l| l.starts_with("explore: ")), "{err}");
+}
+
+/// The WFW ratio and the mean capacity margin counted pose by pose in grid order from
+/// [`cdpr::forces::pose_margin`] (the per-pose path: the robot's columns and
+/// `ForceSpec::margin_2d` / `margin_3d`): the reference the explorer must match to the bit.
+fn per_pose_forces(d: &Design) -> (f64, Option<f64>) {
+    let robot = Robot::new(d).unwrap();
+    let g = Grid::of(&robot);
+    let (mut feasible, mut sum) = (0usize, 0.0f64);
+    for r in 0..g.ny {
+        for i in 0..g.nx {
+            let margin = cdpr::forces::pose_margin(&robot, g.x_at(i), g.y_at(r), g.phi);
+            if let Some(v) = margin.filter(|&v| v >= 0.0) {
+                feasible += 1;
+                sum += v;
+            }
+        }
+    }
+    let capacity = (feasible > 0).then(|| sum / feasible as f64);
+    (feasible as f64 / g.poses() as f64, capacity)
+}
+
+/// For the force presets (a point platform, payload3b, and a rigid one, rigid8p-load), the
+/// explorer's candidate with the preset's C has the WFW ratio and capacity margin of the
+/// per-pose recount to the bit, and those of the grid (which sums the margins in lanes or by
+/// bands) to rounding: the WFW exactly (a count), the capacity to 1e-12 relative (a mean of at
+/// most 1,024 margins of tens of newtons summed in another order: a few hundred ulps at
+/// most). Both lie strictly inside (0, 1) / above 0, so a wrong count or margin shows. The
+/// indices without forces are those of the design without its `forces` section.
+#[test]
+fn explorer_forces_match_the_grid_and_a_per_pose_recount() {
+    for (d, n) in [
+        (presets::payload_3b(), 32),
+        (presets::rigid_parallelogram_load(), 16),
+    ] {
+        let d = with_grid(d, n);
+        let m = d.transmission.len();
+        let ex = Explorer::new(&d, &Options::new(m)).unwrap();
+        let index = ex
+            .enumeration()
+            .rank(&canonical(&d.transmission).unwrap())
+            .unwrap();
+        let c = ex.evaluate(index).unwrap();
+        let (wfw, capacity) = per_pose_forces(&d);
+        assert!(wfw > 0.1 && wfw < 0.9, "{}: WFW {wfw}", d.name);
+        assert_eq!(c.global.wfw, Some(wfw), "{}", d.name);
+        assert_eq!(c.global.capacity, capacity, "{}", d.name);
+        let g = global_of(&d);
+        assert_eq!(c.global.wfw, g.wfw, "{}", d.name);
+        assert_relative_eq!(
+            c.global.capacity.unwrap(),
+            g.capacity.unwrap(),
+            max_relative = 1e-12
+        );
+        assert!(g.capacity.unwrap() > 1.0);
+        // without forces: no force indices, the others unchanged to the bit
+        let mut bare = d.clone();
+        bare.forces = None;
+        let b = Explorer::new(&bare, &Options::new(m))
+            .unwrap()
+            .evaluate(index)
+            .unwrap();
+        assert_eq!((b.global.wfw, b.global.capacity), (None, None));
+        assert_eq!(
+            (b.global.gdi, b.global.gsi, b.global.gsm, b.global.wcw),
+            (c.global.gdi, c.global.gsi, c.global.gsm, c.global.wcw)
+        );
+    }
+}
+
+/// Every candidate of a small point design with forces, and of a small rigid one, agrees with
+/// the per-pose recount of its own design file to the bit (every kernel build), including the
+/// candidates that leave cables out.
+#[test]
+fn every_candidate_has_the_forces_of_its_design() {
+    use cdpr::lanes::Kernel;
+    let point = with_grid(presets::payload_3b(), 8);
+    let rigid = with_grid(presets::rigid_parallelogram_load(), 6);
+    for (d, m, allow_unused) in [
+        (point.clone(), 3, false),
+        (point, 3, true),
+        (rigid, 4, false),
+    ] {
+        let opts = Options {
+            allow_unused,
+            ..Options::new(m)
+        };
+        let ex = Explorer::new(&d, &opts).unwrap();
+        let step = (ex.count() / 40).max(1);
+        let mut some = 0;
+        for i in (0..ex.count()).step_by(step as usize) {
+            let want = per_pose_forces(&ex.design_of(i).unwrap());
+            for k in Kernel::ALL.into_iter().filter(|k| k.available()) {
+                let Some(c) = ex.evaluate_with_kernel(i, k) else {
+                    continue;
+                };
+                assert_eq!((c.global.wfw, c.global.capacity), (Some(want.0), want.1));
+                some += usize::from(want.1.is_some());
+            }
+        }
+        assert!(some > 0, "{}: no candidate holds the load", d.name);
+    }
+}
+
+/// Tension bounds per actuator belong to the base design's actuators: a list fits only
+/// candidates with as many actuators; a single number fits every m.
+#[test]
+fn explorer_refuses_tension_lists_of_another_length() {
+    let mut d = with_grid(presets::payload_3b(), 4);
+    if let Some(f) = d.forces.as_mut() {
+        f.tension.max = cdpr::design::PerActuator::List(vec![80.0, 70.0, 60.0, 50.0]);
+    }
+    if let Err(e) = Explorer::new(&d, &Options::new(4)) {
+        panic!("{e}");
+    }
+    let e = Explorer::new(&d, &Options::new(3)).unwrap_err();
+    assert_eq!(e.field_name(), Some("forces.tension"), "{e}");
+    let text = e.to_string();
+    assert!(
+        text.contains("tension.max") && text.contains("3 actuators"),
+        "{text}"
+    );
+    assert!(Explorer::new(&with_grid(presets::payload_3b(), 4), &Options::new(3)).is_ok());
+}
+
+/// `cdpr explore --rank capacity` on five of payload3b's cables and three actuators
+/// (S(5, 3) = 25 candidates, 10 x 10): the first candidate is the one of highest mean capacity
+/// margin found by brute force over every assignment of the cables to the actuators, each
+/// evaluated by the grid on its own design file; the list is in decreasing capacity.
+#[test]
+fn command_line_rank_by_capacity_finds_the_brute_force_best() {
+    let mut d = with_grid(presets::payload_3b(), 10);
+    d.cables.truncate(5);
+    d.transmission = vec![vec![1; 5]];
+    let (code, out, err) = cdpr(
+        &[
+            "explore",
+            "-",
+            "--actuators",
+            "3",
+            "--rank",
+            "capacity",
+            "--top",
+            "0",
+        ],
+        &d.to_json(),
+    );
+    assert_explored(code, &err, 25);
+    let list: Vec<Candidate> = serde_json::from_str(&out).unwrap();
+    assert_eq!(list.len(), 25);
+    let cap = |c: &Candidate| c.global.capacity.unwrap_or(f64::NEG_INFINITY);
+    assert!(list.windows(2).all(|w| cap(&w[0]) >= cap(&w[1])));
+    // brute force: every map of 5 cables onto 3 actuators, each actuator used
+    let mut scored: Vec<(f64, Vec<Vec<u8>>)> = Vec::new();
+    for code in 0..3usize.pow(5) {
+        let a: Vec<usize> = (0..5).map(|j| code / 3usize.pow(j) % 3).collect();
+        if (0..3).any(|i| !a.contains(&i)) {
+            continue;
+        }
+        let mut c: Vec<Vec<u8>> = (0..3)
+            .map(|i| a.iter().map(|&v| u8::from(v == i)).collect())
+            .collect();
+        let mut cand = d.clone();
+        cand.transmission = c.clone();
+        let capacity = global_of(&cand).capacity.unwrap_or(f64::NEG_INFINITY);
+        c.sort();
+        scored.push((capacity, c));
+    }
+    scored.sort_by(|x, y| y.0.total_cmp(&x.0));
+    let best = &scored[0];
+    // the best is one candidate (its 3! relabellings) clearly ahead of the next
+    assert!(scored[..6].iter().all(|s| s.1 == best.1));
+    assert!(
+        best.0 > scored[6].0 * (1.0 + 1e-9) && best.0 > 0.0,
+        "{:?}",
+        &scored[..8]
+    );
+    let mut top = list[0].transmission.clone();
+    top.sort();
+    assert_eq!(top, best.1);
+    assert_relative_eq!(cap(&list[0]), best.0, max_relative = 1e-12);
 }

@@ -4,8 +4,11 @@
 
 use super::enumerate::{Enumeration, UNUSED, transmission_of};
 use super::select::{Candidate, Filter, Global, Rank, legs_of, select};
-use crate::design::{AxialStiffness, Design, Platform, limits};
+use crate::design::{AxialStiffness, Design, PerActuator, Platform, limits};
 use crate::error::{Error, Result};
+use crate::forces::{
+    ForceSpec, ForceSums, Required, capacity_margin_2d, capacity_margin_3d, wrench_feasible,
+};
 use crate::grid::{Accumulator, AverageOver, Grid, Sums};
 use crate::lanes::{Kernel, LANES, Mask, Real};
 use crate::robot::{Robot, Scratch};
@@ -115,11 +118,109 @@ pub struct Explorer {
     stiffness: f64,
     /// Per pose, the legs of zero length (bit g).
     zero: Vec<u64>,
+    /// The force analysis of every candidate, for a design with a `forces` section.
+    forces: Option<Forces>,
+}
+
+/// What every candidate's force analysis shares: the tension bounds of its m actuators and
+/// the required wrench box at the grid's orientation (the base design's load and tolerance).
+#[derive(Debug, Clone)]
+struct Forces {
+    tmin: Vec<f64>,
+    tmax: Vec<f64>,
+    req: Required,
+}
+
+impl Forces {
+    /// `None` for a design without forces. The base design's tension bounds are per actuator of
+    /// the base design: a single number holds for every candidate, a list only when its length
+    /// is the candidates' m (then actuator i of a candidate, in canonical row order, gets
+    /// entry i); otherwise an error on `forces.tension`.
+    fn new(base: &Design, m: usize, phi: f64) -> Result<Option<Forces>> {
+        let Some(f) = &base.forces else {
+            return Ok(None);
+        };
+        for (name, b) in [("min", &f.tension.min), ("max", &f.tension.max)] {
+            if let PerActuator::List(v) = b
+                && v.len() != m
+            {
+                return Err(Error::field(
+                    "forces.tension",
+                    format!(
+                        "tension.{name} lists {} per-actuator bounds, but the explorer's \
+                         candidates have {m} actuators: give one number for every actuator \
+                         (or a list of {m})",
+                        v.len()
+                    ),
+                ));
+            }
+        }
+        let Some(spec) = ForceSpec::new(base)? else {
+            return Ok(None);
+        };
+        Ok(Some(Forces {
+            tmin: f.tension.min.values(m),
+            tmax: f.tension.max.values(m),
+            req: spec.required(phi),
+        }))
+    }
+
+    /// Adds the capacity margins of the first `valid` lanes of a point platform's columns to
+    /// `sums`, pose by pose: [`capacity_margin_2d`] on each lane's columns (the bits of
+    /// [`ForceSpec::margin_2d`] at that pose), undefined where a cable has zero length.
+    #[inline(always)]
+    fn add_point(&self, [cx, cy]: [&[Real]; 2], bad: Mask, valid: usize, sums: &mut ForceSums) {
+        let m = cx.len();
+        let mut cols = [[0.0; 2]; limits::MAX_ACTUATORS];
+        for p in 0..valid {
+            let margin = if bad.lane(p) {
+                None
+            } else {
+                for i in 0..m {
+                    cols[i] = [cx[i].lane(p), cy[i].lane(p)];
+                }
+                let (centre, half) = (self.req.centre2(), self.req.half2());
+                capacity_margin_2d(&cols[..m], &self.tmin, &self.tmax, centre, half)
+            };
+            add_margin(sums, margin);
+        }
+    }
+
+    /// As [`Forces::add_point`] for a rigid platform's columns (moment row over L):
+    /// [`capacity_margin_3d`], the bits of [`ForceSpec::margin_3d`] at the grid's phi.
+    #[inline(always)]
+    fn add_rigid(&self, c3: &[[Real; 3]], bad: Mask, valid: usize, sums: &mut ForceSums) {
+        let m = c3.len();
+        let mut cols = [[0.0; 3]; limits::MAX_ACTUATORS];
+        for p in 0..valid {
+            let margin = if bad.lane(p) {
+                None
+            } else {
+                for i in 0..m {
+                    cols[i] = c3[i].map(|v| v.lane(p));
+                }
+                let (centre, half) = (self.req.centre, self.req.half);
+                capacity_margin_3d(&cols[..m], &self.tmin, &self.tmax, centre, half)
+            };
+            add_margin(sums, margin);
+        }
+    }
+}
+
+/// One pose's capacity margin into the sums, as the grid's per-pose path adds it.
+#[inline(always)]
+fn add_margin(s: &mut ForceSums, margin: Option<f64>) {
+    s.poses += 1;
+    if let Some(v) = margin.filter(|_| wrench_feasible(margin)) {
+        s.feasible += 1;
+        s.margin_sum += v;
+    }
 }
 
 impl Explorer {
     /// Validates the design, checks that its E S is the same for every actuator (candidates
-    /// relabel actuators), and precomputes every leg at every pose.
+    /// relabel actuators) and that its tension bounds, if any, fit candidates of m actuators
+    /// (one number, or a list of m), and precomputes every leg at every pose.
     pub fn new(design: &Design, opts: &Options) -> Result<Explorer> {
         design.validate()?;
         let base = base_design(design, opts)?;
@@ -130,10 +231,13 @@ impl Explorer {
         let enumeration = Enumeration::new(base.cable_count(), opts.actuators, opts.allow_unused)?;
         // The whole design (every cable driven by actuator 1): its legs, zero-length threshold
         // and L are those of every candidate that uses every cable.
+        // (Its forces section, if any, is the candidates': per-actuator bounds would not fit.)
         let mut whole = base.clone();
         whole.transmission = vec![vec![1; base.cable_count()]];
+        whole.forces = None;
         let robot = Robot::new(&whole)?;
         let grid = Grid::of(&robot);
+        let forces = Forces::new(&base, opts.actuators, grid.phi)?;
         let legs = robot.legs();
         let poses = grid.poses();
         if poses.saturating_mul(legs) > MAX_TABLE {
@@ -164,7 +268,7 @@ impl Explorer {
         let probes: Vec<Robot> = firsts
             .iter()
             .map(|&j| {
-                let mut d = base.clone();
+                let mut d = whole.clone();
                 d.cables = vec![base.cables[j].clone()];
                 d.transmission = vec![vec![1]];
                 Robot::new(&d)
@@ -210,6 +314,7 @@ impl Explorer {
             lanes,
             stiffness: es,
             zero,
+            forces,
         })
     }
 
@@ -282,21 +387,34 @@ impl Explorer {
             list.sort_by_key(|&(g, _)| g);
         }
         let mut acc = Accumulator::default();
-        if self.per == 3 {
-            kernel.run(
+        let (d, acc_ref) = (&drive, &mut acc);
+        match (self.per == 4, self.forces.is_some()) {
+            (false, false) => kernel.run(
                 #[inline(always)]
-                || self.candidate_lanes::<false>(&drive, used, &mut acc),
-            );
-        } else {
-            kernel.run(
+                || self.candidate_lanes::<false, false>(d, used, acc_ref),
+            ),
+            (false, true) => kernel.run(
                 #[inline(always)]
-                || self.candidate_lanes::<true>(&drive, used, &mut acc),
-            );
+                || self.candidate_lanes::<false, true>(d, used, acc_ref),
+            ),
+            (true, false) => kernel.run(
+                #[inline(always)]
+                || self.candidate_lanes::<true, false>(d, used, acc_ref),
+            ),
+            (true, true) => kernel.run(
+                #[inline(always)]
+                || self.candidate_lanes::<true, true>(d, used, acc_ref),
+            ),
+        }
+        let g = acc.global(self.over);
+        let mut global = Global::from(&g);
+        if let Some(wfw) = g.wfw {
+            global = global.with_forces(wfw, g.capacity);
         }
         Some(Candidate {
             index,
             transmission: transmission_of(&a, m),
-            global: Global::from(&acc.global(self.over)),
+            global,
         })
     }
 
@@ -304,9 +422,10 @@ impl Explorer {
     /// kernel of the platform ([`crate::robot::point_indices_lanes`],
     /// [`crate::robot::rigid_indices_lanes`]: the arithmetic of [`Robot::indices2`] and
     /// [`Robot::indices3`] in the same order, so the same bits); the poses are then summed one
-    /// by one in grid order, as the grid's per-pose path does.
+    /// by one in grid order, as the grid's per-pose path does, and with `FORCES` so are the
+    /// capacity margins of [`Forces`] into `acc.forces`.
     #[inline(always)]
-    fn candidate_lanes<const RIGID: bool>(
+    fn candidate_lanes<const RIGID: bool, const FORCES: bool>(
         &self,
         drive: &[Vec<(usize, f64)>],
         used: u64,
@@ -348,8 +467,16 @@ impl Explorer {
             } else {
                 crate::robot::rigid_indices_lanes(&c3[..m], &lt[..m], &stiffness, bad, &mut scratch)
             };
+            let valid = LANES.min(poses - c * LANES);
+            if let Some(f) = self.forces.as_ref().filter(|_| FORCES) {
+                if RIGID {
+                    f.add_rigid(&c3[..m], bad, valid, &mut acc.forces);
+                } else {
+                    f.add_point([&cx[..m], &cy[..m]], bad, valid, &mut acc.forces);
+                }
+            }
             // summed pose by pose in grid order, as the grid's per-pose path does
-            for p in 0..LANES.min(poses - c * LANES) {
+            for p in 0..valid {
                 let li = [
                     v.dexterity.lane(p),
                     v.stiffness_index.lane(p),

@@ -40,9 +40,11 @@
 //! For a design with a `forces` section, each candidate's [`Global`] also has the WFW ratio and
 //! the mean capacity margin ([`Index::Wfw`], [`Index::Capacity`]), which [`Rank`], [`Filter`]
 //! and the Pareto step use like the others; they are `None` for a design without forces (and
-//! then absent from the JSON). The grid evaluation fills them through one call,
-//! [`Global::with_forces`]; until the explorer's kernel computes them per candidate they stay
-//! `None` (the command line still prints their columns, as null, for a design with forces).
+//! then absent from the JSON). The explorer computes them per candidate from the candidate's
+//! columns (the capacity margin of [`crate::forces`] at each pose, summed pose by pose in grid
+//! order: the bits of the per-pose path) and fills them through one call,
+//! [`Global::with_forces`]. The base design's tension bounds must fit candidates of m
+//! actuators: one number for all, or a list of m ([`Explorer::new`] refuses other lists).
 //!
 //! With `allow_unused`, a pose where a left-out cable has zero length still counts (the cable
 //! is not there); the zero-length threshold is that of the whole design, and a rigid
