@@ -522,3 +522,154 @@ fn an_explore_run_is_counted_and_timed_before_it_starts() {
         0.0
     );
 }
+
+// ------------------------------------------------------------ the page's workers
+
+use cdpr::session::workers::{self, Band};
+
+#[test]
+fn the_bands_tile_the_rows_in_order_with_sizes_one_apart() {
+    for (ny, n) in [
+        (101, 2),
+        (512, 2),
+        (7, 3),
+        (3, 8),
+        (1, 4),
+        (256, 16),
+        (10, 0),
+    ] {
+        let b = workers::split(ny, n);
+        assert_eq!(b.len(), n.clamp(1, 16).min(ny), "ny {ny}, n {n}");
+        assert_eq!(b[0].start, 0);
+        assert_eq!(b.last().unwrap().end, ny);
+        for w in b.windows(2) {
+            assert_eq!(w[0].end, w[1].start);
+        }
+        let sizes: Vec<usize> = b.iter().map(|r| r.len()).collect();
+        let (lo, hi) = (sizes.iter().min().unwrap(), sizes.iter().max().unwrap());
+        assert!(hi - lo <= 1 && *lo > 0, "{sizes:?}");
+    }
+    assert!(workers::split(0, 2).is_empty());
+}
+
+fn bands_of(robot: &Robot, n: usize) -> Vec<Band> {
+    let ny = Grid::of(robot).ny;
+    let mut b: Vec<Band> = (workers::split(ny, n).into_iter())
+        .map(|rows| workers::evaluate_band(robot, rows))
+        .collect();
+    b.reverse(); // they come back in any order
+    b
+}
+
+/// Maps from bands are one pass's, bit for bit; the counts are exact; the sums, merged band by
+/// band in row order, are one pass's to a relative 1e-12 (each of the n <= 10^6 additions
+/// rounds by at most 2^-53 relative to a partial sum of positive terms, so any two orders
+/// differ by at most n 2^-53 ~ 1e-10 relative, and in practice by a few ulps), and the page
+/// prints the same four decimals.
+#[test]
+fn maps_from_bands_equal_one_pass_bit_for_bit_and_the_printed_globals_too() {
+    for p in presets::all() {
+        let mut d = p.design.clone();
+        (d.workspace.nx, d.workspace.ny) = (160, 130);
+        let robot = Robot::new(&d).unwrap();
+        let g = Grid::of(&robot);
+        let (want, acc1) = grid::evaluate(&robot, &g);
+        for n in [1, 2, 3, 4, 7] {
+            let (maps, acc) = workers::assemble(g, bands_of(&robot, n)).unwrap();
+            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            for (a, b) in [
+                (&maps.dexterity, &want.dexterity),
+                (&maps.stiffness_index, &want.stiffness_index),
+                (&maps.stiffness_magnitude, &want.stiffness_magnitude),
+            ] {
+                assert_eq!(bits(a), bits(b), "{} in {n} bands", p.id);
+            }
+            assert_eq!(maps.wrench_closure, want.wrench_closure);
+            if n == 1 {
+                assert_eq!(acc, acc1, "one band is one pass");
+            }
+            for (s, t) in [(acc.grid, acc1.grid), (acc.wcw, acc1.wcw)] {
+                assert_eq!((s.poses, s.defined), (t.poses, t.defined));
+                for q in 0..3 {
+                    let rel = (s.sum[q] - t.sum[q]).abs() / t.sum[q].abs().max(1e-300);
+                    assert!(rel <= 1e-12, "{} sum {q} in {n} bands: {rel:e}", p.id);
+                }
+            }
+            for over in [AverageOver::Wcw, AverageOver::Grid] {
+                let (a, b) = (acc.global(over), acc1.global(over));
+                assert_eq!(
+                    cdpr::report::GlobalView::of(&a),
+                    cdpr::report::GlobalView::of(&b)
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_band_s_sums_travel_as_numbers_and_back() {
+    let robot = Robot::new(&presets::get("rigid8p").unwrap()).unwrap();
+    let b = workers::evaluate_band(&robot, 10..30);
+    assert_eq!(Band::sums_from(&b.sums()).unwrap(), b.acc);
+    assert!(Band::sums_from(&b.sums()[..13]).is_err());
+    let mut v = b.sums();
+    v[0] = 1.5;
+    assert!(Band::sums_from(&v).is_err());
+}
+
+/// The page's flow with workers: an edit leaves the maps pending, one job goes out at a time,
+/// newer edits wait (the latest only), and the maps that come back are the one-thread maps.
+#[test]
+fn with_workers_edits_wait_for_the_job_out_and_the_latest_wins() {
+    let mut s = fig3a();
+    s.set_workers(2).unwrap();
+    assert_eq!(s.workers(), 2);
+    assert!(s.take_job().is_none(), "nothing pending");
+    let before = s.primary().maps.clone();
+    s.set_field("cables[0].base[0]", "0.1").unwrap();
+    assert_eq!(s.primary().maps, before, "the maps wait for the workers");
+    let job = s.take_job().expect("a job");
+    assert_eq!(job.bands, vec![[0, 51], [51, 101]]);
+    assert!(s.take_job().is_none(), "one job out at a time");
+    s.set_field("cables[0].base[0]", "0.12").unwrap();
+    s.set_field("cables[0].base[0]", "0.14").unwrap();
+    assert!(s.take_job().is_none());
+    let run = |job: &workers::Job| {
+        let r = Robot::new(&Design::from_json(&job.design).unwrap()).unwrap();
+        let b = job
+            .bands
+            .iter()
+            .map(|&[a, e]| workers::evaluate_band(&r, a..e));
+        b.collect::<Vec<_>>()
+    };
+    assert!(s.finish_job(job.generation + 1, run(&job), 1.0).is_err());
+    // the wrong job is dropped; the latest pending design goes out next
+    let job = s.take_job().expect("the latest edit");
+    assert!(job.design.contains("0.14"));
+    s.take_redraw();
+    s.finish_job(job.generation, run(&job), 3.0).unwrap();
+    assert_eq!(s.take_redraw(), Redraw::All);
+    assert!(s.take_job().is_none());
+    let mut t = fig3a();
+    t.set_field("cables[0].base[0]", "0.14").unwrap();
+    assert_eq!(s.primary().maps, t.primary().maps);
+    assert_eq!(s.summary(1.0, 2.0).global, t.summary(1.0, 2.0).global);
+    assert!(s.summary(1.0, 2.0).status.contains("(maps by 2 workers)"));
+    assert!(
+        t.summary(1.0, 2.0)
+            .status
+            .contains("drawn in 1.0 ms (maps on one thread)")
+    );
+    // bands that do not tile the grid are refused
+    s.set_field("cables[0].base[0]", "0.2").unwrap();
+    let job = s.take_job().unwrap();
+    let mut b = run(&job);
+    b.pop();
+    assert!(s.finish_job(job.generation, b, 1.0).is_err());
+    // back to one thread: the pending design is computed at once
+    s.set_field("cables[0].base[0]", "0.22").unwrap();
+    s.set_workers(0).unwrap();
+    t.set_field("cables[0].base[0]", "0.22").unwrap();
+    assert_eq!(s.primary().maps, t.primary().maps);
+    assert_eq!(s.primary().global, t.primary().global);
+}

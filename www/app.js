@@ -4,6 +4,7 @@
 // reaches the page through textContent or input values, never as HTML.
 
 import init, * as cdpr from "./cdpr.js";
+import { startGridPool, kickGrid } from "./rigid.js";
 
 const $ = (id) => document.getElementById(id);
 const SAVE_KEY = "cdpr.autosave.v1";
@@ -243,6 +244,7 @@ function act(fn, { rebuild = false, layout = false } = {}) {
   } catch (e) {
     err = e;
   }
+  kickGrid();
   if (rebuild) renderEditors();
   if (layout) relayout();
   const problems = app.problems();
@@ -277,6 +279,7 @@ function refresh() {
   if (src) $("compare-with").value = src;
   $("swap").disabled = !comparing;
   window.cdprLastFrameMs = s.total_ms;
+  window.cdprBusy = app.jobPending;
   if ($("inspector").open) $("inspect").textContent = app.inspect();
   if (embed.enabled) $("open-full").href = linkUrl(app.shareLink(false, false, false));
   window.dispatchEvent(new Event("cdpr-change"));
@@ -742,7 +745,8 @@ function wireShare() {
 }
 
 async function boot() {
-  await init({ module_or_path: new URL("cdpr_bg.wasm", document.baseURI) });
+  const module = await WebAssembly.compileStreaming(fetch(new URL("cdpr_bg.wasm", document.baseURI)));
+  await init({ module_or_path: module });
   presetList = cdpr.presets();
   const loc = parseLocation();
   const start = presetList.some((p) => p.id === loc.preset) ? loc.preset : "fig3a";
@@ -804,6 +808,7 @@ async function boot() {
     },
     actuatorColour: (i) => cdpr.actuatorColour(i),
   };
+  await startGridPool(app, module, { refresh, notice });
   window.cdprReady = true;
   window.dispatchEvent(new CustomEvent("cdpr-ready"));
 }

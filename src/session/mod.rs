@@ -18,6 +18,7 @@ mod history;
 pub mod panel;
 mod saved;
 mod slot;
+pub mod workers;
 
 pub use edit::{CableEdit, Edit, WorkspaceEdit, num};
 pub use explore::{
@@ -117,6 +118,8 @@ pub struct Session {
     generations: u64,
     clock: Clock,
     redraw: Redraw,
+    /// The page's workers, when they compute the maps.
+    pool: workers::Pool,
 }
 
 impl Session {
@@ -146,6 +149,7 @@ impl Session {
             generations: 1,
             clock,
             redraw: Redraw::All,
+            pool: workers::Pool::default(),
         })
     }
 
@@ -323,7 +327,9 @@ impl Session {
                 self.problems.clear();
                 if d != self.primary.design {
                     self.set_primary(d)?;
-                    self.mark(Redraw::All);
+                    // with workers, the maps are drawn when they come back
+                    let pending = self.primary.pending.is_some();
+                    self.mark(if pending { Redraw::Robot } else { Redraw::All });
                 } else {
                     self.mark(Redraw::Robot);
                 }
@@ -604,6 +610,7 @@ impl Session {
             p.compute_ms,
             draw_ms
         );
+        status.push_str(&format!(" ({})", self.pool.label()));
         if let Some(q) = partner {
             let n = report::group_thousands(q.global.poses);
             status.push_str(&format!("; compared with {n} poses"));

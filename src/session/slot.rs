@@ -34,6 +34,11 @@ pub struct Slot {
     pub generation: u64,
     /// Milliseconds the last evaluation took.
     pub compute_ms: f64,
+    /// The generation of `design` while its maps are computed elsewhere ([`Slot::deferred`]);
+    /// `maps` show an earlier design meanwhile.
+    pub pending: Option<u64>,
+    /// Whether [`Slot::set_design`] leaves the maps to the page's workers ([`super::workers`]).
+    pub deferred: bool,
 }
 
 impl Slot {
@@ -54,6 +59,8 @@ impl Slot {
             maps,
             generation,
             compute_ms: 0.0,
+            pending: None,
+            deferred: false,
         };
         s.finish();
         s.compute_ms = clock() - t0;
@@ -76,6 +83,10 @@ impl Slot {
     pub fn set_design(&mut self, design: Design, generation: u64, clock: Clock) -> Result<()> {
         let t0 = clock();
         let robot = Robot::new(&design)?;
+        if self.deferred {
+            (self.design, self.robot, self.pending) = (design, robot, Some(generation));
+            return Ok(());
+        }
         let g = grid::Grid::of(&robot);
         let acc = if g.nx == self.maps.grid.nx && g.ny == self.maps.grid.ny {
             self.maps.grid = g;
@@ -99,7 +110,20 @@ impl Slot {
         self.finish();
         self.generation = generation;
         self.compute_ms = clock() - t0;
+        self.pending = None;
         Ok(())
+    }
+
+    /// Shows maps computed elsewhere for the design of `generation` (see [`super::workers`]);
+    /// `design` stays pending if it has changed since.
+    pub(super) fn install(&mut self, generation: u64, maps: Maps, acc: grid::Accumulator, ms: f64) {
+        (self.maps, self.acc, self.global) = (maps, acc, acc.global(self.over));
+        self.finish();
+        self.generation = generation;
+        self.compute_ms = ms;
+        if self.pending == Some(generation) {
+            self.pending = None;
+        }
     }
 
     /// The centre of the design's workspace.

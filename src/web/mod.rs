@@ -12,6 +12,7 @@
 
 mod explore;
 mod view;
+mod workers;
 
 use crate::error::Error;
 use crate::grid::{self, AverageOver, MapKind};

@@ -1,0 +1,270 @@
+//! The grid's rows spread over several threads (the page's Web Workers): the bands to hand
+//! out, what one worker computes ([`Band`], by [`grid::evaluate_rows`], the one function every
+//! path uses), and the maps and sums put back together ([`assemble`]).
+//!
+//! The maps are the same bits as one pass (each pose's values do not depend on the band it is
+//! computed in). The sums of the global indices are merged band by band in row order
+//! ([`Accumulator::merge`]): floating-point addition in another order, so GDI, GSI and GSM may
+//! differ from one pass in the last bits of the f64 (relative 1e-13 at most on the page's
+//! grids, far below the four decimals printed); the counts (poses, WCW) are exact.
+
+use crate::error::{Error, Result};
+use crate::grid::{self, Accumulator, Grid, MapRows, Maps, Sums};
+use crate::robot::Robot;
+use crate::session::{Redraw, Session};
+use std::ops::Range;
+
+/// The most threads the page spreads a grid over.
+pub const MAX_WORKERS: usize = 16;
+
+/// Numbers in [`Band::sums`]: poses, three sums, three counts, for the grid then the WCW.
+pub const SUMS_LEN: usize = 14;
+
+/// `n` contiguous bands of rows covering `0..ny`, in order, their sizes differing by at most
+/// one (fewer when there are fewer rows than bands; none for `ny` = 0).
+pub fn split(ny: usize, n: usize) -> Vec<Range<usize>> {
+    let n = n.clamp(1, MAX_WORKERS).min(ny.max(1));
+    let (q, r) = (ny / n, ny % n);
+    let mut start = 0;
+    (0..n)
+        .map(|k| {
+            let len = q + usize::from(k < r);
+            let band = start..start + len;
+            start += len;
+            band
+        })
+        .filter(|b| !b.is_empty())
+        .collect()
+}
+
+/// The maps and sums of one band of rows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Band {
+    /// The rows, from y_min.
+    pub rows: Range<usize>,
+    /// 1/kappa(J) of the band's cells, row-major.
+    pub dexterity: Vec<f32>,
+    /// 1/kappa(K).
+    pub stiffness_index: Vec<f32>,
+    /// M.
+    pub stiffness_magnitude: Vec<f32>,
+    /// 1 where wrench closure.
+    pub wrench_closure: Vec<u8>,
+    /// The band's sums.
+    pub acc: Accumulator,
+}
+
+/// Evaluates rows `rows` of `robot`'s grid (what one worker does).
+pub fn evaluate_band(robot: &Robot, rows: Range<usize>) -> Band {
+    let g = Grid::of(robot);
+    let rows = rows.start.min(g.ny)..rows.end.min(g.ny).max(rows.start.min(g.ny));
+    let n = rows.len() * g.nx;
+    let (mut d, mut si, mut sm, mut wc) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0; n]);
+    let out = MapRows {
+        dexterity: &mut d,
+        stiffness_index: &mut si,
+        stiffness_magnitude: &mut sm,
+        wrench_closure: &mut wc,
+    };
+    let acc = grid::evaluate_rows(robot, &g, rows.clone(), Some(out));
+    Band {
+        rows,
+        dexterity: d,
+        stiffness_index: si,
+        stiffness_magnitude: sm,
+        wrench_closure: wc,
+        acc,
+    }
+}
+
+impl Band {
+    /// The sums as plain numbers (counts are exact in an f64 up to 2^53), for a message.
+    pub fn sums(&self) -> [f64; SUMS_LEN] {
+        let mut out = [0.0; SUMS_LEN];
+        for (k, s) in [&self.acc.grid, &self.acc.wcw].into_iter().enumerate() {
+            let o = &mut out[7 * k..7 * k + 7];
+            o[0] = s.poses as f64;
+            o[1..4].copy_from_slice(&s.sum);
+            for q in 0..3 {
+                o[4 + q] = s.defined[q] as f64;
+            }
+        }
+        out
+    }
+
+    /// The sums back from [`Band::sums`].
+    pub fn sums_from(v: &[f64]) -> Result<Accumulator> {
+        let count = |x: f64| {
+            (x >= 0.0 && x.fract() == 0.0 && x < 9.0e15)
+                .then_some(x as usize)
+                .ok_or_else(|| internal("a band's count is not a whole number"))
+        };
+        if v.len() != SUMS_LEN {
+            return Err(internal("a band's sums have the wrong length"));
+        }
+        let one = |o: &[f64]| -> Result<Sums> {
+            Ok(Sums {
+                poses: count(o[0])?,
+                sum: [o[1], o[2], o[3]],
+                defined: [count(o[4])?, count(o[5])?, count(o[6])?],
+            })
+        };
+        Ok(Accumulator {
+            grid: one(&v[..7])?,
+            wcw: one(&v[7..])?,
+        })
+    }
+}
+
+fn internal(what: &str) -> Error {
+    Error::Usage(format!("internal: {what} (reload the page)"))
+}
+
+/// The maps of `grid` from bands covering its rows in order, and their sums merged in row
+/// order; an error if the bands leave a gap, overlap or have the wrong size.
+pub fn assemble(grid: Grid, mut bands: Vec<Band>) -> Result<(Maps, Accumulator)> {
+    bands.sort_by_key(|b| b.rows.start);
+    let n = grid.poses();
+    let mut maps = Maps {
+        grid,
+        dexterity: vec![f32::NAN; n],
+        stiffness_index: vec![f32::NAN; n],
+        stiffness_magnitude: vec![f32::NAN; n],
+        wrench_closure: vec![0; n],
+    };
+    let mut acc = Accumulator::default();
+    let mut next = 0;
+    for b in &bands {
+        let n = b.rows.len() * grid.nx;
+        let sizes = [
+            b.dexterity.len(),
+            b.stiffness_index.len(),
+            b.stiffness_magnitude.len(),
+            b.wrench_closure.len(),
+        ];
+        if b.rows.start != next || b.rows.end > grid.ny || sizes.iter().any(|&s| s != n) {
+            return Err(internal("the workers' bands do not tile the grid"));
+        }
+        let at = b.rows.start * grid.nx..b.rows.end * grid.nx;
+        maps.dexterity[at.clone()].copy_from_slice(&b.dexterity);
+        maps.stiffness_index[at.clone()].copy_from_slice(&b.stiffness_index);
+        maps.stiffness_magnitude[at.clone()].copy_from_slice(&b.stiffness_magnitude);
+        maps.wrench_closure[at].copy_from_slice(&b.wrench_closure);
+        acc.merge(&b.acc);
+        next = b.rows.end;
+    }
+    if next != grid.ny {
+        return Err(internal("the workers' bands do not cover the grid"));
+    }
+    Ok((maps, acc))
+}
+
+/// The page's workers as a [`Session`] sees them: how many, and the job they are on.
+#[derive(Debug, Clone, Default)]
+pub struct Pool {
+    /// Workers computing the maps (0 or 1: one thread, the session computes them itself).
+    workers: usize,
+    /// The generation and grid of the design the workers are computing.
+    in_flight: Option<(u64, Grid)>,
+    /// The bands of that job back so far.
+    back: Vec<Band>,
+}
+
+impl Pool {
+    /// The status line's words for who computed the maps.
+    pub fn label(&self) -> String {
+        match self.workers {
+            0 | 1 => "maps on one thread".into(),
+            n => format!("maps by {n} workers"),
+        }
+    }
+}
+
+/// A design whose maps the workers are to compute: the design file, and a band of rows for
+/// each worker.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Job {
+    /// Identifies the job (the slot's generation).
+    pub generation: u64,
+    /// The design file.
+    pub design: String,
+    /// `[start, end)` of rows, one band per worker.
+    pub bands: Vec<[usize; 2]>,
+}
+
+impl Session {
+    /// Spreads the edited design's maps over `n` workers from now on (a front end computes
+    /// them: [`Session::take_job`], [`Session::finish_job`]); 0 or 1 computes them here, at once.
+    pub fn set_workers(&mut self, n: usize) -> Result<()> {
+        self.pool.workers = n.min(MAX_WORKERS);
+        self.primary.deferred = n > 1;
+        self.pool.in_flight = None;
+        self.pool.back.clear();
+        if n <= 1 && self.primary.pending.is_some() {
+            let (d, g) = (self.primary.design.clone(), self.generation());
+            self.primary.deferred = false;
+            self.primary.set_design(d, g, self.clock)?;
+            self.mark(Redraw::All);
+        }
+        Ok(())
+    }
+
+    /// Workers computing the maps (0 or 1: one thread).
+    pub fn workers(&self) -> usize {
+        self.pool.workers
+    }
+
+    /// The design to compute next, if its maps are pending and the workers are free: while a
+    /// job is out, newer edits only replace the pending design (no queue builds up).
+    pub fn take_job(&mut self) -> Option<Job> {
+        let generation = self.primary.pending?;
+        if self.pool.in_flight.is_some() {
+            return None;
+        }
+        let g = Grid::of(&self.primary.robot);
+        self.pool.in_flight = Some((generation, g));
+        let bands = split(g.ny, self.pool.workers).into_iter();
+        Some(Job {
+            generation,
+            design: self.primary.design.to_json(),
+            bands: bands.map(|b| [b.start, b.end]).collect(),
+        })
+    }
+
+    /// Whether maps are pending: a job out with the workers, or an edit waiting for one.
+    pub fn job_pending(&self) -> bool {
+        self.pool.in_flight.is_some() || self.primary.pending.is_some()
+    }
+
+    /// Keeps one band of job `generation` until [`Session::finish_bands`] (a band of another
+    /// job is dropped).
+    pub fn put_band(&mut self, generation: u64, band: Band) {
+        if self.pool.in_flight.map(|j| j.0) == Some(generation) {
+            self.pool.back.push(band);
+        }
+    }
+
+    /// [`Session::finish_job`] with the bands put so far.
+    pub fn finish_bands(&mut self, generation: u64, ms: f64) -> Result<()> {
+        let bands = std::mem::take(&mut self.pool.back);
+        self.finish_job(generation, bands, ms)
+    }
+
+    /// Shows the maps of job `generation` from its bands, `ms` after it was sent out; an error
+    /// (and the job dropped) when the bands are not the job's.
+    pub fn finish_job(&mut self, generation: u64, bands: Vec<Band>, ms: f64) -> Result<()> {
+        self.pool.back.clear();
+        let Some((g, grid)) = self.pool.in_flight.take() else {
+            return Err(internal("bands came back for no job"));
+        };
+        if g != generation {
+            return Err(internal("bands came back for another job"));
+        }
+        let t0 = (self.clock)();
+        let (maps, acc) = assemble(grid, bands)?;
+        let ms = ms + ((self.clock)() - t0);
+        self.primary.install(generation, maps, acc, ms);
+        self.mark(Redraw::All);
+        Ok(())
+    }
+}

@@ -1,0 +1,165 @@
+// End-to-end checks of the rigid-platform work on the page (issue 10): the grid's rows on Web
+// Workers (the worker count on the status line, the same bits as one thread, drag timings), the
+// orientation-range control and the cable layers. Serves `dist/` (trunk build --release) and
+// drives Debian's headless Chromium, as e2e.mjs does. Timing figures are printed, never asserted.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+import { serveDir } from './server.mjs';
+
+const HERE = path.dirname(fileURLToPath(import.meta.url));
+const ROOT = path.resolve(HERE, '../..');
+const DIST = process.env.CDPR_DIST || path.join(ROOT, 'dist');
+const CDPR_BIN = process.env.CDPR_BIN || path.join(ROOT, 'target/debug/cdpr');
+const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
+const ARGS = ['--no-sandbox', '--headless', '--disable-gpu', '--disable-background-networking',
+  '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'];
+const log = (...a) => console.log('   ', ...a);
+
+let browser;
+let server;
+
+before(async () => {
+  assert.ok(fs.existsSync(path.join(DIST, 'index.html')), `${DIST}/index.html missing: run trunk build --release`);
+  server = await serveDir(DIST);
+  browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ARGS });
+});
+
+after(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+async function open(query = '') {
+  const ctx = await browser.newContext({ viewport: { width: 1400, height: 1000 }, acceptDownloads: true });
+  const page = await ctx.newPage();
+  const errors = [];
+  page.on('console', (m) => m.type() === 'error' && errors.push(`console.error: ${m.text()}`));
+  page.on('pageerror', (e) => errors.push(`uncaught: ${e.message}`));
+  await page.goto(server.url + query);
+  await page.waitForFunction(() => window.cdprReady === true, null, { timeout: 30_000 });
+  return { page, errors, close: () => ctx.close() };
+}
+
+/** Waits until the maps of the last edit are drawn (the workers' job is back). */
+async function settle(page) {
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(() => setTimeout(r, 0)))));
+  await page.waitForFunction(() => window.cdprReady === true && !window.cdprBusy, null, { timeout: 30_000 });
+}
+
+const status = async (page) => (await page.textContent('#status')).trim();
+
+async function preset(page, id, n) {
+  await page.selectOption('#preset', id);
+  await settle(page);
+  if (n) {
+    for (const f of ['#ws-nx', '#ws-ny']) {
+      await page.fill(f, String(n));
+      await page.press(f, 'Enter');
+    }
+    await settle(page);
+  }
+}
+
+function median(xs) {
+  const s = [...xs].sort((a, b) => a - b);
+  return s[Math.floor((s.length - 1) / 2)];
+}
+function p90(xs) {
+  const s = [...xs].sort((a, b) => a - b);
+  return s[Math.min(s.length - 1, Math.ceil(0.9 * s.length) - 1)];
+}
+
+/** Drags cable 1's base anchor right by `dx` CSS px in `steps` moves; the page's frame times. */
+async function drag(page, dx, steps) {
+  const box = await (await page.$('#robot')).boundingBox();
+  const [ax, ay] = await page.evaluate(() => window.cdprApp.anchorPx(0));
+  const frames = [];
+  await page.mouse.move(box.x + ax, box.y + ay);
+  await page.mouse.down();
+  for (let k = 1; k <= steps; k++) {
+    await page.mouse.move(box.x + ax + (dx * k) / steps, box.y + ay);
+    await settle(page);
+    frames.push(await page.evaluate(() => window.cdprLastFrameMs));
+  }
+  await page.mouse.up();
+  await settle(page);
+  return frames;
+}
+
+const STATUS = /in ([\d.]+) ms, drawn in ([\d.]+) ms \((maps by (\d+) workers|maps on one thread)\)/;
+
+test('the status line says how many workers computed the maps (one per core, or one thread)', async () => {
+  const cores = await (async () => {
+    const { page, close } = await open();
+    const n = await page.evaluate(() => navigator.hardwareConcurrency);
+    const s = await status(page);
+    log(`hardwareConcurrency ${n}; status: ${s}`);
+    const m = STATUS.exec(s);
+    assert.ok(m, `the status line lacks "in X ms, drawn in Y ms (...)": ${s}`);
+    if (n >= 2) assert.equal(Number(m[4]), n, 'not one worker per core');
+    else assert.equal(m[3], 'maps on one thread');
+    await close();
+    return n;
+  })();
+  const { page, errors, close } = await open('?workers=0');
+  await preset(page, 'fig3b');
+  const s = await status(page);
+  log(`?workers=0: ${s}`);
+  assert.match(s, /\(maps on one thread\)/);
+  assert.deepEqual(errors, []);
+  await close();
+  log(`(${cores} cores)`);
+});
+
+test('maps computed by workers are the bits of one thread: the CSV export and the globals', async () => {
+  const shown = {};
+  for (const q of ['?workers=0', '?workers=2', '?workers=3']) {
+    const { page, errors, close } = await open(q);
+    shown[q] = {};
+    for (const id of ['fig3a', 'rigid8p', 'rigid4x']) {
+      await preset(page, id, 120);
+      // a drag, so that the maps shown are the workers' (not the start-up's)
+      await drag(page, 12, 3);
+      const csv = await page.evaluate(() => window.cdprApp.csv());
+      const g = await page.evaluate(() => ['gdi', 'gsi', 'gsm', 'wcw'].map((k) => document.getElementById('g-' + k).textContent));
+      shown[q][id] = { csv, g, design: await page.evaluate(() => window.cdprApp.designJson()) };
+      log(`${q} ${id}: ${csv.length} CSV bytes, globals ${g.join(' ')}; ${await status(page)}`);
+    }
+    assert.deepEqual(errors, []);
+    await close();
+  }
+  for (const id of ['fig3a', 'rigid8p', 'rigid4x']) {
+    const one = shown['?workers=0'][id];
+    for (const q of ['?workers=2', '?workers=3']) {
+      assert.equal(shown[q][id].design, one.design, `${id}: the drags differ, nothing to compare`);
+      assert.ok(shown[q][id].csv === one.csv, `${id} ${q}: the CSV differs from one thread's`);
+      assert.deepEqual(shown[q][id].g, one.g, `${id} ${q}: the printed globals differ`);
+    }
+    // and the maps are those of the CLI on the same design
+    const cli = JSON.parse(execFileSync(CDPR_BIN, ['eval', '-'], { input: one.design, encoding: 'utf8' })).global;
+    log(`${id}: cdpr eval gdi ${cli.gdi} wcw ${cli.wcw}; page ${one.g.join(' ')}`);
+    assert.equal(one.g[0], cli.gdi === null ? '—' : cli.gdi.toFixed(4));
+    assert.equal(one.g[3], cli.wcw.toFixed(4));
+  }
+});
+
+test('performance (printed, not asserted): drag frames at 256 and 512, point and rigid, workers and one thread', async () => {
+  for (const q of ['', '?workers=0']) {
+    const { page, close } = await open(q);
+    for (const id of ['fig3a', 'rigid8p']) {
+      for (const n of [256, 512]) {
+        await preset(page, id, n);
+        const frames = await drag(page, 30, 30);
+        const m = STATUS.exec(await status(page));
+        log(`PERF ${id} ${n}x${n} drag ${q || '(one worker per core)'}: recompute+redraw over ${frames.length} moves: ` +
+          `median ${median(frames).toFixed(1)} ms, p90 ${p90(frames).toFixed(1)} ms; last: compute ${m?.[1]} ms, draw ${m?.[2]} ms, ${m?.[3]}`);
+      }
+    }
+    await close();
+  }
+});

@@ -1,0 +1,77 @@
+// The page's grid pool: one module worker per core (navigator.hardwareConcurrency), each with
+// its own instance of the wasm module, computing a band of the grid's rows (www/grid-worker.js).
+// The App (src/session/workers.rs) says what to compute (takeJob) and assembles the bands; one
+// job is out at a time, and edits made meanwhile wait as one pending design (the latest), so a
+// drag never queues work. Without workers (or on one core) the App computes on this thread.
+
+export class GridPool {
+  /** A pool of `n` workers sharing the compiled `module`; null if workers are not available. */
+  static async create(n, module) {
+    if (typeof Worker === "undefined" || !(n >= 2)) return null;
+    const workers = [];
+    try {
+      for (let k = 0; k < n; k++) workers.push(new Worker(new URL("grid-worker.js", document.baseURI), { type: "module" }));
+      await Promise.all(workers.map((w) => new Promise((resolve, reject) => {
+        w.onmessage = (ev) => (ev.data.type === "ready" ? resolve() : reject(new Error(ev.data.message)));
+        w.onerror = (e) => reject(new Error(e.message || "the grid worker did not start"));
+        w.postMessage({ type: "init", module });
+      })));
+    } catch (e) {
+      for (const w of workers) w.terminate();
+      console.warn("grid workers unavailable, computing on one thread:", e.message);
+      return null;
+    }
+    return new GridPool(workers);
+  }
+
+  constructor(workers) {
+    this.workers = workers;
+    this.job = null;
+    this.onDone = () => {};
+    this.onError = () => {};
+    for (const w of workers) w.onmessage = (ev) => this.receive(ev.data);
+  }
+
+  get size() {
+    return this.workers.length;
+  }
+
+  /** Sends the App's next job out, if one is due and none is out. */
+  kick(app) {
+    if (this.job) return;
+    const job = app.takeJob();
+    if (!job) return;
+    this.app = app;
+    this.job = { generation: job.generation, left: job.bands.length, t0: performance.now() };
+    job.bands.forEach(([start, end], k) =>
+      this.workers[k].postMessage({ type: "band", generation: job.generation, design: job.design, start, end }));
+  }
+
+  receive(msg) {
+    const job = this.job;
+    if (!job || msg.generation !== job.generation) return;
+    if (msg.type === "error") {
+      this.job = null;
+      this.onError(new Error(msg.message));
+      return;
+    }
+    const b = msg.band;
+    this.app.putBand(BigInt(job.generation), msg.start, msg.end, b.dexterity, b.stiffness_index,
+      b.stiffness_magnitude, b.wrench_closure, b.sums);
+    if (--job.left > 0) return;
+    this.job = null;
+    let err = null;
+    try {
+      this.app.finishJob(BigInt(job.generation), performance.now() - job.t0);
+    } catch (e) {
+      err = e;
+    }
+    this.onDone(err);
+    this.kick(this.app);
+  }
+
+  terminate() {
+    for (const w of this.workers) w.terminate();
+    this.workers = [];
+  }
+}
