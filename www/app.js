@@ -70,6 +70,9 @@ function renderEditors() {
   setValue($("ws-ny"), w.ny);
   setValue($("ws-phi"), w.phi_deg);
   $("ws-phi-value").textContent = phiText(w.phi_deg);
+  setValue($("ws-phi-lo"), w.phi_range_deg[0]);
+  setValue($("ws-phi-hi"), w.phi_range_deg[1]);
+  setValue($("ws-nphi"), w.nphi);
 }
 
 function phiText(t) {
@@ -92,7 +95,8 @@ function renderAnchors(s, rigid) {
     el("th", { scope: "col", text: "base x" }),
     el("th", { scope: "col", text: "base y" }));
   if (rigid) {
-    head.append(el("th", { scope: "col", text: "platform x" }), el("th", { scope: "col", text: "platform y" }));
+    head.append(el("th", { scope: "col", text: "platform x" }), el("th", { scope: "col", text: "platform y" }),
+      el("th", { scope: "col", text: "layer", title: "Cables on different layers run in parallel planes and never interfere" }));
   }
   head.append(el("th", { scope: "col" }, el("span", { className: "sr-only", text: "Remove" })));
   table.tHead.replaceChildren(head);
@@ -107,7 +111,8 @@ function renderAnchors(s, rigid) {
     tr.append(cell(`cables[${j}].base[0]`, c.base[0], "base x (m)"), cell(`cables[${j}].base[1]`, c.base[1], "base y (m)"));
     if (rigid) {
       tr.append(cell(`cables[${j}].platform[0]`, c.platform[0], "platform point x (m)"),
-        cell(`cables[${j}].platform[1]`, c.platform[1], "platform point y (m)"));
+        cell(`cables[${j}].platform[1]`, c.platform[1], "platform point y (m)"),
+        cell(`cables[${j}].layer`, c.layer, "layer"));
     }
     tr.append(el("td", {}, el("button", {
       type: "button", className: "remove", text: "×", title: `Remove cable ${j + 1}`,
@@ -229,6 +234,7 @@ function describeField(f) {
   }
   if ((m = /^axial_stiffness\[(\d+)\]$/.exec(f))) return `E S of actuator ${+m[1] + 1}`;
   if ((m = /^transmission\[(\d+)\]$/.exec(f))) return `row ${+m[1] + 1} of C`;
+  if ((m = /^cables\[(\d+)\]\.layer$/.exec(f))) return `cable ${+m[1] + 1} layer`;
   if (f.startsWith("workspace")) return "";
   if (f === "cables" || f === "transmission" || f === "axial_stiffness" || f === "name") return "";
   return f;

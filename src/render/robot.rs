@@ -13,6 +13,10 @@ use crate::design::{Design, Platform};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
+/// The halo of a cable that interferes or crosses the platform (a light red, so that the
+/// cable's own colour shows over it).
+const WARNING: RGBColor = RGBColor(244, 150, 150);
+
 /// The transform of the robot view: metres to pixels with y up and equal aspect.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RobotView {
@@ -204,6 +208,18 @@ pub fn draw_robot<DB: DrawingBackend>(
     design: &Design,
     pose: (f64, f64, f64),
 ) -> DrawResult<DB> {
+    draw_robot_warned(root, view, design, pose, &[])
+}
+
+/// [`draw_robot`], with the cables `warn` marks (by cable; e.g. those that interfere or cross
+/// the platform at the pose) over a wide red halo. With nothing marked, the same picture.
+pub fn draw_robot_warned<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    view: &RobotView,
+    design: &Design,
+    pose: (f64, f64, f64),
+    warn: &[bool],
+) -> DrawResult<DB> {
     root.fill(&WHITE)?;
     let s = view.scale;
     // Workspace, dashed.
@@ -229,7 +245,7 @@ pub fn draw_robot<DB: DrawingBackend>(
     let ends: Vec<([f64; 2], [f64; 2])> = (0..k)
         .map(|j| (design.cables[j].base, platform_point_at(design, j, pose)))
         .collect();
-    draw_cables(root, view, design, &ends)?;
+    draw_cables(root, view, design, &ends, warn)?;
     draw_anchors(
         root,
         view,
@@ -247,6 +263,7 @@ fn draw_cables<DB: DrawingBackend>(
     view: &RobotView,
     design: &Design,
     ends: &[([f64; 2], [f64; 2])],
+    warn: &[bool],
 ) -> DrawResult<DB> {
     let s = view.scale;
     let k = ends.len();
@@ -273,6 +290,11 @@ fn draw_cables<DB: DrawingBackend>(
         for (q, &i) in group.iter().enumerate() {
             let off = (q as f64 - (group.len() - 1) as f64 / 2.0) * spacing;
             let shift = |p: (f64, f64)| (p.0 + n.0 * off, p.1 + n.1 * off);
+            if warn.get(i) == Some(&true) {
+                let r = |p: (f64, f64)| (p.0.round() as i32, p.1.round() as i32);
+                let halo = stroke(WARNING, 8.0, s);
+                root.draw(&PathElement::new(vec![r(shift(a)), r(shift(b))], halo))?;
+            }
             draw_cable(root, view, design, i, shift(a), shift(b))?;
         }
         if group.len() > 1 {

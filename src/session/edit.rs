@@ -16,6 +16,13 @@ pub struct CableEdit {
     pub base: [String; 2],
     /// Platform point x, y as typed (used when the platform is rigid).
     pub platform: [String; 2],
+    /// The cable's layer (a whole number; cables on different layers never interfere).
+    #[serde(default = "zero")]
+    pub layer: String,
+}
+
+fn zero() -> String {
+    "0".into()
 }
 
 /// The workspace inputs as typed.
@@ -31,6 +38,12 @@ pub struct WorkspaceEdit {
     pub ny: String,
     /// Orientation, degrees (the slider's unit; the design file holds radians).
     pub phi_deg: String,
+    /// The orientation range lo, hi in degrees (both empty: none).
+    #[serde(default)]
+    pub phi_range_deg: [String; 2],
+    /// Orientations sampled in the range (empty: none).
+    #[serde(default)]
+    pub nphi: String,
 }
 
 /// Everything the design panel shows, as typed.
@@ -92,6 +105,7 @@ impl Edit {
                     CableEdit {
                         base: [num(c.base[0]), num(c.base[1])],
                         platform: [num(b[0]), num(b[1])],
+                        layer: c.layer.to_string(),
                     }
                 })
                 .collect(),
@@ -102,7 +116,10 @@ impl Edit {
                 y: [num(d.workspace.y[0]), num(d.workspace.y[1])],
                 nx: d.workspace.nx.to_string(),
                 ny: d.workspace.ny.to_string(),
-                phi_deg: num((d.workspace.phi.to_degrees() * 1.0e6).round() / 1.0e6),
+                phi_deg: deg(d.workspace.phi),
+                phi_range_deg: (d.workspace.phi_range)
+                    .map_or_else(Default::default, |r| r.map(deg)),
+                nphi: d.workspace.nphi.map_or_else(String::new, |n| n.to_string()),
             },
             characteristic_length: d.characteristic_length,
         }
@@ -120,10 +137,11 @@ impl Edit {
             };
             let base = pair(&mut p, "base", &c.base);
             let platform = rigid.then(|| pair(&mut p, "platform", &c.platform));
+            let layer = p.layer(format!("cables[{j}].layer"), &c.layer);
             cables.push(Cable {
                 base,
                 platform,
-                layer: 0,
+                layer,
             });
         }
         let stiffness: Vec<f64> = (self.stiffness.iter().enumerate())
@@ -133,6 +151,7 @@ impl Edit {
         let x = [0, 1].map(|a| p.number(format!("workspace.x[{a}]"), &w.x[a], COORDINATE));
         let y = [0, 1].map(|a| p.number(format!("workspace.y[{a}]"), &w.y[a], COORDINATE));
         let phi_deg = p.number("workspace.phi".into(), &w.phi_deg, "an angle in degrees");
+        let (phi_range, nphi) = p.range(w);
         let nx = p.cells("workspace.nx", &w.nx);
         let ny = p.cells("workspace.ny", &w.ny);
         if !p.problems.is_empty() {
@@ -154,8 +173,8 @@ impl Edit {
                 phi: phi_deg.to_radians(),
                 nx,
                 ny,
-                phi_range: None,
-                nphi: None,
+                phi_range,
+                nphi,
             },
             characteristic_length: self.characteristic_length,
             forces: None,
@@ -195,6 +214,9 @@ impl Edit {
                 "nx" => &mut w.nx,
                 "ny" => &mut w.ny,
                 "phi" => &mut w.phi_deg,
+                "phi_range[0]" => &mut w.phi_range_deg[0],
+                "phi_range[1]" => &mut w.phi_range_deg[1],
+                "nphi" => &mut w.nphi,
                 _ => return Err(bad()),
             };
             *slot = text;
@@ -214,6 +236,7 @@ impl Edit {
                 "base[1]" => &mut cable.base[1],
                 "platform[0]" => &mut cable.platform[0],
                 "platform[1]" => &mut cable.platform[1],
+                "layer" => &mut cable.layer,
                 _ => return Err(bad()),
             };
             *slot = text;
@@ -248,6 +271,7 @@ impl Edit {
         let template = self.cables.last().cloned().unwrap_or(CableEdit {
             base: ["0".into(), "0".into()],
             platform: ["0".into(), "0".into()],
+            layer: zero(),
         });
         self.cables.push(template);
         let m = self.transmission.len();
@@ -344,6 +368,56 @@ impl Parser {
             self.problems.push(Error::field(field, msg));
             1
         })
+    }
+}
+
+/// Degrees to the millionth, as the page shows an angle in radians.
+fn deg(rad: f64) -> String {
+    num((rad.to_degrees() * 1.0e6).round() / 1.0e6)
+}
+
+impl Parser {
+    /// A cable's layer: a whole number (the core checks its cap).
+    fn layer(&mut self, field: String, text: &str) -> u32 {
+        let t = text.trim();
+        t.parse::<u32>().unwrap_or_else(|_| {
+            let msg = format!(
+                "\"{}\" is not a whole number: give the cable's layer, 0 or more (cables on \
+                 different layers run in parallel planes)",
+                short(t)
+            );
+            self.problems.push(Error::field(field, msg));
+            0
+        })
+    }
+
+    /// The orientation range (degrees as typed, radians in the design) and its samples: none
+    /// when all three are empty; what is typed otherwise, for the core to check.
+    fn range(&mut self, w: &WorkspaceEdit) -> (Option<[f64; 2]>, Option<usize>) {
+        let [lo, hi] = &w.phi_range_deg;
+        let blank = |t: &str| t.trim().is_empty();
+        if blank(lo) && blank(hi) && blank(&w.nphi) {
+            return (None, None);
+        }
+        let range = (!blank(lo) || !blank(hi)).then(|| {
+            [0, 1].map(|a| {
+                let f = format!("workspace.phi_range[{a}]");
+                self.number(f, &w.phi_range_deg[a], "an angle in degrees")
+                    .to_radians()
+            })
+        });
+        let nphi = (!blank(&w.nphi)).then(|| {
+            let t = w.nphi.trim();
+            t.parse::<usize>().unwrap_or_else(|_| {
+                let msg = format!(
+                    "\"{}\" is not a whole number: give the orientations to sample, 2 or more",
+                    short(t)
+                );
+                self.problems.push(Error::field("workspace.nphi", msg));
+                2
+            })
+        });
+        (range, nphi)
     }
 }
 

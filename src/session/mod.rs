@@ -16,6 +16,7 @@ pub mod edit;
 mod explore;
 mod history;
 pub mod panel;
+mod rigid;
 mod saved;
 mod slot;
 pub mod workers;

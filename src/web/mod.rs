@@ -150,7 +150,8 @@ impl App {
 
     fn draw_robot(&mut self) -> Result<(), JsValue> {
         let ((x, y), phi) = (self.s.pose(), self.s.design().workspace.phi);
-        (self.robot).draw(self.s.design(), (x, y, phi), self.s.selected())
+        let warn = self.s.cable_warnings();
+        (self.robot).draw(self.s.design(), (x, y, phi), self.s.selected(), &warn)
     }
 
     /// Redraws the robot view and the maps (frames only where their key changed, or all when
@@ -302,6 +303,8 @@ reads! {
     [js_name = shareLink] fn share_link(self, enabled: bool, editors: bool, editable: bool) -> String {
         self.s.share_link(Embed { enabled, editors, editable })
     }
+    /// Per cable: whether it interferes or crosses the platform at the pose (drawn in warning).
+    [js_name = cableWarnings] fn cable_warnings(self) -> Vec<u8> { self.s.cable_warnings().into_iter().map(u8::from).collect() }
     /// The inspector's text at the pose.
     [js_name = inspect] fn inspect(self) -> String { self.s.inspect() }
     /// The figure as SVG (both designs in compare mode).

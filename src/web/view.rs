@@ -7,7 +7,7 @@ use super::js_error;
 use crate::design::Design;
 use crate::grid::{Grid, MapKind, Maps};
 use crate::render::chart::{MapLayout, draw_map_frame, draw_overlay};
-use crate::render::robot::{RobotView, draw_robot};
+use crate::render::robot::{RobotView, draw_robot_warned};
 use crate::session::{Slot, panel};
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
@@ -277,6 +277,7 @@ impl RobotCanvas {
         d: &Design,
         pose: (f64, f64, f64),
         picked: Option<usize>,
+        warn: &[bool],
     ) -> Result<(), JsValue> {
         match self.view.as_mut() {
             Some(v) if self.frozen => v.update_anchors(d),
@@ -289,7 +290,7 @@ impl RobotCanvas {
             return Ok(());
         };
         let root = backend(&self.canvas)?.into_drawing_area();
-        draw_robot(&root, view, d, pose).map_err(draw_error)?;
+        draw_robot_warned(&root, view, d, pose, warn).map_err(draw_error)?;
         root.present().map_err(draw_error)?;
         if let Some(c) = picked.and_then(|j| d.cables.get(j)) {
             let (x, y) = view.to_px(c.base[0], c.base[1]);
