@@ -163,3 +163,89 @@ test('performance (printed, not asserted): drag frames at 256 and 512, point and
     await close();
   }
 });
+
+test('a layer edit in the anchors table removes the interference the robot view warns of', async () => {
+  const { page, errors, close } = await open();
+  await preset(page, 'rigid4x');
+  for (let j = 0; j < 4; j++) {
+    await page.fill(`[data-field="cables[${j}].layer"]`, '0');
+  }
+  await settle(page);
+  const warned = async () => [...(await page.evaluate(() => window.cdprApp.cableWarnings()))];
+  const design = await page.evaluate(() => window.cdprApp.designJson());
+  const cli = JSON.parse(execFileSync(CDPR_BIN, ['pose', '-', '0.5', '0.5'], { input: design, encoding: 'utf8' }));
+  log(`rigid4x on one layer at (0.5, 0.5): page warns ${JSON.stringify(await warned())}; cdpr pose interference ${JSON.stringify(cli.interference)}`);
+  assert.deepEqual(await warned(), [1, 1, 1, 1]);
+  assert.deepEqual(cli.interference, [[1, 2], [3, 4]]);
+  const red = () => page.evaluate(() => {
+    const c = document.getElementById('robot');
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i] === 244 && d[i + 1] === 150 && d[i + 2] === 150) n++;
+    return n;
+  });
+  const halo0 = await red();
+  await page.fill('[data-field="cables[1].layer"]', '1');
+  await settle(page);
+  const halo1 = await red();
+  log(`cable 2 on layer 1: warns ${JSON.stringify(await warned())}; halo pixels ${halo0} -> ${halo1}`);
+  assert.deepEqual(await warned(), [0, 0, 1, 1]);
+  assert.ok(halo0 > 0 && halo1 > 0 && halo1 < halo0, 'the halo did not shrink');
+  await page.fill('[data-field="cables[3].layer"]', '1');
+  await settle(page);
+  assert.deepEqual(await warned(), [0, 0, 0, 0]);
+  assert.equal(await red(), 0, 'a halo is left with nothing interfering');
+  const after = JSON.parse(await page.evaluate(() => window.cdprApp.designJson()));
+  assert.deepEqual(after.cables.map((c) => c.layer ?? 0), [0, 1, 0, 1]);
+  // a layer that is not a whole number is marked at its input
+  await page.fill('[data-field="cables[2].layer"]', 'two');
+  await settle(page);
+  assert.ok(await page.$eval('[data-field="cables[2].layer"]', (e) => e.classList.contains('invalid')));
+  assert.deepEqual(errors, []);
+  await close();
+});
+
+test('the orientation range control sets phi_range and nphi (degrees on the page, radians in the file)', async () => {
+  const { page, errors, close } = await open();
+  await preset(page, 'rigid8p');
+  assert.ok(await page.isVisible('#ws-phi-lo'), 'no range control for a rigid platform');
+  await page.fill('#ws-phi-lo', '-20');
+  await page.fill('#ws-phi-hi', '20');
+  await page.fill('#ws-nphi', '5');
+  await settle(page);
+  const w = JSON.parse(await page.evaluate(() => window.cdprApp.designJson())).workspace;
+  log(`range typed -20..20 deg, 5 samples: workspace ${JSON.stringify(w)}`);
+  assert.equal(w.nphi, 5);
+  assert.ok(Math.abs(w.phi_range[0] + (20 * Math.PI) / 180) < 1e-15 && Math.abs(w.phi_range[1] - (20 * Math.PI) / 180) < 1e-15);
+  // the CLI reads the page's design file
+  const cli = JSON.parse(execFileSync(CDPR_BIN, ['eval', '-'], { input: JSON.stringify({ ...JSON.parse(await page.evaluate(() => window.cdprApp.designJson())) }), encoding: 'utf8' }));
+  log(`cdpr eval on it: ${JSON.stringify(cli.global)}`);
+  await page.fill('#ws-nphi', '1');
+  await settle(page);
+  assert.ok(await page.$eval('#ws-nphi', (e) => e.classList.contains('invalid')), 'nphi 1 is not marked');
+  await page.fill('#ws-nphi', '5');
+  await settle(page);
+  await page.selectOption('#preset', 'fig3a');
+  await settle(page);
+  assert.ok(!(await page.isVisible('#ws-phi-lo')), 'a point platform shows the range control');
+  assert.deepEqual(errors, []);
+  await close();
+});
+
+test('screenshot of a rigid design with an orientation range (www/assets/screenshot-rigid.png)', async () => {
+  const { page, close } = await open();
+  await preset(page, 'rigid4x');
+  for (const [f, v] of [['#ws-phi-lo', '-15'], ['#ws-phi-hi', '15'], ['#ws-nphi', '7']]) await page.fill(f, v);
+  await page.fill('[data-field="cables[1].layer"]', '1');
+  await settle(page);
+  await page.evaluate(() => {
+    window.cdprApp.setPose(0.5, 0.5);
+    document.activeElement?.blur();
+    window.scrollTo(0, 0);
+  });
+  await settle(page);
+  const out = path.join(ROOT, 'www/assets/screenshot-rigid.png');
+  await page.screenshot({ path: out, fullPage: false });
+  log(`wrote ${out}`);
+  await close();
+});
