@@ -24,6 +24,9 @@ pub const ZERO_COLUMN: f64 = 1.0e-12;
 
 const TOL2: f64 = ANGLE_TOL * ANGLE_TOL;
 
+use crate::design::limits::MAX_ACTUATORS;
+use crate::lanes::{Float, Mask, Real};
+
 #[inline]
 fn cross2(a: [f64; 2], b: [f64; 2]) -> f64 {
     a[0] * b[1] - a[1] * b[0]
@@ -35,17 +38,17 @@ fn norm2_2(a: [f64; 2]) -> f64 {
 }
 
 /// `s` is clearly positive relative to `scale2` (a product of squared norms). Without
-/// branches, so that the lane kernels of the grid and the explorer vectorise it too.
+/// branches, one pose or [`LANES`](crate::lanes::LANES) (the lane kernels of the grid and the explorer).
 #[inline(always)]
-pub(crate) fn clearly_positive(s: f64, scale2: f64) -> bool {
-    (s > 0.0) & (s * s > TOL2 * scale2)
+pub(crate) fn clearly_positive<T: Float>(s: T, scale2: T) -> T::Mask {
+    s.gt(T::splat(0.0)) & (s * s).gt(scale2 * TOL2)
 }
 
 /// The sign test of [`null_space_sign_2d`] on its null vector `v` = (a2 x a3, a3 x a1,
 /// a1 x a2) and the products `scale` of the squared norms of each entry's two columns:
 /// every entry clearly of one sign. Without branches, for the lane kernels.
 #[inline(always)]
-pub(crate) fn null_vector_one_sign3(v: [f64; 3], scale: [f64; 3]) -> bool {
+pub(crate) fn null_vector_one_sign3<T: Float>(v: [T; 3], scale: [T; 3]) -> T::Mask {
     let pos = clearly_positive(v[0], scale[0])
         & clearly_positive(v[1], scale[1])
         & clearly_positive(v[2], scale[2]);
@@ -53,6 +56,114 @@ pub(crate) fn null_vector_one_sign3(v: [f64; 3], scale: [f64; 3]) -> bool {
         & clearly_positive(-v[1], scale[1])
         & clearly_positive(-v[2], scale[2]);
     pos | neg
+}
+
+/// Scratch space of the lane forms of the wrench-closure tests, per actuator (about 5 KiB:
+/// keep one per band of poses, not one per call).
+pub(crate) struct ClosureLanes {
+    nrm: [Real; MAX_ACTUATORS],
+    nz: [Mask; MAX_ACTUATORS],
+    left: [Mask; MAX_ACTUATORS],
+    right: [Mask; MAX_ACTUATORS],
+}
+
+impl ClosureLanes {
+    pub fn new() -> ClosureLanes {
+        ClosureLanes {
+            nrm: [Real::ZERO; MAX_ACTUATORS],
+            nz: [Mask::splat(false); MAX_ACTUATORS],
+            left: [Mask::splat(false); MAX_ACTUATORS],
+            right: [Mask::splat(false); MAX_ACTUATORS],
+        }
+    }
+}
+
+/// [`null_space_sign_2d`] for m = 3 and [`wrench_closure_2d`] otherwise, at [`LANES`](crate::lanes::LANES) poses:
+/// the columns of actuator i are (`cx[i]`, `cy[i]`). The same decisions as the per-pose
+/// tests, without branches on the lanes.
+#[inline(always)]
+pub(crate) fn wrench_closure_2d_lanes(cx: &[Real], cy: &[Real], s: &mut ClosureLanes) -> Mask {
+    let m = cx.len();
+    if m < 3 {
+        return Mask::splat(false);
+    }
+    let ClosureLanes {
+        nrm,
+        nz,
+        left,
+        right,
+    } = s;
+    for i in 0..m {
+        crate::lanes::per_lane_loop();
+        nrm[i] = cx[i] * cx[i] + cy[i] * cy[i];
+    }
+    // lane code calls functions marked #[inline(always)], not closures (which LLVM may leave
+    // out of line, compiled without the build's CPU features)
+    #[inline(always)]
+    fn cross2_lanes(cx: &[Real], cy: &[Real], i: usize, k: usize) -> Real {
+        cx[i] * cy[k] - cy[i] * cx[k]
+    }
+    /// (clearly positive, clearly negative) cross product of columns i and k
+    #[inline(always)]
+    fn signs(cx: &[Real], cy: &[Real], nrm: &[Real], i: usize, k: usize) -> (Mask, Mask) {
+        let (c, scale) = (cross2_lanes(cx, cy, i, k), nrm[i] * nrm[k]);
+        (clearly_positive(c, scale), clearly_positive(-c, scale))
+    }
+    if m == 3 {
+        let cross = |i: usize, k: usize| cross2_lanes(cx, cy, i, k);
+        let v = [cross(1, 2), cross(2, 0), cross(0, 1)];
+        let n = [nrm[0], nrm[1], nrm[2]];
+        return null_vector_one_sign3(v, [n[1] * n[2], n[2] * n[0], n[0] * n[1]]);
+    }
+    let mut max2 = Real::ZERO;
+    for n in &nrm[..m] {
+        max2 = max2.max(*n);
+    }
+    let ok = !(max2.is_nan() | max2.le(Real::ZERO) | !max2.is_finite());
+    let zero2 = max2 * (ZERO_COLUMN * ZERO_COLUMN);
+    // column i is non-zero / has a column clearly on its left / on its right
+    let mut all_nz = Mask::splat(true);
+    for i in 0..m {
+        crate::lanes::per_lane_loop();
+        nz[i] = nrm[i].gt(zero2);
+        all_nz &= nz[i];
+        left[i] = Mask::splat(false);
+        right[i] = Mask::splat(false);
+    }
+    // cross(c_k, c_i) = -cross(c_i, c_k) exactly, so each pair is worked once
+    let nrm = &nrm[..m];
+    if m == 4 && all_nz.all() {
+        // the same test written out for four columns: column i needs a clearly positive
+        // and a clearly negative cross product among its three pairs
+        let (p01, n01) = signs(cx, cy, nrm, 0, 1);
+        let (p02, n02) = signs(cx, cy, nrm, 0, 2);
+        let (p03, n03) = signs(cx, cy, nrm, 0, 3);
+        let (p12, n12) = signs(cx, cy, nrm, 1, 2);
+        let (p13, n13) = signs(cx, cy, nrm, 1, 3);
+        let (p23, n23) = signs(cx, cy, nrm, 2, 3);
+        let c0 = (p01 | p02 | p03) & (n01 | n02 | n03);
+        let c1 = (n01 | p12 | p13) & (p01 | n12 | n13);
+        let c2 = (n02 | n12 | p23) & (p02 | p12 | n23);
+        let c3 = (n03 | n13 | n23) & (p03 | p13 | p23);
+        return ok & c0 & c1 & c2 & c3;
+    }
+    // zero columns are no witnesses
+    for i in 0..m {
+        for k in i + 1..m {
+            crate::lanes::per_lane_loop();
+            let (pos, neg) = signs(cx, cy, nrm, i, k);
+            left[i] |= pos & nz[k];
+            right[i] |= neg & nz[k];
+            left[k] |= neg & nz[i];
+            right[k] |= pos & nz[i];
+        }
+    }
+    let mut ok = ok;
+    for i in 0..m {
+        crate::lanes::per_lane_loop();
+        ok &= !nz[i] | (left[i] & right[i]);
+    }
+    ok
 }
 
 /// Exact positive-spanning test for the columns of a 2 x m wrench matrix, any m.
@@ -104,8 +215,8 @@ pub fn null_space_sign_2d(cols: &[[f64; 2]; 3]) -> bool {
     null_vector_one_sign3(v, [n[1] * n[2], n[2] * n[0], n[0] * n[1]])
 }
 
-#[inline]
-fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+#[inline(always)]
+fn cross3<T: Float>(a: [T; 3], b: [T; 3]) -> [T; 3] {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -113,8 +224,8 @@ fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     ]
 }
 
-#[inline]
-fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
+#[inline(always)]
+fn dot3<T: Float>(a: [T; 3], b: [T; 3]) -> T {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
@@ -168,18 +279,84 @@ pub fn wrench_closure_3d(cols: &[[f64; 3]]) -> bool {
 /// Null-space sign test for a 3 x 4 wrench matrix (m = n + 1): the null space is spanned by
 /// the signed 3 x 3 minors v_i = (-1)^i det(A without column i).
 pub fn null_space_sign_3d(cols: &[[f64; 3]; 4]) -> bool {
-    let det = |a: [f64; 3], b: [f64; 3], c: [f64; 3]| dot3(a, cross3(b, c));
-    let n: [f64; 4] = std::array::from_fn(|i| dot3(cols[i], cols[i]));
+    null_space_sign_3d_of(cols)
+}
+
+/// [`null_space_sign_3d`] for one pose or [`LANES`](crate::lanes::LANES), without branches.
+#[inline(always)]
+pub(crate) fn null_space_sign_3d_of<T: Float>(cols: &[[T; 3]; 4]) -> T::Mask {
+    let det = |a: [T; 3], b: [T; 3], c: [T; 3]| dot3(a, cross3(b, c));
+    let n: [T; 4] = std::array::from_fn(|i| dot3(cols[i], cols[i]));
     let v = [
         det(cols[1], cols[2], cols[3]),
         -det(cols[0], cols[2], cols[3]),
         det(cols[0], cols[1], cols[3]),
         -det(cols[0], cols[1], cols[2]),
     ];
-    let scale = |skip: usize| (0..4).filter(|&i| i != skip).map(|i| n[i]).product::<f64>();
-    let pos = (0..4).all(|i| clearly_positive(v[i], scale(i)));
-    let neg = (0..4).all(|i| clearly_positive(-v[i], scale(i)));
-    pos || neg
+    // the product of the squared norms of the other three columns, in column order
+    let scale = [
+        n[1] * n[2] * n[3],
+        n[0] * n[2] * n[3],
+        n[0] * n[1] * n[3],
+        n[0] * n[1] * n[2],
+    ];
+    let pos = clearly_positive(v[0], scale[0])
+        & clearly_positive(v[1], scale[1])
+        & clearly_positive(v[2], scale[2])
+        & clearly_positive(v[3], scale[3]);
+    let neg = clearly_positive(-v[0], scale[0])
+        & clearly_positive(-v[1], scale[1])
+        & clearly_positive(-v[2], scale[2])
+        & clearly_positive(-v[3], scale[3]);
+    pos | neg
+}
+
+/// [`null_space_sign_3d`] for m = 4 and [`wrench_closure_3d`] otherwise, at
+/// [`LANES`](crate::lanes::LANES) poses (`cols[i]`: the column of actuator i). The same
+/// decisions as the per-pose tests, without branches on the lanes.
+#[inline(always)]
+pub(crate) fn wrench_closure_3d_lanes(cols: &[[Real; 3]], s: &mut ClosureLanes) -> Mask {
+    let m = cols.len();
+    if m < 4 {
+        return Mask::splat(false);
+    }
+    if m == 4 {
+        return null_space_sign_3d_of(&[cols[0], cols[1], cols[2], cols[3]]);
+    }
+    let nrm = &mut s.nrm;
+    let mut max2 = Real::ZERO;
+    for i in 0..m {
+        crate::lanes::per_lane_loop();
+        nrm[i] = dot3(cols[i], cols[i]);
+        max2 = max2.max(nrm[i]);
+    }
+    let ok = !(max2.is_nan() | max2.le(Real::ZERO) | !max2.is_finite());
+    let zero2 = max2 * (ZERO_COLUMN * ZERO_COLUMN);
+    let (mut any_pair, mut fail) = (Mask::splat(false), Mask::splat(false));
+    for i in 0..m {
+        let nz_i = !nrm[i].le(zero2);
+        for j in i + 1..m {
+            crate::lanes::per_lane_loop();
+            let w = cross3(cols[i], cols[j]);
+            let nw = dot3(w, w);
+            // a facet normal: both columns non-zero and not parallel
+            let facet = nz_i & !nrm[j].le(zero2) & !nw.le(nrm[i] * TOL2 * nrm[j]);
+            if !facet.any() {
+                continue;
+            }
+            let (mut above, mut below) = (Mask::splat(false), Mask::splat(false));
+            for k in 0..m {
+                crate::lanes::per_lane_loop();
+                let nz_k = !nrm[k].le(zero2);
+                let (d, scale) = (dot3(w, cols[k]), nw * nrm[k]);
+                above |= nz_k & clearly_positive(d, scale);
+                below |= nz_k & clearly_positive(-d, scale);
+            }
+            any_pair |= facet;
+            fail |= facet & !(above & below);
+        }
+    }
+    ok & any_pair & !fail
 }
 
 #[cfg(test)]

@@ -15,7 +15,9 @@
 //! out of that index's average and counted in [`GlobalIndices::undefined`].
 
 use crate::design::Platform;
-use crate::robot::{LANES, LocalIndices, PointLanes, Robot, Scratch};
+use crate::forces::{self, ForceBand, ForceRows, ForceSums, LaneColumns};
+use crate::lanes::{Float, Kernel, LANES, Mask, Real};
+use crate::robot::{Indices, PointLanes, RigidLanes, Robot};
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
 
@@ -136,8 +138,8 @@ pub struct Sums {
 
 impl Sums {
     /// Adds one pose.
-    #[inline]
-    pub(crate) fn add(&mut self, li: &LocalIndices) {
+    #[cfg(test)]
+    pub(crate) fn add(&mut self, li: &crate::robot::LocalIndices) {
         self.poses += 1;
         for (q, v) in [li.dexterity, li.stiffness_index, li.stiffness_magnitude]
             .into_iter()
@@ -170,6 +172,8 @@ pub struct Accumulator {
     pub grid: Sums,
     /// The wrench-closure poses.
     pub wcw: Sums,
+    /// The force maps' sums (zero without forces).
+    pub forces: ForceSums,
 }
 
 impl Accumulator {
@@ -177,6 +181,7 @@ impl Accumulator {
     pub fn merge(&mut self, o: &Accumulator) {
         self.grid.merge(&o.grid);
         self.wcw.merge(&o.wcw);
+        self.forces.merge(&o.forces);
     }
 
     /// The global indices averaged over `over`.
@@ -202,6 +207,8 @@ impl Accumulator {
                 s.poses - s.defined[1],
                 s.poses - s.defined[2],
             ],
+            wfw: self.forces.wfw(),
+            capacity: self.forces.capacity(),
         }
     }
 }
@@ -225,6 +232,13 @@ pub struct GlobalIndices {
     pub averaged_over: AverageOver,
     /// Poses of that set left out of GDI, GSI, GSM because the index is undefined there.
     pub undefined: [usize; 3],
+    /// Wrench-feasible poses / grid poses; `None` without forces.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wfw: Option<f64>,
+    /// Mean capacity margin (N) over the wrench-feasible poses; `None` without forces or
+    /// when there are none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub capacity: Option<f64>,
 }
 
 /// The four maps, row-major with x fastest, y from y_min. NaN marks an undefined value in the
@@ -241,6 +255,10 @@ pub struct Maps {
     pub stiffness_magnitude: Vec<f32>,
     /// 1 where wrench closure.
     pub wrench_closure: Vec<u8>,
+    /// 1 where wrench-feasible; empty without forces.
+    pub wrench_feasible: Vec<u8>,
+    /// Capacity margin, N; NaN where undefined; empty without forces.
+    pub capacity_margin: Vec<f32>,
 }
 
 /// One of the four maps.
@@ -320,6 +338,8 @@ impl Maps {
             stiffness_index: vec![f32::NAN; n],
             stiffness_magnitude: vec![f32::NAN; n],
             wrench_closure: vec![0; n],
+            wrench_feasible: Vec::new(),
+            capacity_margin: Vec::new(),
         }
     }
 
@@ -352,9 +372,11 @@ pub struct MapRows<'a> {
     pub stiffness_magnitude: &'a mut [f32],
     /// wrench closure rows
     pub wrench_closure: &'a mut [u8],
+    /// the force maps' rows, when the design has forces
+    pub forces: Option<ForceRows<'a>>,
 }
 
-#[inline]
+#[cfg(test)]
 fn f(v: Option<f64>) -> f32 {
     v.map_or(f32::NAN, |v| v as f32)
 }
@@ -362,23 +384,21 @@ fn f(v: Option<f64>) -> f32 {
 /// Evaluates rows `rows` of the grid, writing into `out` (indexed from the band's first row)
 /// when given, and returns the band's sums. No allocation per pose.
 ///
-/// A point platform goes through the lane-parallel row kernel (`Robot::point_chunk`, the
-/// same arithmetic as the per-pose path, so the same bits); a rigid platform through the
-/// per-pose path.
+/// Both platforms go through the lane-parallel row kernel (`Robot::point_chunk`,
+/// `Robot::rigid_chunk`: the same arithmetic as the per-pose path, so the same bits), in the
+/// widest build this machine runs.
 pub fn evaluate_rows(
     robot: &Robot,
     grid: &Grid,
     rows: Range<usize>,
     out: Option<MapRows<'_>>,
 ) -> Accumulator {
-    if robot.design().platform == Platform::Point {
-        evaluate_rows_point(robot, grid, rows, out)
-    } else {
-        evaluate_rows_general(robot, grid, rows, out)
-    }
+    evaluate_rows_lanes(robot, grid, rows, out)
 }
 
-/// The per-pose path, for any platform ([`Robot::indices_with`]).
+/// The per-pose path, for any platform ([`Robot::indices_with`]): the reference the lane
+/// kernels are tested against.
+#[cfg(test)]
 pub(crate) fn evaluate_rows_general(
     robot: &Robot,
     grid: &Grid,
@@ -386,13 +406,18 @@ pub(crate) fn evaluate_rows_general(
     mut out: Option<MapRows<'_>>,
 ) -> Accumulator {
     let mut acc = Accumulator::default();
-    let mut s = Scratch::new();
+    let mut s = crate::robot::Scratch::new();
     let (cos, sin) = (grid.phi.cos(), grid.phi.sin());
     let xs: Vec<f64> = (0..grid.nx).map(|i| grid.x_at(i)).collect();
+    let mut forces = forces::ForcePoses::new(robot, grid);
     for (band_row, r) in rows.enumerate() {
         let y = grid.y_at(r);
         for (i, &x) in xs.iter().enumerate() {
             let li = robot.indices_with(x, y, cos, sin, &mut s);
+            if let Some(fp) = forces.as_mut() {
+                let o = out.as_mut().and_then(|o| o.forces.as_mut());
+                fp.pose(robot, x, y, cos, sin, o, band_row * grid.nx + i);
+            }
             acc.grid.add(&li);
             if li.wrench_closure {
                 acc.wcw.add(&li);
@@ -406,176 +431,200 @@ pub(crate) fn evaluate_rows_general(
             }
         }
     }
+    acc.forces = forces.map_or_else(ForceSums::default, |fp| fp.sums);
     acc
 }
 
-/// The point-platform row kernel: chunks of [`LANES`] poses along x. On x86-64 the same code
-/// is also compiled for AVX-512 and for AVX2 and the widest the CPU has is picked at run time:
-/// the same IEEE operations in the same order (no FMA contraction), so the same bits, only
-/// more lanes per instruction.
-fn evaluate_rows_point(
+/// The lane kernel in the widest build this machine runs ([`Kernel::best`]).
+fn evaluate_rows_lanes(
     robot: &Robot,
     grid: &Grid,
     rows: Range<usize>,
     out: Option<MapRows<'_>>,
 ) -> Accumulator {
-    match point_kernel() {
-        // SAFETY: point_kernel() names a build only when the CPU has its features.
-        #[cfg(target_arch = "x86_64")]
-        "avx512" => unsafe { evaluate_rows_point_avx512(robot, grid, rows, out) },
-        // SAFETY: as above.
-        #[cfg(target_arch = "x86_64")]
-        "avx2" => unsafe { evaluate_rows_point_avx2(robot, grid, rows, out) },
-        // A WebAssembly engine validates the whole module before running any of it, so if
-        // this code runs, the engine has SIMD (Chrome 91, Firefox 89, Safari 16.4 on).
-        #[cfg(target_arch = "wasm32")]
-        "simd128" => evaluate_rows_point_simd128(robot, grid, rows, out),
-        _ => evaluate_rows_point_impl(robot, grid, rows, out),
-    }
+    evaluate_rows_by(Kernel::best(), robot, grid, rows, out)
 }
 
-/// The kernel with 128-bit WebAssembly SIMD: the page's build (about twice the portable
-/// build's speed in Chromium).
-#[cfg(target_arch = "wasm32")]
-#[target_feature(enable = "simd128")]
-fn evaluate_rows_point_simd128(
+/// The lane kernel of the robot's platform in build `kernel`.
+fn evaluate_rows_by(
+    kernel: Kernel,
     robot: &Robot,
     grid: &Grid,
     rows: Range<usize>,
     out: Option<MapRows<'_>>,
 ) -> Accumulator {
-    evaluate_rows_point_impl(robot, grid, rows, out)
-}
-
-/// The build of the point-platform grid kernel this CPU runs: `"avx512"`, `"avx2"`,
-/// `"simd128"` (WebAssembly) or `"portable"` (the same answers to the bit; for benchmarks'
-/// reports).
-pub fn point_kernel() -> &'static str {
-    #[cfg(target_arch = "wasm32")]
-    return "simd128";
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        #[cfg(target_arch = "x86_64")]
-        {
-            use std::arch::is_x86_feature_detected as has;
-            if has!("avx512f") && has!("avx512vl") && has!("avx512bw") && has!("avx512dq") {
-                return "avx512";
-            }
-            if has!("avx2") {
-                return "avx2";
-            }
+    match robot.design().platform {
+        Platform::Point => kernel.run(
+            #[inline(always)]
+            || evaluate_rows_impl(&PointRows(robot), grid, rows, out),
+        ),
+        Platform::Rigid => {
+            let rigid = RigidRows {
+                robot,
+                cos: grid.phi.cos(),
+                sin: grid.phi.sin(),
+            };
+            kernel.run(
+                #[inline(always)]
+                || evaluate_rows_impl(&rigid, grid, rows, out),
+            )
         }
-        "portable"
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,avx512f,avx512vl,avx512bw,avx512dq")]
-fn evaluate_rows_point_avx512(
-    robot: &Robot,
-    grid: &Grid,
-    rows: Range<usize>,
-    out: Option<MapRows<'_>>,
-) -> Accumulator {
-    evaluate_rows_point_impl(robot, grid, rows, out)
+/// A lane kernel over the rows of the grid: per-row terms, then chunks of
+/// [`LANES`] poses along x.
+trait RowLanes {
+    /// Per-band scratch space.
+    type Scratch: LaneColumns;
+    fn scratch(&self) -> Box<Self::Scratch>;
+    /// The robot (for the force maps).
+    fn robot(&self) -> &Robot;
+    /// Prepares row ordinate `y`.
+    fn row(&self, y: f64, s: &mut Self::Scratch);
+    /// The indices at the poses (xs, y) of the row prepared last.
+    fn chunk(&self, xs: Real, s: &mut Self::Scratch) -> Indices<Real>;
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn evaluate_rows_point_avx2(
-    robot: &Robot,
-    grid: &Grid,
-    rows: Range<usize>,
-    out: Option<MapRows<'_>>,
-) -> Accumulator {
-    evaluate_rows_point_impl(robot, grid, rows, out)
+/// The point-platform kernel ([`Robot::point_chunk`]).
+struct PointRows<'a>(&'a Robot);
+
+impl RowLanes for PointRows<'_> {
+    type Scratch = PointLanes;
+    fn scratch(&self) -> Box<PointLanes> {
+        PointLanes::new()
+    }
+    fn robot(&self) -> &Robot {
+        self.0
+    }
+    #[inline(always)]
+    fn row(&self, y: f64, s: &mut PointLanes) {
+        self.0.point_row(y, s);
+    }
+    #[inline(always)]
+    fn chunk(&self, xs: Real, s: &mut PointLanes) -> Indices<Real> {
+        self.0.point_chunk(xs, s)
+    }
+}
+
+/// The rigid-platform kernel ([`Robot::rigid_chunk`]) at the grid's phi.
+struct RigidRows<'a> {
+    robot: &'a Robot,
+    cos: f64,
+    sin: f64,
+}
+
+impl RowLanes for RigidRows<'_> {
+    type Scratch = RigidLanes;
+    fn scratch(&self) -> Box<RigidLanes> {
+        RigidLanes::new()
+    }
+    fn robot(&self) -> &Robot {
+        self.robot
+    }
+    #[inline(always)]
+    fn row(&self, y: f64, s: &mut RigidLanes) {
+        self.robot.rigid_row(y, self.cos, self.sin, s);
+    }
+    #[inline(always)]
+    fn chunk(&self, xs: Real, s: &mut RigidLanes) -> Indices<Real> {
+        self.robot.rigid_chunk(xs, s)
+    }
+}
+
+/// The build of the lane kernel this machine runs: [`Kernel::best`] (for benchmarks'
+/// reports).
+pub fn point_kernel() -> Kernel {
+    Kernel::best()
 }
 
 /// Per-lane sums of one set of poses, reduced into [`Sums`] at the end of a band.
 struct LaneSums {
-    poses: [u64; LANES],
-    sum: [[f64; LANES]; 3],
-    defined: [[u64; LANES]; 3],
+    poses: Real,
+    sum: [Real; 3],
+    defined: [Real; 3],
 }
 
-#[allow(clippy::needless_range_loop)] // lane loops: the shape the vectoriser wants
 impl LaneSums {
     fn new() -> LaneSums {
         LaneSums {
-            poses: [0; LANES],
-            sum: [[0.0; LANES]; 3],
-            defined: [[0; LANES]; 3],
+            poses: Real::ZERO,
+            sum: [Real::ZERO; 3],
+            defined: [Real::ZERO; 3],
         }
     }
 
+    /// Adds the lanes `take` of the three indices `v` (NaN: undefined, not summed).
     #[inline(always)]
-    fn add(&mut self, v: &[[f64; LANES]; 3], take: &[bool; LANES]) {
-        for p in 0..LANES {
-            self.poses[p] += take[p] as u64;
-        }
-        for q in 0..3 {
-            for p in 0..LANES {
-                let ok = take[p] & !v[q][p].is_nan();
-                self.sum[q][p] += if ok { v[q][p] } else { 0.0 };
-                self.defined[q][p] += ok as u64;
-            }
+    fn add(&mut self, v: &[Real; 3], take: Mask) {
+        let (one, zero) = (Real::splat(1.0), Real::ZERO);
+        self.poses += take.select(one, zero);
+        for ((v, sum), defined) in v.iter().zip(&mut self.sum).zip(&mut self.defined) {
+            let ok = take & !v.is_nan();
+            *sum += ok.select(*v, zero);
+            *defined += ok.select(one, zero);
         }
     }
 
     fn reduce(&self, into: &mut Sums) {
-        for p in 0..LANES {
-            into.poses += self.poses[p] as usize;
-            for q in 0..3 {
-                into.sum[q] += self.sum[q][p];
-                into.defined[q] += self.defined[q][p] as usize;
-            }
+        // counts below 2^53 are exact in f64
+        let count = |r: Real| r.to_array().iter().map(|&c| c as usize).sum::<usize>();
+        into.poses += count(self.poses);
+        for q in 0..3 {
+            self.sum[q].add_lanes_to(&mut into.sum[q]);
+            into.defined[q] += count(self.defined[q]);
         }
     }
 }
 
+/// Writes the `valid` first lanes of `src` into `dst` as f32.
 #[inline(always)]
-fn evaluate_rows_point_impl(
-    robot: &Robot,
+fn store(dst: &mut [f32], src: Real, valid: usize) {
+    for (d, s) in dst[..valid].iter_mut().zip(src.to_f32()) {
+        *d = s;
+    }
+}
+
+/// The row kernel: chunks of [`LANES`] poses along x, through `kernel` (the same arithmetic
+/// as the per-pose path, so the same bits).
+#[inline(always)]
+fn evaluate_rows_impl<K: RowLanes>(
+    kernel: &K,
     grid: &Grid,
     rows: Range<usize>,
     mut out: Option<MapRows<'_>>,
 ) -> Accumulator {
-    let mut lanes = PointLanes::new();
+    let mut lanes = kernel.scratch();
+    let mut forces = ForceBand::new(kernel.robot(), grid);
     let (mut all, mut wcw) = (LaneSums::new(), LaneSums::new());
     let nx = grid.nx;
     // x of every cell, padded to whole chunks with the last x (padding lanes are discarded)
     let chunks = nx.div_ceil(LANES);
-    let mut xs = vec![0.0; chunks * LANES];
-    for (i, x) in xs.iter_mut().enumerate() {
-        *x = grid.x_at(i.min(nx - 1));
-    }
+    let xs: Vec<Real> = (0..chunks)
+        .map(|c| Real::from_fn(|p| grid.x_at((c * LANES + p).min(nx - 1))))
+        .collect();
     for (band_row, r) in rows.enumerate() {
-        robot.point_row(grid.y_at(r), &mut lanes);
-        for c in 0..chunks {
-            let mut chunk = [0.0; LANES];
-            chunk.copy_from_slice(&xs[c * LANES..(c + 1) * LANES]);
-            let res = robot.point_chunk(&chunk, &mut lanes);
+        kernel.row(grid.y_at(r), &mut lanes);
+        for (c, &x) in xs.iter().enumerate() {
+            let res = kernel.chunk(x, &mut lanes);
             let valid = LANES.min(nx - c * LANES);
-            let take: [bool; LANES] = std::array::from_fn(|p| p < valid);
+            let take = Mask::first(valid);
             let v = [res.dexterity, res.stiffness_index, res.stiffness_magnitude];
-            all.add(&v, &take);
-            let in_wcw: [bool; LANES] = std::array::from_fn(|p| take[p] & res.wrench_closure[p]);
-            wcw.add(&v, &in_wcw);
+            all.add(&v, take);
+            wcw.add(&v, take & res.wrench_closure);
+            if let Some(fb) = forces.as_mut() {
+                let o = out.as_mut().and_then(|o| o.forces.as_mut());
+                let q = band_row * nx + c * LANES;
+                fb.chunk(&*lanes, x, grid.y_at(r), take, o, q, valid);
+            }
             if let Some(o) = out.as_mut() {
                 let q = band_row * nx + c * LANES;
-                let store = |dst: &mut [f32], src: &[f64; LANES]| {
-                    for (d, s) in dst[q..q + valid].iter_mut().zip(src) {
-                        *d = *s as f32;
-                    }
-                };
-                store(o.dexterity, &v[0]);
-                store(o.stiffness_index, &v[1]);
-                store(o.stiffness_magnitude, &v[2]);
-                for (d, s) in o.wrench_closure[q..q + valid]
-                    .iter_mut()
-                    .zip(&res.wrench_closure)
-                {
-                    *d = *s as u8;
+                store(&mut o.dexterity[q..], v[0], valid);
+                store(&mut o.stiffness_index[q..], v[1], valid);
+                store(&mut o.stiffness_magnitude[q..], v[2], valid);
+                let closed = res.wrench_closure.to_array();
+                for (d, s) in o.wrench_closure[q..q + valid].iter_mut().zip(closed) {
+                    *d = s as u8;
                 }
             }
         }
@@ -583,20 +632,26 @@ fn evaluate_rows_point_impl(
     let mut acc = Accumulator::default();
     all.reduce(&mut acc.grid);
     wcw.reduce(&mut acc.wcw);
+    if let Some(fb) = &forces {
+        fb.reduce(&mut acc.forces);
+    }
     acc
 }
 
-/// A row-band kernel: [`evaluate_rows`] or one of its builds.
-type RowKernel = fn(&Robot, &Grid, Range<usize>, Option<MapRows<'_>>) -> Accumulator;
-
 /// Maps and sums of the whole grid by one row-band kernel.
-fn evaluate_by(robot: &Robot, grid: &Grid, kernel: RowKernel) -> (Maps, Accumulator) {
+fn evaluate_by(
+    robot: &Robot,
+    grid: &Grid,
+    kernel: impl FnOnce(&Robot, &Grid, Range<usize>, Option<MapRows<'_>>) -> Accumulator,
+) -> (Maps, Accumulator) {
     let mut maps = Maps::new(*grid);
+    (maps.wrench_feasible, maps.capacity_margin) = forces::new_maps(robot, grid);
     let rows = MapRows {
         dexterity: &mut maps.dexterity,
         stiffness_index: &mut maps.stiffness_index,
         stiffness_magnitude: &mut maps.stiffness_magnitude,
         wrench_closure: &mut maps.wrench_closure,
+        forces: forces::rows(&mut maps.wrench_feasible, &mut maps.capacity_margin),
     };
     let acc = kernel(robot, grid, 0..grid.ny, Some(rows));
     (maps, acc)
@@ -607,44 +662,23 @@ pub fn evaluate(robot: &Robot, grid: &Grid) -> (Maps, Accumulator) {
     evaluate_by(robot, grid, evaluate_rows)
 }
 
-/// Whether this CPU runs the named build of the point-platform kernel.
-pub fn kernel_available(kernel: &str) -> bool {
-    match kernel {
-        "portable" => true,
-        "avx2" => matches!(point_kernel(), "avx2" | "avx512"),
-        "avx512" => point_kernel() == "avx512",
-        _ => false,
-    }
+/// Whether this machine runs build `kernel` of the lane kernel.
+pub fn kernel_available(kernel: Kernel) -> bool {
+    kernel.available()
 }
 
-/// As [`evaluate`] with a chosen build of the point-platform kernel (`"portable"`, `"avx2"`,
-/// `"avx512"`), for benchmarks and tests; `None` if this CPU lacks it or the name is unknown.
-/// A rigid platform always takes the per-pose path.
+/// As [`evaluate`] with a chosen build of the lane kernel, for benchmarks and tests; `None` if
+/// this machine lacks it.
 pub fn evaluate_with_kernel(
     robot: &Robot,
     grid: &Grid,
-    kernel: &str,
+    kernel: Kernel,
 ) -> Option<(Maps, Accumulator)> {
-    let f: RowKernel = match kernel {
-        "portable" => evaluate_rows_point_impl,
-        #[cfg(target_arch = "x86_64")]
-        "avx2" if kernel_available("avx2") => |r, g, rows, out| {
-            // SAFETY: the CPU has AVX2, checked by the guard.
-            unsafe { evaluate_rows_point_avx2(r, g, rows, out) }
-        },
-        #[cfg(target_arch = "x86_64")]
-        "avx512" if kernel_available("avx512") => |r, g, rows, out| {
-            // SAFETY: the CPU has the AVX-512 features, checked by the guard.
-            unsafe { evaluate_rows_point_avx512(r, g, rows, out) }
-        },
-        _ => return None,
-    };
-    let f: RowKernel = if robot.design().platform == Platform::Point {
-        f
-    } else {
-        evaluate_rows_general
-    };
-    Some(evaluate_by(robot, grid, f))
+    kernel.available().then(|| {
+        evaluate_by(robot, grid, |r, g, rows, out| {
+            evaluate_rows_by(kernel, r, g, rows, out)
+        })
+    })
 }
 
 /// The global indices alone (no maps kept), single-threaded.
@@ -657,13 +691,15 @@ mod tests {
     use super::*;
     use crate::presets;
 
+    type RowKernel = fn(&Robot, &Grid, Range<usize>, Option<MapRows<'_>>) -> Accumulator;
+
     fn run(robot: &Robot, grid: &Grid, f: RowKernel) -> (Maps, Accumulator) {
         evaluate_by(robot, grid, f)
     }
 
     /// Every build of the lane kernel this CPU can run (the portable one is what wasm32 and
     /// CPUs without AVX2 run) and the dispatched one give the maps of the per-pose path to
-    /// the bit, on three grids per point preset: its own square (rows longer than a chunk,
+    /// the bit, on three grids per preset (point and rigid): its own square (rows longer than a chunk,
     /// the last chunk partial), a larger square reaching outside the frame (poses that are
     /// not wrench-closure, anchors near cell centres), and the single row y = d, where cables
     /// pull in opposite directions: Fig. 3b's actuator 1 (cables 2 and 3) has a zero column,
@@ -672,9 +708,6 @@ mod tests {
     fn portable_and_dispatched_lane_kernels_equal_the_per_pose_path() {
         let mut seen_not_wc = 0;
         for p in presets::all() {
-            if p.design.platform != Platform::Point {
-                continue;
-            }
             let r = Robot::new(&p.design).unwrap();
             let grids = [
                 Grid {
@@ -700,10 +733,10 @@ mod tests {
             for g in grids {
                 let (want, wacc) = run(&r, &g, evaluate_rows_general);
                 seen_not_wc += want.wrench_closure.iter().filter(|&&w| w == 0).count();
-                let builds = ["portable", "avx2", "avx512"]
+                let builds = Kernel::ALL
                     .iter()
-                    .filter_map(|k| evaluate_with_kernel(&r, &g, k));
-                for (got, acc) in builds.chain([run(&r, &g, evaluate_rows_point)]) {
+                    .filter_map(|&k| evaluate_with_kernel(&r, &g, k));
+                for (got, acc) in builds.chain([run(&r, &g, evaluate_rows)]) {
                     let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                     let id = p.id;
                     assert_eq!(bits(&got.dexterity), bits(&want.dexterity), "{id}");

@@ -16,6 +16,7 @@
 use crate::closure;
 use crate::design::{Design, Platform, limits};
 use crate::error::{Error, Result};
+use crate::lanes::{self, Float, Mask, Real};
 use nalgebra::{DMatrix, Matrix3};
 
 /// Relative (to the frame's size) cable length below which a cable counts as zero length.
@@ -88,6 +89,7 @@ pub struct Robot {
     stiffness: Vec<f64>,
     length_scale: f64,
     zero_length2: f64,
+    forces: Option<crate::forces::ForceSpec>,
 }
 
 /// Scratch space for one pose; on the stack, sized by the design caps.
@@ -150,24 +152,27 @@ pub fn eig2(a: f64, b: f64, c: f64) -> (f64, f64) {
 /// q + 2p cos(acos(r)/3 + 2 pi j/3), j = 0, 1, 2. Their absolute error is a few ulps of the
 /// largest; `(q, q)` when all three are equal, NaN for NaN input.
 pub fn eig3(a: f64, b: f64, c: f64, d: f64, e: f64, f: f64) -> (f64, f64) {
+    eig3_of(a, b, c, d, e, f)
+}
+
+/// [`eig3`] for one pose or [`LANES`](crate::lanes::LANES), without branches.
+#[inline(always)]
+fn eig3_of<T: Float>(a: T, b: T, c: T, d: T, e: T, f: T) -> (T, T) {
     let q = (a + b + c) / 3.0;
     let (aq, bq, cq) = (a - q, b - q, c - q);
-    let p2 = aq * aq + bq * bq + cq * cq + 2.0 * (d * d + e * e + f * f);
-    if p2.is_nan() {
-        return (f64::NAN, f64::NAN);
-    }
-    if p2 <= 0.0 {
-        return (q, q);
-    }
+    let p2 = aq * aq + bq * bq + cq * cq + (d * d + e * e + f * f) * 2.0;
     let p = (p2 / 6.0).sqrt();
     let (ba, bb, bc, bd, be, bf) = (aq / p, bq / p, cq / p, d / p, e / p, f / p);
     let det = ba * (bb * bc - bf * bf) - bd * (bd * bc - bf * be) + be * (bd * bf - bb * be);
-    let angle = (0.5 * det).clamp(-1.0, 1.0).acos() / 3.0;
+    let angle = (det * 0.5).clamp(-1.0, 1.0).acos() / 3.0;
     let (sin, cos) = angle.sin_cos();
-    let max = q + 2.0 * p * cos;
+    let max = q + p * 2.0 * cos;
     // 2 cos(angle + 2 pi/3) = -cos(angle) - sqrt(3) sin(angle)
-    let min = q - p * (cos + 3f64.sqrt() * sin);
-    (min.min(max), max)
+    let min = q - p * (cos + sin * 3f64.sqrt());
+    // all three equal (p2 = 0): q; NaN input: NaN
+    let (nan, flat) = (p2.is_nan(), p2.le(T::splat(0.0)));
+    let pick = |v: T| T::select(nan, T::splat(f64::NAN), T::select(flat, q, v));
+    (pick(min.min(max)), pick(max))
 }
 
 /// (lambda_min clamped at 0, lambda_max) of the symmetric 3 x 3 matrix with upper triangle
@@ -180,6 +185,11 @@ fn eig3_range(m: [f64; 6]) -> (f64, f64) {
     if lo >= 1e-8 * hi {
         return (lo, hi);
     }
+    eig3_iterative(m)
+}
+
+/// The iterative branch of [`eig3_range`].
+fn eig3_iterative([xx, yy, zz, xy, xz, yz]: [f64; 6]) -> (f64, f64) {
     let e = Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz).symmetric_eigenvalues();
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in e.iter() {
@@ -189,43 +199,46 @@ fn eig3_range(m: [f64; 6]) -> (f64, f64) {
     (lo.max(0.0), hi)
 }
 
-/// Indices from the eigenvalues of G = A A^T and of K.
-#[inline]
-pub(crate) fn indices_from_eigen(
-    g: (f64, f64),
-    k: (f64, f64),
-    wrench_closure: bool,
-) -> LocalIndices {
-    let (gmin, gmax) = g;
-    let (kmin, kmax) = k;
-    if gmax.is_nan() || gmax <= 0.0 || !gmax.is_finite() || !kmax.is_finite() {
-        return LocalIndices::UNDEFINED;
-    }
-    // eq. 17
-    let magnitude = {
-        let (a2, b2) = (kmax * kmax, kmin * kmin);
-        if a2 + b2 > 0.0 {
-            // written as b2 / (1 + b2/a2) so that it neither overflows nor underflows early
-            b2 / (1.0 + b2 / a2)
-        } else {
-            0.0
-        }
-    };
-    if gmin <= RANK_TOL * gmax {
-        return LocalIndices {
-            dexterity: None,
-            stiffness_index: None,
-            stiffness_magnitude: Some(magnitude),
-            wrench_closure: false,
-        };
-    }
-    LocalIndices {
+/// [`eig3_range`] at [`LANES`](crate::lanes::LANES) poses: the closed form in lanes, then the
+/// iterative solver lane by lane (scalar, as the per-pose path) where lambda_min < 1e-8
+/// lambda_max, except in the lanes of `skip` (whose results are discarded).
+#[inline(always)]
+fn eig3_range_lanes(m: [Real; 6], skip: Mask) -> (Real, Real) {
+    let [xx, yy, zz, xy, xz, yz] = m;
+    let (mut lo, mut hi) = eig3_of(xx, yy, zz, xy, xz, yz);
+    // !(lo >= 1e-8 hi), NaN included
+    let iterate = !(hi * 1e-8).le(lo) & !skip;
+    iterate.for_each_set(|p| {
+        let (l, h) = eig3_iterative(m.map(|v| v.lane(p)));
+        lo.set_lane(p, l);
+        hi.set_lane(p, h);
+    });
+    (lo, hi)
+}
+
+/// Indices from the eigenvalues (min, max) of G = A A^T and of K, one pose or
+/// [`LANES`](crate::lanes::LANES), without branches, NaN where undefined; `bad`: a cable has
+/// zero length, `wc`: the wrench-closure test's answer.
+#[inline(always)]
+pub(crate) fn indices_from_eigen<T: Float>(
+    (gmin, gmax): (T, T),
+    (kmin, kmax): (T, T),
+    bad: T::Mask,
+    wc: T::Mask,
+) -> Indices<T> {
+    let (zero, nan) = (T::splat(0.0), T::splat(f64::NAN));
+    let undefined = bad | gmax.is_nan() | gmax.le(zero) | !gmax.is_finite() | !kmax.is_finite();
+    // eq. 17, written as b2 / (1 + b2/a2) so that it neither overflows nor underflows early
+    let (a2, b2) = (kmax * kmax, kmin * kmin);
+    let magnitude = T::select((a2 + b2).gt(zero), b2 / (b2 / a2 + 1.0), zero);
+    let none = undefined | gmin.le(gmax * RANK_TOL);
+    Indices {
         // eq. 11: singular values of J are the square roots of the eigenvalues of A A^T
-        dexterity: Some((gmin / gmax).sqrt()),
+        dexterity: T::select(none, nan, (gmin / gmax).sqrt()),
         // eq. 15
-        stiffness_index: Some(kmin / kmax),
-        stiffness_magnitude: Some(magnitude),
-        wrench_closure,
+        stiffness_index: T::select(none, nan, kmin / kmax),
+        stiffness_magnitude: T::select(undefined, nan, magnitude),
+        wrench_closure: !none & wc,
     }
 }
 
@@ -280,7 +293,13 @@ impl Robot {
             stiffness: design.axial_stiffness.values(m),
             length_scale: design.characteristic_length(),
             zero_length2: zero_length2(design),
+            forces: crate::forces::ForceSpec::compile(design),
         })
+    }
+
+    /// The design's compiled `forces` section, if it has one.
+    pub fn forces(&self) -> Option<&crate::forces::ForceSpec> {
+        self.forces.as_ref()
     }
 
     /// The design this robot was compiled from.
@@ -328,6 +347,7 @@ impl Robot {
         for i in 0..self.m {
             let (mut cx, mut cy, mut lt) = (0.0, 0.0, 0.0);
             for d in self.drive_start[i]..self.drive_start[i + 1] {
+                lanes::per_lane_loop();
                 let (g, w) = (self.drive_leg[d], self.drive_count[d]);
                 cx += w * s.ux[g];
                 cy += w * s.uy[g];
@@ -367,6 +387,7 @@ impl Robot {
         for i in 0..self.m {
             let (mut cx, mut cy, mut cm, mut lt) = (0.0, 0.0, 0.0, 0.0);
             for d in self.drive_start[i]..self.drive_start[i + 1] {
+                lanes::per_lane_loop();
                 let (g, w) = (self.drive_leg[d], self.drive_count[d]);
                 cx += w * s.ux[g];
                 cy += w * s.uy[g];
@@ -401,7 +422,7 @@ impl Robot {
             3 => closure::null_space_sign_2d(&[cols[0], cols[1], cols[2]]),
             _ => closure::wrench_closure_2d(cols),
         };
-        local_from_lane(indices2_lane([gxx, gxy, gyy], [kxx, kxy, kyy], false, wc))
+        indices2([gxx, gxy, gyy], [kxx, kxy, kyy], false, wc).local()
     }
 
     /// The local indices at a rigid-platform pose, from the columns in `s`.
@@ -423,7 +444,7 @@ impl Robot {
             4 => closure::null_space_sign_3d(&[cols[0], cols[1], cols[2], cols[3]]),
             _ => closure::wrench_closure_3d(cols),
         };
-        indices_from_eigen(eig3_range(g), eig3_range(k), wc)
+        indices_from_eigen(eig3_range(g), eig3_range(k), false, wc).local()
     }
 
     /// The four local indices at pose (x, y) and, for a rigid platform, orientation phi.
@@ -529,55 +550,48 @@ impl Robot {
     }
 }
 
-/// Poses per chunk of the point-platform row kernel: the lanes of every inner loop, which the
-/// compiler turns into SIMD (two AVX-512 or four AVX2 registers per array). 16 measured best:
-/// 8 lets LLVM unroll the lane loops fully before vectorising (and scalarise the selects),
-/// 32 and 64 spill more.
-pub(crate) const LANES: usize = 16;
-
-/// Per-lane scratch of the point-platform row kernel, structure of arrays: `[leg][lane]` and
-/// `[actuator][lane]`. About 41 KiB (boxed); allocate one per band of rows, never per pose.
+/// Per-lane scratch of the point-platform row kernel: `[leg]` and `[actuator]` of lanes.
+/// About 41 KiB (boxed); allocate one per band of rows, never per pose.
 pub(crate) struct PointLanes {
-    ux: [[f64; LANES]; limits::MAX_CABLES],
-    uy: [[f64; LANES]; limits::MAX_CABLES],
-    len: [[f64; LANES]; limits::MAX_CABLES],
-    cx: [[f64; LANES]; limits::MAX_ACTUATORS],
-    cy: [[f64; LANES]; limits::MAX_ACTUATORS],
-    lt: [[f64; LANES]; limits::MAX_ACTUATORS],
-    nrm: [[f64; LANES]; limits::MAX_ACTUATORS],
+    ux: [Real; limits::MAX_CABLES],
+    uy: [Real; limits::MAX_CABLES],
+    len: [Real; limits::MAX_CABLES],
+    cx: [Real; limits::MAX_ACTUATORS],
+    cy: [Real; limits::MAX_ACTUATORS],
+    lt: [Real; limits::MAX_ACTUATORS],
     /// a_j,y - y of the current row, per leg.
     dy: [f64; limits::MAX_CABLES],
     /// (a_j,y - y)^2 of the current row, per leg.
     dy2: [f64; limits::MAX_CABLES],
-}
-
-/// The local indices of one chunk of poses; NaN where undefined.
-pub(crate) struct PointChunk {
-    pub dexterity: [f64; LANES],
-    pub stiffness_index: [f64; LANES],
-    pub stiffness_magnitude: [f64; LANES],
-    pub wrench_closure: [bool; LANES],
+    closure: closure::ClosureLanes,
+    /// A cable of zero length in the last chunk.
+    bad: Mask,
 }
 
 impl PointLanes {
     pub fn new() -> Box<PointLanes> {
         Box::new(PointLanes {
-            ux: [[0.0; LANES]; limits::MAX_CABLES],
-            uy: [[0.0; LANES]; limits::MAX_CABLES],
-            len: [[0.0; LANES]; limits::MAX_CABLES],
-            cx: [[0.0; LANES]; limits::MAX_ACTUATORS],
-            cy: [[0.0; LANES]; limits::MAX_ACTUATORS],
-            lt: [[0.0; LANES]; limits::MAX_ACTUATORS],
-            nrm: [[0.0; LANES]; limits::MAX_ACTUATORS],
+            ux: [Real::ZERO; limits::MAX_CABLES],
+            uy: [Real::ZERO; limits::MAX_CABLES],
+            len: [Real::ZERO; limits::MAX_CABLES],
+            cx: [Real::ZERO; limits::MAX_ACTUATORS],
+            cy: [Real::ZERO; limits::MAX_ACTUATORS],
+            lt: [Real::ZERO; limits::MAX_ACTUATORS],
             dy: [0.0; limits::MAX_CABLES],
             dy2: [0.0; limits::MAX_CABLES],
+            closure: closure::ClosureLanes::new(),
+            bad: Mask::splat(false),
         })
+    }
+
+    /// The columns of A of the last chunk (cx, cy of the first `m` actuators) and whether a
+    /// cable had zero length there, for the force maps.
+    #[inline(always)]
+    pub(crate) fn columns(&self, m: usize) -> (&[Real], &[Real], Mask) {
+        (&self.cx[..m], &self.cy[..m], self.bad)
     }
 }
 
-// The lane loops index several arrays by the same lane on purpose: that is the shape the
-// vectoriser turns into SIMD.
-#[allow(clippy::needless_range_loop)]
 impl Robot {
     /// Hoists the per-row terms of the point-platform kernel for row ordinate `y`.
     #[inline(always)]
@@ -589,235 +603,259 @@ impl Robot {
         }
     }
 
-    /// The local indices at the poses (xs[p], y) of the row prepared by [`Robot::point_row`],
-    /// for a point platform: the same arithmetic as [`Robot::columns2`] and
-    /// [`Robot::indices2`], in the same order (so the same bits), but lane-parallel and
-    /// without branches. Lanes beyond the row's end may hold any x; their results are junk.
+    /// The local indices at the poses (xs, y) of the row prepared by [`Robot::point_row`],
+    /// for a point platform: the arithmetic of [`Robot::columns2`] and [`Robot::indices2`], in
+    /// the same order (so the same bits), on [`LANES`](crate::lanes::LANES) poses at once and without branches.
+    /// Lanes beyond the row's end may hold any x; their results are junk.
     #[inline(always)]
-    pub(crate) fn point_chunk(&self, xs: &[f64; LANES], s: &mut PointLanes) -> PointChunk {
-        let legs = self.leg_base.len();
-        let m = self.m;
-        let mut bad = [false; LANES];
+    pub(crate) fn point_chunk(&self, xs: Real, s: &mut PointLanes) -> Indices<Real> {
+        let mut bad = Mask::splat(false);
+        let zero2 = Real::splat(self.zero_length2);
         // eq. 1-2, per distinct leg
-        for g in 0..legs {
-            let ax = self.leg_base[g][0];
-            let (dy, dy2) = (s.dy[g], s.dy2[g]);
-            let (ux, uy, len) = (&mut s.ux[g], &mut s.uy[g], &mut s.len[g]);
-            for p in 0..LANES {
-                let dx = ax - xs[p];
-                let l2 = dx * dx + dy2;
-                bad[p] |= l2 <= self.zero_length2;
-                let l = l2.sqrt();
-                let inv = 1.0 / l;
-                ux[p] = dx * inv;
-                uy[p] = dy * inv;
-                len[p] = l;
-            }
+        for g in 0..self.leg_base.len() {
+            lanes::per_lane_loop();
+            let dx = self.leg_base[g][0] - xs;
+            let l2 = dx * dx + s.dy2[g];
+            bad |= l2.le(zero2);
+            let l = l2.sqrt();
+            let inv = 1.0 / l;
+            s.ux[g] = dx * inv;
+            s.uy[g] = s.dy[g] * inv;
+            s.len[g] = l;
         }
         // columns of A = U C^T (eq. 8) and l_T = C l (eq. 10)
-        for i in 0..m {
-            let (mut cx, mut cy, mut lt) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        for i in 0..self.m {
+            let (mut cx, mut cy, mut lt) = (Real::ZERO, Real::ZERO, Real::ZERO);
             for d in self.drive_start[i]..self.drive_start[i + 1] {
+                lanes::per_lane_loop();
                 let (g, w) = (self.drive_leg[d], self.drive_count[d]);
-                for p in 0..LANES {
-                    cx[p] += w * s.ux[g][p];
-                    cy[p] += w * s.uy[g][p];
-                    lt[p] += w * s.len[g][p];
-                }
+                cx += w * s.ux[g];
+                cy += w * s.uy[g];
+                lt += w * s.len[g];
             }
             s.cx[i] = cx;
             s.cy[i] = cy;
             s.lt[i] = lt;
         }
-        // G = A A^T and K = A Omega A^T (eq. 13-14)
-        let (mut gxx, mut gxy, mut gyy) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-        let (mut kxx, mut kxy, mut kyy) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-        for i in 0..m {
-            let es = self.stiffness[i];
-            for p in 0..LANES {
-                let (cx, cy) = (s.cx[i][p], s.cy[i][p]);
-                gxx[p] += cx * cx;
-                gxy[p] += cx * cy;
-                gyy[p] += cy * cy;
-                let k = es / s.lt[i][p];
-                kxx[p] += k * cx * cx;
-                kxy[p] += k * cx * cy;
-                kyy[p] += k * cy * cy;
-            }
-        }
-        let wc = self.point_closure(s);
-        let mut out = PointChunk {
-            dexterity: [0.0; LANES],
-            stiffness_index: [0.0; LANES],
-            stiffness_magnitude: [0.0; LANES],
-            wrench_closure: [false; LANES],
-        };
-        for p in 0..LANES {
-            let [d, si, mag, w] = indices2_lane(
-                [gxx[p], gxy[p], gyy[p]],
-                [kxx[p], kxy[p], kyy[p]],
-                bad[p],
-                wc[p],
-            );
-            out.dexterity[p] = d;
-            out.stiffness_index[p] = si;
-            out.stiffness_magnitude[p] = mag;
-            out.wrench_closure[p] = w != 0.0;
-        }
-        out
-    }
-
-    /// Wrench closure of every lane from the columns in `s`: the null-space sign test for
-    /// m = 3 and the facet test of [`closure::wrench_closure_2d`] otherwise, both without
-    /// branches and with the same arithmetic.
-    #[inline(always)]
-    fn point_closure(&self, s: &mut PointLanes) -> [bool; LANES] {
+        s.bad = bad;
         let m = self.m;
-        let mut ok = [false; LANES];
-        if m < 3 {
-            return ok;
+        let cols = [&s.cx[..m], &s.cy[..m], &s.lt[..m]];
+        point_indices_lanes(cols, &self.stiffness, bad, &mut s.closure)
+    }
+}
+
+/// The local indices of a point platform at [`LANES`](crate::lanes::LANES) poses from the columns `[cx, cy, lt]`
+/// (A and l_T) of each actuator (eqs. 11-17, the wrench-closure test of
+/// [`closure::wrench_closure_2d_lanes`]), `stiffness[i]` = E_i S_i, `bad`: a cable has zero
+/// length. The same arithmetic in the same order as [`Robot::indices2`], so the same bits.
+/// The grid's row kernel and the explorer both call this.
+#[inline(always)]
+pub(crate) fn point_indices_lanes(
+    [cx, cy, lt]: [&[Real]; 3],
+    stiffness: &[f64],
+    bad: Mask,
+    scratch: &mut closure::ClosureLanes,
+) -> Indices<Real> {
+    // G = A A^T and K = A Omega A^T (eq. 13-14)
+    let (mut gxx, mut gxy, mut gyy) = (Real::ZERO, Real::ZERO, Real::ZERO);
+    let (mut kxx, mut kxy, mut kyy) = (Real::ZERO, Real::ZERO, Real::ZERO);
+    for i in 0..cx.len() {
+        lanes::per_lane_loop();
+        let (a, b) = (cx[i], cy[i]);
+        gxx += a * a;
+        gxy += a * b;
+        gyy += b * b;
+        let k = stiffness[i] / lt[i];
+        kxx += k * a * a;
+        kxy += k * a * b;
+        kyy += k * b * b;
+    }
+    let wc = closure::wrench_closure_2d_lanes(cx, cy, scratch);
+    indices2([gxx, gxy, gyy], [kxx, kxy, kyy], bad, wc)
+}
+
+/// The four local indices of one pose (`T = f64`) or of [`LANES`](crate::lanes::LANES) poses (`T = Real`); NaN
+/// where undefined.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Indices<T: Float> {
+    pub dexterity: T,
+    pub stiffness_index: T,
+    pub stiffness_magnitude: T,
+    pub wrench_closure: T::Mask,
+}
+
+impl Indices<f64> {
+    /// As [`LocalIndices`] (NaN becomes `None`).
+    #[inline(always)]
+    fn local(self) -> LocalIndices {
+        let some = |v: f64| (!v.is_nan()).then_some(v);
+        LocalIndices {
+            dexterity: some(self.dexterity),
+            stiffness_index: some(self.stiffness_index),
+            stiffness_magnitude: some(self.stiffness_magnitude),
+            wrench_closure: self.wrench_closure,
         }
-        for i in 0..m {
-            for p in 0..LANES {
-                let (cx, cy) = (s.cx[i][p], s.cy[i][p]);
-                s.nrm[i][p] = cx * cx + cy * cy;
-            }
-        }
-        let cross = |s: &PointLanes, i: usize, k: usize, p: usize| {
-            s.cx[i][p] * s.cy[k][p] - s.cy[i][p] * s.cx[k][p]
-        };
-        if m == 3 {
-            for p in 0..LANES {
-                let n = [s.nrm[0][p], s.nrm[1][p], s.nrm[2][p]];
-                let v = [cross(s, 1, 2, p), cross(s, 2, 0, p), cross(s, 0, 1, p)];
-                ok[p] = closure::null_vector_one_sign3(v, [n[1] * n[2], n[2] * n[0], n[0] * n[1]]);
-            }
-            return ok;
-        }
-        let mut max2 = [0.0f64; LANES];
-        for i in 0..m {
-            for p in 0..LANES {
-                max2[p] = max2[p].max(s.nrm[i][p]);
-            }
-        }
-        let mut zero2 = [0.0; LANES];
-        for p in 0..LANES {
-            ok[p] = !(max2[p].is_nan() | (max2[p] <= 0.0) | !max2[p].is_finite());
-            zero2[p] = closure::ZERO_COLUMN * closure::ZERO_COLUMN * max2[p];
-        }
-        // bit i of a lane: column i is non-zero / has a column clearly on its left / right
-        let (mut nz, mut left, mut right) = ([0u64; LANES], [0u64; LANES], [0u64; LANES]);
-        for i in 0..m {
-            for p in 0..LANES {
-                nz[p] |= ((s.nrm[i][p] > zero2[p]) as u64) << i;
-            }
-        }
-        // cross(c_k, c_i) = -cross(c_i, c_k) exactly, so each pair is worked once; zero
-        // columns are no witnesses (rare: only then is the masking needed)
-        let full = (1u64 << m) - 1;
-        let any_zero = nz.iter().any(|&b| b != full);
-        if m == 4 && !any_zero {
-            // the same test written out for four columns: column i needs a clearly positive
-            // and a clearly negative cross product among its three pairs
-            for p in 0..LANES {
-                let sign = |i: usize, k: usize| {
-                    let c = cross(s, i, k, p);
-                    let big = c * c
-                        > closure::ANGLE_TOL * closure::ANGLE_TOL * (s.nrm[i][p] * s.nrm[k][p]);
-                    ((c > 0.0) & big, (c < 0.0) & big)
-                };
-                let (p01, n01) = sign(0, 1);
-                let (p02, n02) = sign(0, 2);
-                let (p03, n03) = sign(0, 3);
-                let (p12, n12) = sign(1, 2);
-                let (p13, n13) = sign(1, 3);
-                let (p23, n23) = sign(2, 3);
-                let c0 = (p01 | p02 | p03) & (n01 | n02 | n03);
-                let c1 = (n01 | p12 | p13) & (p01 | n12 | n13);
-                let c2 = (n02 | n12 | p23) & (p02 | p12 | n23);
-                let c3 = (n03 | n13 | n23) & (p03 | p13 | p23);
-                ok[p] &= c0 & c1 & c2 & c3;
-            }
-            return ok;
-        }
-        for i in 0..m {
-            for k in i + 1..m {
-                let (bi, bk) = (1u64 << i, 1u64 << k);
-                for p in 0..LANES {
-                    let (ni, nk) = (s.nrm[i][p], s.nrm[k][p]);
-                    let c = cross(s, i, k, p);
-                    let big = c * c > closure::ANGLE_TOL * closure::ANGLE_TOL * (ni * nk);
-                    let (mut pos, mut neg) = ((c > 0.0) & big, (c < 0.0) & big);
-                    let (mut pos_k, mut neg_k) = (pos, neg);
-                    if any_zero {
-                        let (zi, zk) = (nz[p] & bi != 0, nz[p] & bk != 0);
-                        (pos, neg) = (pos & zk, neg & zk);
-                        (pos_k, neg_k) = (pos_k & zi, neg_k & zi);
-                    }
-                    left[p] |= if pos { bi } else { 0 } | if neg_k { bk } else { 0 };
-                    right[p] |= if neg { bi } else { 0 } | if pos_k { bk } else { 0 };
-                }
-            }
-        }
-        for p in 0..LANES {
-            ok[p] &= (left[p] & right[p] & nz[p]) == nz[p];
-        }
-        ok
     }
 }
 
 /// The local indices of a point platform from G = A A^T = [[g0, g1], [g1, g2]] and
-/// K = [[k0, k1], [k1, k2]], without branches: [dexterity, stiffness index, stiffness
-/// magnitude, wrench closure (1 or 0)], NaN where undefined; `bad`: a cable has zero length.
-/// The per-pose path and both lane kernels (grid and explorer) call this one function, so
-/// they give the same bits.
+/// K = [[k0, k1], [k1, k2]], without branches, NaN where undefined; `bad`: a cable has zero
+/// length, `wc`: the wrench-closure test's answer. One pose or [`LANES`](crate::lanes::LANES): the per-pose path
+/// and the lane kernels (grid and explorer) call this one function, so they give the same
+/// bits.
 ///
 /// Written with lambda_max and the determinant alone, which saves three divisions a pose:
 /// lambda_min lambda_max = det, so sigma_min / sigma_max = sqrt(det) / lambda_max(G)
 /// (eq. 11), lambda_min / lambda_max = det / lambda_max^2 (eq. 15), and, as
 /// lambda_min^2 + lambda_max^2 = tr^2 - 2 det, M = det^2 / (tr^2 - 2 det) (eq. 17).
 #[inline(always)]
-pub(crate) fn indices2_lane(g: [f64; 3], k: [f64; 3], bad: bool, wc: bool) -> [f64; 4] {
+pub(crate) fn indices2<T: Float>(g: [T; 3], k: [T; 3], bad: T::Mask, wc: T::Mask) -> Indices<T> {
     let (gdet, gmax) = det_max2(g);
     let (kdet, kmax) = det_max2(k);
-    let undefined = bad | gmax.is_nan() | (gmax <= 0.0) | !gmax.is_finite() | !kmax.is_finite();
+    let zero = T::splat(0.0);
+    let nan = T::splat(f64::NAN);
+    let one = T::splat(1.0);
+    let undefined = bad | gmax.is_nan() | gmax.le(zero) | !gmax.is_finite() | !kmax.is_finite();
     let tr = k[0] + k[2];
-    let den = tr * tr - 2.0 * kdet;
-    let magnitude = if den > 0.0 { kdet * kdet / den } else { 0.0 };
+    let den = tr * tr - kdet * 2.0;
+    let magnitude = T::select(den.gt(zero), kdet * kdet / den, zero);
     // rank deficient: lambda_min / lambda_max = det / lambda_max^2 below RANK_TOL
-    let none = undefined | (gdet <= RANK_TOL * gmax * gmax);
-    [
-        if none {
-            f64::NAN
-        } else {
-            (gdet.sqrt() / gmax).min(1.0)
-        },
-        if none {
-            f64::NAN
-        } else {
-            (kdet / (kmax * kmax)).min(1.0)
-        },
-        if undefined { f64::NAN } else { magnitude },
-        if none | !wc { 0.0 } else { 1.0 },
-    ]
+    let none = undefined | gdet.le(gmax * RANK_TOL * gmax);
+    Indices {
+        dexterity: T::select(none, nan, (gdet.sqrt() / gmax).min(one)),
+        stiffness_index: T::select(none, nan, (kdet / (kmax * kmax)).min(one)),
+        stiffness_magnitude: T::select(undefined, nan, magnitude),
+        wrench_closure: !none & wc,
+    }
 }
 
 /// (determinant clamped at 0, lambda_max) of the symmetric 2 x 2 matrix [[a, b], [b, c]].
 #[inline(always)]
-fn det_max2([a, b, c]: [f64; 3]) -> (f64, f64) {
-    let half = 0.5 * (a - c);
+fn det_max2<T: Float>([a, b, c]: [T; 3]) -> (T, T) {
+    let half = (a - c) * 0.5;
     let r = (half * half + b * b).sqrt();
-    ((a * c - b * b).max(0.0), 0.5 * (a + c) + r)
+    ((a * c - b * b).max(T::splat(0.0)), (a + c) * 0.5 + r)
 }
 
-/// [`indices2_lane`] as [`LocalIndices`].
-#[inline(always)]
-fn local_from_lane([d, si, mag, w]: [f64; 4]) -> LocalIndices {
-    let some = |v: f64| (!v.is_nan()).then_some(v);
-    LocalIndices {
-        dexterity: some(d),
-        stiffness_index: some(si),
-        stiffness_magnitude: some(mag),
-        wrench_closure: w != 0.0,
+/// Per-lane scratch of the rigid-platform row kernel, as [`PointLanes`] (about 50 KiB,
+/// boxed; one per band of rows).
+pub(crate) struct RigidLanes {
+    ux: [Real; limits::MAX_CABLES],
+    uy: [Real; limits::MAX_CABLES],
+    um: [Real; limits::MAX_CABLES],
+    len: [Real; limits::MAX_CABLES],
+    /// Columns of A (moment row divided by L) and l_T, per actuator.
+    c3: [[Real; 3]; limits::MAX_ACTUATORS],
+    lt: [Real; limits::MAX_ACTUATORS],
+    /// R b of each leg at the grid's phi.
+    rb: [[f64; 2]; limits::MAX_CABLES],
+    /// a_j,y - y - (R b)_y of the current row, per leg, and its square.
+    dy: [f64; limits::MAX_CABLES],
+    dy2: [f64; limits::MAX_CABLES],
+    closure: closure::ClosureLanes,
+}
+
+impl RigidLanes {
+    pub fn new() -> Box<RigidLanes> {
+        Box::new(RigidLanes {
+            ux: [Real::ZERO; limits::MAX_CABLES],
+            uy: [Real::ZERO; limits::MAX_CABLES],
+            um: [Real::ZERO; limits::MAX_CABLES],
+            len: [Real::ZERO; limits::MAX_CABLES],
+            c3: [[Real::ZERO; 3]; limits::MAX_ACTUATORS],
+            lt: [Real::ZERO; limits::MAX_ACTUATORS],
+            rb: [[0.0; 2]; limits::MAX_CABLES],
+            dy: [0.0; limits::MAX_CABLES],
+            dy2: [0.0; limits::MAX_CABLES],
+            closure: closure::ClosureLanes::new(),
+        })
     }
+}
+
+impl Robot {
+    /// Hoists the per-row terms of the rigid-platform kernel for row ordinate `y` and
+    /// orientation (cos phi, sin phi): R b (eq. 1) and the y part of each cable vector.
+    #[inline(always)]
+    pub(crate) fn rigid_row(&self, y: f64, cos: f64, sin: f64, s: &mut RigidLanes) {
+        for g in 0..self.leg_base.len() {
+            let b = self.leg_plat[g];
+            let rbx = cos * b[0] - sin * b[1];
+            let rby = sin * b[0] + cos * b[1];
+            let dy = self.leg_base[g][1] - y - rby;
+            s.rb[g] = [rbx, rby];
+            s.dy[g] = dy;
+            s.dy2[g] = dy * dy;
+        }
+    }
+
+    /// The local indices at the poses (xs, y, phi) of the row prepared by
+    /// [`Robot::rigid_row`], for a rigid platform: the arithmetic of [`Robot::columns3`] and
+    /// [`Robot::indices3`] in the same order (so the same bits), on
+    /// [`LANES`](crate::lanes::LANES) poses at once. Lanes beyond the row's end may hold any
+    /// x; their results are junk.
+    #[inline(always)]
+    pub(crate) fn rigid_chunk(&self, xs: Real, s: &mut RigidLanes) -> Indices<Real> {
+        let mut bad = Mask::splat(false);
+        let zero2 = Real::splat(self.zero_length2);
+        let inv_l = 1.0 / self.length_scale;
+        // eq. 1-2 and the moment term (R b) x u of eq. 4, per distinct leg
+        for g in 0..self.leg_base.len() {
+            lanes::per_lane_loop();
+            let [rbx, rby] = s.rb[g];
+            let dx = self.leg_base[g][0] - xs - rbx;
+            let l2 = dx * dx + s.dy2[g];
+            bad |= l2.le(zero2);
+            let l = l2.sqrt();
+            let inv = 1.0 / l;
+            let (ux, uy) = (dx * inv, s.dy[g] * inv);
+            s.ux[g] = ux;
+            s.uy[g] = uy;
+            s.um[g] = (rbx * uy - rby * ux) * inv_l;
+            s.len[g] = l;
+        }
+        // columns of A = U C^T (eq. 8) and l_T = C l (eq. 10)
+        for i in 0..self.m {
+            let (mut cx, mut cy, mut cm, mut lt) = (Real::ZERO, Real::ZERO, Real::ZERO, Real::ZERO);
+            for d in self.drive_start[i]..self.drive_start[i + 1] {
+                lanes::per_lane_loop();
+                let (g, w) = (self.drive_leg[d], self.drive_count[d]);
+                cx += w * s.ux[g];
+                cy += w * s.uy[g];
+                cm += w * s.um[g];
+                lt += w * s.len[g];
+            }
+            s.c3[i] = [cx, cy, cm];
+            s.lt[i] = lt;
+        }
+        let m = self.m;
+        rigid_indices_lanes(&s.c3[..m], &s.lt[..m], &self.stiffness, bad, &mut s.closure)
+    }
+}
+
+/// The local indices of a rigid platform at [`LANES`](crate::lanes::LANES) poses from the
+/// columns `cols` of A (moment row divided by L) and l_T of each actuator, `stiffness[i]` =
+/// E_i S_i, `bad`: a cable has zero length. The arithmetic of [`Robot::indices3`] in the same
+/// order, so the same bits; the grid's row kernel and the explorer both call this.
+#[inline(always)]
+pub(crate) fn rigid_indices_lanes(
+    cols: &[[Real; 3]],
+    lt: &[Real],
+    stiffness: &[f64],
+    bad: Mask,
+    scratch: &mut closure::ClosureLanes,
+) -> Indices<Real> {
+    // upper triangles of G = A A^T and K = A Omega A^T (eq. 13-14)
+    let (mut g, mut k) = ([Real::ZERO; 6], [Real::ZERO; 6]);
+    for i in 0..cols.len() {
+        lanes::per_lane_loop();
+        let [x, y, z] = cols[i];
+        let outer = [x * x, y * y, z * z, x * y, x * z, y * z];
+        let w = stiffness[i] / lt[i];
+        for q in 0..6 {
+            g[q] += outer[q];
+            k[q] += w * outer[q];
+        }
+    }
+    let wc = closure::wrench_closure_3d_lanes(cols, scratch);
+    indices_from_eigen(eig3_range_lanes(g, bad), eig3_range_lanes(k, bad), bad, wc)
 }

@@ -485,7 +485,8 @@ fn stored_v2(body: &[u8]) -> String {
 
 #[test]
 fn v2_costs_one_byte_for_a_design_without_new_fields() {
-    for p in presets::all() {
+    // the force presets have a new field (their links are v2 with the forces extension)
+    for p in presets::all().into_iter().filter(|p| !needs_v2(&p.design)) {
         let body = v2_of_plain(&p.design);
         let state = link::decode(&stored_v2(&body)).unwrap();
         assert_eq!(state, LinkState::of(p.design.clone()), "{}", p.id);
