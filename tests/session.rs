@@ -570,7 +570,9 @@ fn bands_of(robot: &Robot, n: usize) -> Vec<Band> {
 fn maps_from_bands_equal_one_pass_bit_for_bit_and_the_printed_globals_too() {
     for p in presets::all() {
         let mut d = p.design.clone();
-        (d.workspace.nx, d.workspace.ny) = (160, 130);
+        // smaller for the force presets (a tension QP per pose)
+        let n = if d.forces.is_some() { 40 } else { 160 };
+        (d.workspace.nx, d.workspace.ny) = (n, n - 30);
         let robot = Robot::new(&d).unwrap();
         let g = Grid::of(&robot);
         let (want, acc1) = grid::evaluate(&robot, &g);
@@ -585,6 +587,12 @@ fn maps_from_bands_equal_one_pass_bit_for_bit_and_the_printed_globals_too() {
                 assert_eq!(bits(a), bits(b), "{} in {n} bands", p.id);
             }
             assert_eq!(maps.wrench_closure, want.wrench_closure);
+            assert_eq!(bits(&maps.capacity_margin), bits(&want.capacity_margin));
+            assert_eq!(maps.wrench_feasible, want.wrench_feasible);
+            let (f, f1) = (acc.forces, acc1.forces);
+            assert_eq!((f.poses, f.feasible), (f1.poses, f1.feasible), "{}", p.id);
+            let rel = (f.margin_sum - f1.margin_sum).abs() / f1.margin_sum.abs().max(1e-300);
+            assert!(rel <= 1e-12, "{} margins in {n} bands: {rel:e}", p.id);
             if n == 1 {
                 assert_eq!(acc, acc1, "one band is one pass");
             }

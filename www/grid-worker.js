@@ -28,7 +28,7 @@ self.onmessage = async (ev) => {
       cached = { design: msg.design, worker: new GridWorker(msg.design) };
     }
     const band = cached.worker.band(msg.start, msg.end);
-    const buffers = ["dexterity", "stiffness_index", "stiffness_magnitude", "wrench_closure", "sums"].map((k) => band[k].buffer);
+    const buffers = Object.values(band).map((a) => a.buffer);
     self.postMessage({ type: "band", generation: msg.generation, start: msg.start, end: msg.end, band }, buffers);
   } catch (e) {
     self.postMessage({ type: "error", generation: msg.generation, message: (e && e.message) || String(e) });

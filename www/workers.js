@@ -55,14 +55,12 @@ export class GridPool {
       this.onError(new Error(msg.message));
       return;
     }
-    const b = msg.band;
-    this.app.putBand(BigInt(job.generation), msg.start, msg.end, b.dexterity, b.stiffness_index,
-      b.stiffness_magnitude, b.wrench_closure, b.sums);
+    this.app.putBand(job.generation, msg.start, msg.end, msg.band);
     if (--job.left > 0) return;
     this.job = null;
     let err = null;
     try {
-      this.app.finishJob(BigInt(job.generation), performance.now() - job.t0);
+      this.app.finishJob(job.generation, performance.now() - job.t0);
     } catch (e) {
       err = e;
     }

@@ -9,6 +9,7 @@
 //! grids, far below the four decimals printed); the counts (poses, WCW) are exact.
 
 use crate::error::{Error, Result};
+use crate::forces::ForceSums;
 use crate::grid::{self, Accumulator, Grid, MapRows, Maps, Sums};
 use crate::robot::Robot;
 use crate::session::{Redraw, Session};
@@ -17,8 +18,9 @@ use std::ops::Range;
 /// The most threads the page spreads a grid over.
 pub const MAX_WORKERS: usize = 16;
 
-/// Numbers in [`Band::sums`]: poses, three sums, three counts, for the grid then the WCW.
-pub const SUMS_LEN: usize = 14;
+/// Numbers in [`Band::sums`]: poses, three sums, three counts, for the grid then the WCW;
+/// then the force maps' poses, wrench-feasible poses and sum of margins.
+pub const SUMS_LEN: usize = 17;
 
 /// `n` contiguous bands of rows covering `0..ny`, in order, their sizes differing by at most
 /// one (fewer when there are fewer rows than bands; none for `ny` = 0).
@@ -50,6 +52,10 @@ pub struct Band {
     pub stiffness_magnitude: Vec<f32>,
     /// 1 where wrench closure.
     pub wrench_closure: Vec<u8>,
+    /// 1 where wrench-feasible (empty for a design without forces).
+    pub wrench_feasible: Vec<u8>,
+    /// The capacity margin, N (empty for a design without forces).
+    pub capacity_margin: Vec<f32>,
     /// The band's sums.
     pub acc: Accumulator,
 }
@@ -60,11 +66,14 @@ pub fn evaluate_band(robot: &Robot, rows: Range<usize>) -> Band {
     let rows = rows.start.min(g.ny)..rows.end.min(g.ny).max(rows.start.min(g.ny));
     let n = rows.len() * g.nx;
     let (mut d, mut si, mut sm, mut wc) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0; n]);
+    let nf = if robot.forces().is_some() { n } else { 0 };
+    let (mut wf, mut cm) = (vec![0; nf], vec![f32::NAN; nf]);
     let out = MapRows {
         dexterity: &mut d,
         stiffness_index: &mut si,
         stiffness_magnitude: &mut sm,
         wrench_closure: &mut wc,
+        forces: crate::forces::rows(&mut wf, &mut cm),
     };
     let acc = grid::evaluate_rows(robot, &g, rows.clone(), Some(out));
     Band {
@@ -73,6 +82,8 @@ pub fn evaluate_band(robot: &Robot, rows: Range<usize>) -> Band {
         stiffness_index: si,
         stiffness_magnitude: sm,
         wrench_closure: wc,
+        wrench_feasible: wf,
+        capacity_margin: cm,
         acc,
     }
 }
@@ -89,6 +100,8 @@ impl Band {
                 o[4 + q] = s.defined[q] as f64;
             }
         }
+        let f = &self.acc.forces;
+        out[14..].copy_from_slice(&[f.poses as f64, f.feasible as f64, f.margin_sum]);
         out
     }
 
@@ -111,7 +124,12 @@ impl Band {
         };
         Ok(Accumulator {
             grid: one(&v[..7])?,
-            wcw: one(&v[7..])?,
+            wcw: one(&v[7..14])?,
+            forces: ForceSums {
+                poses: count(v[14])?,
+                feasible: count(v[15])?,
+                margin_sum: v[16],
+            },
         })
     }
 }
@@ -131,16 +149,25 @@ pub fn assemble(grid: Grid, mut bands: Vec<Band>) -> Result<(Maps, Accumulator)>
         stiffness_index: vec![f32::NAN; n],
         stiffness_magnitude: vec![f32::NAN; n],
         wrench_closure: vec![0; n],
+        wrench_feasible: Vec::new(),
+        capacity_margin: Vec::new(),
     };
+    let forces = bands.first().is_some_and(|b| !b.wrench_feasible.is_empty());
+    if forces {
+        (maps.wrench_feasible, maps.capacity_margin) = (vec![0; n], vec![f32::NAN; n]);
+    }
     let mut acc = Accumulator::default();
     let mut next = 0;
     for b in &bands {
         let n = b.rows.len() * grid.nx;
+        let nf = if forces { n } else { 0 };
         let sizes = [
             b.dexterity.len(),
             b.stiffness_index.len(),
             b.stiffness_magnitude.len(),
             b.wrench_closure.len(),
+            b.wrench_feasible.len() + n - nf,
+            b.capacity_margin.len() + n - nf,
         ];
         if b.rows.start != next || b.rows.end > grid.ny || sizes.iter().any(|&s| s != n) {
             return Err(internal("the workers' bands do not tile the grid"));
@@ -149,7 +176,11 @@ pub fn assemble(grid: Grid, mut bands: Vec<Band>) -> Result<(Maps, Accumulator)>
         maps.dexterity[at.clone()].copy_from_slice(&b.dexterity);
         maps.stiffness_index[at.clone()].copy_from_slice(&b.stiffness_index);
         maps.stiffness_magnitude[at.clone()].copy_from_slice(&b.stiffness_magnitude);
-        maps.wrench_closure[at].copy_from_slice(&b.wrench_closure);
+        maps.wrench_closure[at.clone()].copy_from_slice(&b.wrench_closure);
+        if forces {
+            maps.wrench_feasible[at.clone()].copy_from_slice(&b.wrench_feasible);
+            maps.capacity_margin[at].copy_from_slice(&b.capacity_margin);
+        }
         acc.merge(&b.acc);
         next = b.rows.end;
     }

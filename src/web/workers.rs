@@ -2,9 +2,21 @@
 //! ([`GridWorker`]) and the [`App`] calls that hand out a job and take its bands back
 //! (the logic: [`crate::session::workers`]).
 
-use super::{App, to_js};
+use super::{App, js_error, set, to_js};
 use crate::session::workers::{self, Band};
+use js_sys::{Float32Array, Float64Array, Object, Reflect, Uint8Array};
 use wasm_bindgen::prelude::*;
+
+/// The arrays of a band, as a worker posts them.
+const ARRAYS: [&str; 7] = [
+    "dexterity",
+    "stiffness_index",
+    "stiffness_magnitude",
+    "capacity_margin",
+    "wrench_closure",
+    "wrench_feasible",
+    "sums",
+];
 
 /// One design compiled in a worker, evaluating bands of its grid's rows.
 #[wasm_bindgen]
@@ -19,24 +31,35 @@ impl GridWorker {
             design,
         )?)?))
     }
-    /// Rows `start..end`: `{dexterity, stiffness_index, stiffness_magnitude}` (Float32Array),
-    /// `wrench_closure` (Uint8Array) and `sums` (Float64Array).
-    pub fn band(&self, start: usize, end: usize) -> js_sys::Object {
+    /// Rows `start..end`: an object of typed arrays named as in [`Band`], and `sums`.
+    pub fn band(&self, start: usize, end: usize) -> Object {
         let b = workers::evaluate_band(&self.0, start..end);
-        let o = js_sys::Object::new();
-        let f = |v: &[f32]| JsValue::from(js_sys::Float32Array::from(v));
-        super::set(&o, "dexterity", &f(&b.dexterity));
-        super::set(&o, "stiffness_index", &f(&b.stiffness_index));
-        super::set(&o, "stiffness_magnitude", &f(&b.stiffness_magnitude));
-        let wc = js_sys::Uint8Array::from(&b.wrench_closure[..]);
-        super::set(&o, "wrench_closure", &wc.into());
-        super::set(
-            &o,
-            "sums",
-            &js_sys::Float64Array::from(&b.sums()[..]).into(),
-        );
+        let o = Object::new();
+        let f32s = [
+            &b.dexterity,
+            &b.stiffness_index,
+            &b.stiffness_magnitude,
+            &b.capacity_margin,
+        ];
+        for (k, v) in ARRAYS.iter().zip(f32s) {
+            set(&o, k, &Float32Array::from(&v[..]).into());
+        }
+        for (k, v) in ARRAYS[4..]
+            .iter()
+            .zip([&b.wrench_closure, &b.wrench_feasible])
+        {
+            set(&o, k, &Uint8Array::from(&v[..]).into());
+        }
+        set(&o, "sums", &Float64Array::from(&b.sums()[..]).into());
         o
     }
+}
+
+fn array(o: &JsValue, key: &str) -> Result<JsValue, JsValue> {
+    let v = Reflect::get(o, &key.into())?;
+    (!v.is_undefined())
+        .then_some(v)
+        .ok_or_else(|| js_error(&format!("internal: a band lacks {key}")))
 }
 
 #[wasm_bindgen]
@@ -60,36 +83,35 @@ impl App {
     pub fn job_pending(&self) -> bool {
         self.s.job_pending()
     }
-    /// One band of job `generation` from a worker.
-    #[allow(clippy::too_many_arguments)] // the band's arrays as they come from the worker
+    /// Rows `start..end` of job `generation`, as `GridWorker::band` gave them.
     #[wasm_bindgen(js_name = putBand)]
     pub fn put_band(
         &mut self,
-        generation: u64,
+        generation: u32,
         start: usize,
         end: usize,
-        dexterity: Vec<f32>,
-        stiffness_index: Vec<f32>,
-        stiffness_magnitude: Vec<f32>,
-        wrench_closure: Vec<u8>,
-        sums: &[f64],
+        band: JsValue,
     ) -> Result<(), JsValue> {
-        let acc = Band::sums_from(sums)?;
-        let band = Band {
+        let f = |k| Ok::<_, JsValue>(Float32Array::new(&array(&band, k)?).to_vec());
+        let u = |k| Ok::<_, JsValue>(Uint8Array::new(&array(&band, k)?).to_vec());
+        let acc = Band::sums_from(&Float64Array::new(&array(&band, "sums")?).to_vec())?;
+        let b = Band {
             rows: start..end,
-            dexterity,
-            stiffness_index,
-            stiffness_magnitude,
-            wrench_closure,
+            dexterity: f("dexterity")?,
+            stiffness_index: f("stiffness_index")?,
+            stiffness_magnitude: f("stiffness_magnitude")?,
+            capacity_margin: f("capacity_margin")?,
+            wrench_closure: u("wrench_closure")?,
+            wrench_feasible: u("wrench_feasible")?,
             acc,
         };
-        self.s.put_band(generation, band);
+        self.s.put_band(u64::from(generation), b);
         Ok(())
     }
     /// Shows job `generation`'s maps, `ms` after it went out, and draws them.
     #[wasm_bindgen(js_name = finishJob)]
-    pub fn finish_job(&mut self, generation: u64, ms: f64) -> Result<(), JsValue> {
-        let r = self.s.finish_bands(generation, ms);
+    pub fn finish_job(&mut self, generation: u32, ms: f64) -> Result<(), JsValue> {
+        let r = self.s.finish_bands(u64::from(generation), ms);
         self.done(r)
     }
 }
