@@ -621,7 +621,13 @@ function wire() {
   $("import-file").addEventListener("change", async (ev) => {
     const f = ev.target.files[0];
     ev.target.value = "";
-    if (f) importText(await f.text());
+    if (!f) return;
+    window.cdprBusy = true; // scripts wait for the file read as for a recompute
+    try {
+      importText(await f.text());
+    } finally {
+      window.cdprBusy = app.jobPending;
+    }
   });
   document.addEventListener("dragover", (ev) => {
     if ([...(ev.dataTransfer?.types || [])].includes("Files")) {
