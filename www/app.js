@@ -4,6 +4,7 @@
 // reaches the page through textContent or input values, never as HTML.
 
 import init, * as cdpr from "./cdpr.js";
+import { startGridPool, kickGrid } from "./rigid.js";
 
 const $ = (id) => document.getElementById(id);
 const SAVE_KEY = "cdpr.autosave.v1";
@@ -69,6 +70,9 @@ function renderEditors() {
   setValue($("ws-ny"), w.ny);
   setValue($("ws-phi"), w.phi_deg);
   $("ws-phi-value").textContent = phiText(w.phi_deg);
+  setValue($("ws-phi-lo"), w.phi_range_deg[0]);
+  setValue($("ws-phi-hi"), w.phi_range_deg[1]);
+  setValue($("ws-nphi"), w.nphi);
   window.dispatchEvent(new Event("cdpr-editors")); // the Forces panel (forces.js)
 }
 
@@ -92,7 +96,8 @@ function renderAnchors(s, rigid) {
     el("th", { scope: "col", text: "base x" }),
     el("th", { scope: "col", text: "base y" }));
   if (rigid) {
-    head.append(el("th", { scope: "col", text: "platform x" }), el("th", { scope: "col", text: "platform y" }));
+    head.append(el("th", { scope: "col", text: "platform x" }), el("th", { scope: "col", text: "platform y" }),
+      el("th", { scope: "col", text: "layer", title: "Cables on different layers run in parallel planes and never interfere" }));
   }
   head.append(el("th", { scope: "col" }, el("span", { className: "sr-only", text: "Remove" })));
   table.tHead.replaceChildren(head);
@@ -107,7 +112,8 @@ function renderAnchors(s, rigid) {
     tr.append(cell(`cables[${j}].base[0]`, c.base[0], "base x (m)"), cell(`cables[${j}].base[1]`, c.base[1], "base y (m)"));
     if (rigid) {
       tr.append(cell(`cables[${j}].platform[0]`, c.platform[0], "platform point x (m)"),
-        cell(`cables[${j}].platform[1]`, c.platform[1], "platform point y (m)"));
+        cell(`cables[${j}].platform[1]`, c.platform[1], "platform point y (m)"),
+        cell(`cables[${j}].layer`, c.layer, "layer"));
     }
     tr.append(el("td", {}, el("button", {
       type: "button", className: "remove", text: "×", title: `Remove cable ${j + 1}`,
@@ -229,6 +235,7 @@ function describeField(f) {
   }
   if ((m = /^axial_stiffness\[(\d+)\]$/.exec(f))) return `E S of actuator ${+m[1] + 1}`;
   if ((m = /^transmission\[(\d+)\]$/.exec(f))) return `row ${+m[1] + 1} of C`;
+  if ((m = /^cables\[(\d+)\]\.layer$/.exec(f))) return `cable ${+m[1] + 1} layer`;
   if (f.startsWith("workspace") || f.startsWith("forces")) return "";
   if (f === "cables" || f === "transmission" || f === "axial_stiffness" || f === "name") return "";
   return f;
@@ -244,6 +251,7 @@ function act(fn, { rebuild = false, layout = false } = {}) {
   } catch (e) {
     err = e;
   }
+  kickGrid();
   if (rebuild) renderEditors();
   if (layout) relayout();
   const problems = app.problems();
@@ -278,6 +286,7 @@ function refresh() {
   if (src) $("compare-with").value = src;
   $("swap").disabled = !comparing;
   window.cdprLastFrameMs = s.total_ms;
+  window.cdprBusy = app.jobPending;
   if ($("inspector").open) $("inspect").textContent = app.inspect();
   if (embed.enabled) $("open-full").href = linkUrl(app.shareLink(false, false, false));
   window.dispatchEvent(new Event("cdpr-change"));
@@ -618,7 +627,13 @@ function wire() {
   $("import-file").addEventListener("change", async (ev) => {
     const f = ev.target.files[0];
     ev.target.value = "";
-    if (f) importText(await f.text());
+    if (!f) return;
+    window.cdprBusy = true; // scripts wait for the file read as for a recompute
+    try {
+      importText(await f.text());
+    } finally {
+      window.cdprBusy = app.jobPending;
+    }
   });
   document.addEventListener("dragover", (ev) => {
     if ([...(ev.dataTransfer?.types || [])].includes("Files")) {
@@ -748,7 +763,8 @@ function wireShare() {
 }
 
 async function boot() {
-  await init({ module_or_path: new URL("cdpr_bg.wasm", document.baseURI) });
+  const module = await WebAssembly.compileStreaming(fetch(new URL("cdpr_bg.wasm", document.baseURI)));
+  await init({ module_or_path: module });
   presetList = cdpr.presets();
   const loc = parseLocation();
   const start = presetList.some((p) => p.id === loc.preset) ? loc.preset : "fig3a";
@@ -813,6 +829,7 @@ async function boot() {
     readOnly: () => readOnly,
     layout: () => relayout(),
   };
+  await startGridPool(app, module, { refresh, notice });
   window.cdprReady = true;
   window.dispatchEvent(new CustomEvent("cdpr-ready"));
 }

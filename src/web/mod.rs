@@ -12,6 +12,7 @@
 
 mod explore;
 mod view;
+mod workers;
 
 use crate::error::Error;
 use crate::grid::{self, AverageOver, MapKind};
@@ -133,8 +134,9 @@ impl App {
 
     fn draw_robot(&mut self) -> Result<(), JsValue> {
         let ((x, y), phi) = (self.s.pose(), self.s.design().workspace.phi);
-        let f = self.s.forces_at_pose();
-        (self.robot).draw(self.s.design(), (x, y, phi), self.s.selected(), f.as_ref())?;
+        let (f, warn) = (self.s.forces_at_pose(), self.s.cable_warnings());
+        let pose = (x, y, phi);
+        (self.robot).draw(self.s.design(), pose, self.s.selected(), f.as_ref(), &warn)?;
         f.map_or(Ok(()), |v| view::draw_forces_canvas(&v))
     }
 
@@ -289,6 +291,8 @@ reads! {
     [js_name = shareLink] fn share_link(self, enabled: bool, editors: bool, editable: bool) -> String {
         self.s.share_link(Embed { enabled, editors, editable })
     }
+    /// Per cable: whether it interferes or crosses the platform at the pose (drawn in warning).
+    [js_name = cableWarnings] fn cable_warnings(self) -> Vec<u8> { self.s.cable_warnings().into_iter().map(u8::from).collect() }
     /// The inspector's text at the pose.
     [js_name = inspect] fn inspect(self) -> String { self.s.inspect() }
     /// The forces at the pose as text ("" without a forces section).

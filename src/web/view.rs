@@ -8,7 +8,7 @@ use crate::design::Design;
 use crate::grid::{Grid, Maps};
 use crate::render::chart::{MapLayout, draw_map_frame, draw_overlay};
 use crate::render::forces::{ForceView, draw_cable_tensions, draw_forces};
-use crate::render::robot::{RobotView, draw_robot};
+use crate::render::robot::{RobotView, draw_robot_warned};
 use crate::session::Slot;
 use crate::session::panel::{self, Panel};
 use plotters::prelude::*;
@@ -274,6 +274,7 @@ impl RobotCanvas {
         pose: (f64, f64, f64),
         picked: Option<usize>,
         forces: Option<&ForceView>,
+        warn: &[bool],
     ) -> Result<(), JsValue> {
         match self.view.as_mut() {
             Some(v) if self.frozen => v.update_anchors(d),
@@ -286,7 +287,7 @@ impl RobotCanvas {
             return Ok(());
         };
         let root = backend(&self.canvas)?.into_drawing_area();
-        draw_robot(&root, view, d, pose).map_err(draw_error)?;
+        draw_robot_warned(&root, view, d, pose, warn).map_err(draw_error)?;
         if let Some(v) = forces {
             draw_cable_tensions(&root, view, d, pose, v).map_err(draw_error)?;
         }
