@@ -5,22 +5,13 @@
 // builds every file in tests/ for the browser
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+
 use cdpr::grid::{self, AverageOver, Grid};
 use cdpr::{Design, Robot, presets};
+use common::cdpr;
 use proptest::prelude::*;
 use serde_json::Value;
-
-/// Runs `cdpr ARGS` with `stdin`; returns (status, stdout, stderr).
-fn cdpr(args: &[&str], stdin: &[u8]) -> (i32, String, String) {
-    let args: Vec<String> = args.iter().map(|s| s.to_string()).collect();
-    let (mut out, mut err) = (Vec::new(), Vec::new());
-    let code = cdpr::cli::run(&args, &mut &stdin[..], &mut out, &mut err);
-    (
-        code,
-        String::from_utf8(out).expect("stdout is UTF-8"),
-        String::from_utf8(err).expect("stderr is UTF-8"),
-    )
-}
 
 fn json(s: &str) -> Value {
     serde_json::from_str(s).unwrap_or_else(|e| panic!("not JSON ({e}): {s}"))

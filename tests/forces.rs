@@ -2,6 +2,8 @@
 //! The force analysis (issue 9): the `forces` section of the design file and its validation,
 //! and the new `layer`, `phi_range` and `nphi` fields (issue 10).
 
+mod common;
+
 use cdpr::design::{Forces, Load, PerActuator, TensionBounds, Tolerance};
 use cdpr::{Design, Error, presets};
 
@@ -351,24 +353,8 @@ fn orientation_ranges_are_checked() {
 
 use cdpr::Robot;
 use cdpr::forces::{self, ForceSpec};
+use common::Rng;
 use nalgebra::DMatrix;
-
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-    fn below(&mut self, n: usize) -> usize {
-        ((self.next() * n as f64) as usize).min(n - 1)
-    }
-}
 
 /// The columns of A at a pose through the robot (moment row over L for a rigid platform).
 fn columns2(d: &Design, x: f64, y: f64) -> Vec<[f64; 2]> {
@@ -1584,11 +1570,9 @@ fn force_globals_without_forces_and_when_nothing_is_feasible() {
 }
 
 fn cdpr_cli(args: &[&str], stdin: &str) -> (i32, String) {
-    let args: Vec<String> = args.iter().map(|s| s.to_string()).collect();
-    let (mut out, mut err) = (Vec::new(), Vec::new());
-    let code = cdpr::cli::run(&args, &mut stdin.as_bytes(), &mut out, &mut err);
-    assert!(err.is_empty(), "{}", String::from_utf8_lossy(&err));
-    (code, String::from_utf8(out).unwrap())
+    let (code, out, err) = common::cdpr(args, stdin);
+    assert!(err.is_empty(), "{err}");
+    (code, out)
 }
 
 /// `cdpr eval` of a design with forces: `wfw` and `capacity` in `global`, the two maps with

@@ -7,9 +7,12 @@
 //! band where the answer may go either way. The random comparison skips the few cases whose
 //! independent distance lies within a factor of 10 of the tolerance.
 
+mod common;
+
 use cdpr::design::Design;
 use cdpr::interference::{Interference, Report};
 use cdpr::presets;
+use common::Rng;
 use serde_json::json;
 
 /// A rigid design of these (anchor, platform point) cables, C = I, workspace [-1, 1]^2 (so
@@ -338,20 +341,6 @@ fn cables_on_different_layers_never_interfere() {
 
 // ---------------------------------------------------------------------------------------
 // an independent method on random designs
-
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
 
 type Seg = ([f64; 2], [f64; 2]);
 

@@ -4,11 +4,14 @@
 // builds every file in tests/ for the browser
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+
 use base64::Engine as _;
 use base64::engine::general_purpose::URL_SAFE_NO_PAD as B64;
 use cdpr::design::{Forces, Load, PerActuator, TensionBounds, Tolerance};
 use cdpr::link::{self, Compare, Embed, LinkState, View};
 use cdpr::{AxialStiffness, Cable, Design, MapKind, Platform, Workspace, presets};
+use common::cdpr;
 use proptest::prelude::*;
 
 fn full_view() -> View {
@@ -740,18 +743,6 @@ proptest! {
         let back = link::decode(&text).unwrap();
         prop_assert_eq!(back, state);
     }
-}
-
-/// Runs `cdpr ARGS` in-process: (exit status, stdout, stderr).
-fn cdpr(args: &[&str], stdin: &str) -> (i32, String, String) {
-    let args: Vec<String> = args.iter().map(|s| s.to_string()).collect();
-    let (mut out, mut err) = (Vec::new(), Vec::new());
-    let code = cdpr::cli::run(&args, &mut stdin.as_bytes(), &mut out, &mut err);
-    (
-        code,
-        String::from_utf8(out).unwrap(),
-        String::from_utf8(err).unwrap(),
-    )
 }
 
 #[test]

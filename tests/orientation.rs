@@ -6,10 +6,13 @@
 //! Everything here is a count of 0/1 decisions, so the comparisons are exact: the orientation
 //! counts must equal, pose by pose, the sum of the single-phi wrench-closure maps.
 
+mod common;
+
 use cdpr::design::Design;
 use cdpr::grid::{self, Grid};
 use cdpr::orientation::{self, OrientationCounts, OrientationRows, Tally};
 use cdpr::{Robot, presets};
+use common::Rng;
 use serde_json::json;
 
 fn robot(d: &Design) -> Robot {
@@ -256,21 +259,6 @@ fn two_samples_are_the_two_ends() {
         .unwrap();
     assert_eq!((p.len(), p[0], p[10], p[20]), (21, -0.5, 0.0, 0.5));
     assert_eq!(orientation::of_design(&robot(&presets::fig3a())), None);
-}
-
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
 }
 
 /// A random rigid design: four to six cables from the frame's edges to a platform of points

@@ -6,6 +6,8 @@
 //! is checked against the full report (`pairs` and `platform_crossing`, which run every test)
 //! at every pose. Both are exact 0/1 decisions, so the comparisons are exact.
 
+mod common;
+
 use cdpr::design::Design;
 use cdpr::grid::{self, Grid};
 use cdpr::interference::{self, FreeCount, Interference};
@@ -164,12 +166,10 @@ fn usable_workspace_and_its_boundary() {
 }
 
 fn eval(design: &Design, extra: &[&str]) -> Value {
-    let mut args = vec!["eval".to_string(), "-".to_string()];
-    args.extend(extra.iter().map(|s| s.to_string()));
-    let (mut out, mut err) = (Vec::new(), Vec::new());
-    let code = cdpr::cli::run(&args, &mut design.to_json().as_bytes(), &mut out, &mut err);
-    assert_eq!(code, 0, "{}", String::from_utf8_lossy(&err));
-    serde_json::from_slice(&out).unwrap()
+    let args: Vec<&str> = ["eval", "-"].iter().chain(extra).copied().collect();
+    let (code, out, err) = common::cdpr(&args, design.to_json());
+    assert_eq!(code, 0, "{err}");
+    serde_json::from_str(&out).unwrap()
 }
 
 /// A JSON array of f32 values as written (the shortest decimal that reads back as the f32).

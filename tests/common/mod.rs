@@ -1,0 +1,38 @@
+//! Helpers shared by the native test files (`mod common;` in each): a small deterministic
+//! generator and the in-process `cdpr` runner. Not a test target of its own (it sits in a
+//! folder); each file uses only part of it, hence the `dead_code` allowance.
+#![allow(dead_code)]
+
+/// A small deterministic generator (xorshift64), uniform in [0, 1).
+pub struct Rng(pub u64);
+
+impl Rng {
+    pub fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Uniform in [lo, hi).
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+
+    /// Uniform in 0..n (n >= 1).
+    pub fn below(&mut self, n: usize) -> usize {
+        ((self.next() * n as f64) as usize).min(n - 1)
+    }
+}
+
+/// Runs `cdpr ARGS` in-process with `stdin`: (exit status, stdout, stderr).
+pub fn cdpr(args: &[&str], stdin: impl AsRef<[u8]>) -> (i32, String, String) {
+    let args: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+    let (mut out, mut err) = (Vec::new(), Vec::new());
+    let code = cdpr::cli::run(&args, &mut stdin.as_ref(), &mut out, &mut err);
+    (
+        code,
+        String::from_utf8(out).expect("stdout is UTF-8"),
+        String::from_utf8(err).expect("stderr is UTF-8"),
+    )
+}
