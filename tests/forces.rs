@@ -451,12 +451,10 @@ fn merged_parallel_and_antiparallel_columns() {
     }
     let mut rng = Rng(7);
     for _ in 0..200 {
-        let a: Vec<[f64; 2]> = (0..3)
-            .map(|_| [rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)])
-            .collect();
+        let a: Vec<[f64; 2]> = (0..3).map(|_| rng.vector(-1.0, 1.0)).collect();
         let (lo, hi) = (rng.range(0.0, 5.0), rng.range(6.0, 40.0));
-        let w = [rng.range(-20.0, 20.0), rng.range(-20.0, 20.0)];
-        let dd = [rng.range(0.0, 3.0), rng.range(0.0, 3.0)];
+        let w = rng.vector(-20.0, 20.0);
+        let dd = rng.vector(0.0, 3.0);
         let reference = margin2(&a, &[2.0 * lo, lo, lo], &[2.0 * hi, hi, hi], w, dd).unwrap();
         let doubled = margin2(
             &[[2.0 * a[0][0], 2.0 * a[0][1]], a[1], a[2]],
@@ -481,15 +479,7 @@ fn merged_parallel_and_antiparallel_columns() {
         assert!((pair - reference).abs() < 1e-12, "{pair} {reference}");
         assert!((anti - anti_ref).abs() < 1e-12, "{anti} {anti_ref}");
         // n = 3: a parallel pair of columns on two actuators, and a doubled one
-        let b: Vec<[f64; 3]> = (0..4)
-            .map(|_| {
-                [
-                    rng.range(-1.0, 1.0),
-                    rng.range(-1.0, 1.0),
-                    rng.range(-1.0, 1.0),
-                ]
-            })
-            .collect();
+        let b: Vec<[f64; 3]> = (0..4).map(|_| rng.vector(-1.0, 1.0)).collect();
         let w3 = [w[0], w[1], rng.range(-5.0, 5.0)];
         let d3 = [dd[0], dd[1], rng.range(0.0, 1.0)];
         let m3 = |c: &[[f64; 3]], l: &[f64], h: &[f64]| {
@@ -511,10 +501,8 @@ fn merged_parallel_and_antiparallel_columns() {
 fn zero_columns_count_for_nothing() {
     let mut rng = Rng(99);
     for _ in 0..200 {
-        let a: Vec<[f64; 2]> = (0..3)
-            .map(|_| [rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)])
-            .collect();
-        let w = [rng.range(-5.0, 5.0), rng.range(-5.0, 5.0)];
+        let a: Vec<[f64; 2]> = (0..3).map(|_| rng.vector(-1.0, 1.0)).collect();
+        let w = rng.vector(-5.0, 5.0);
         let base = margin2(&a, &[1.0; 3], &[20.0; 3], w, [0.5, 0.5]).unwrap();
         for z in [[0.0, 0.0], [1e-13, -1e-13]] {
             let mut b = a.clone();
@@ -523,15 +511,7 @@ fn zero_columns_count_for_nothing() {
             // the tiny column changes h_W by at most 2e-13 * 20
             assert!((m - base).abs() < 1e-11, "{m} {base}");
         }
-        let b: Vec<[f64; 3]> = (0..4)
-            .map(|_| {
-                [
-                    rng.range(-1.0, 1.0),
-                    rng.range(-1.0, 1.0),
-                    rng.range(-1.0, 1.0),
-                ]
-            })
-            .collect();
+        let b: Vec<[f64; 3]> = (0..4).map(|_| rng.vector(-1.0, 1.0)).collect();
         let w3 = [w[0], w[1], 0.3];
         let base = forces::capacity_margin_3d(&b, &[1.0; 4], &[20.0; 4], w3, [0.0; 3]).unwrap();
         let mut c = b.clone();
@@ -743,7 +723,7 @@ fn margin_brute_3d(
 fn random_columns<const N: usize>(rng: &mut Rng, m: usize) -> Vec<[f64; N]> {
     let mut c: Vec<[f64; N]> = Vec::with_capacity(m);
     for i in 0..m {
-        let fresh: [f64; N] = std::array::from_fn(|_| rng.range(-2.0, 2.0));
+        let fresh: [f64; N] = rng.vector(-2.0, 2.0);
         let pick = rng.next();
         c.push(if i >= N && pick < 0.15 {
             let s = [2.0, -1.0, 0.5][rng.below(3)];
@@ -771,8 +751,8 @@ fn the_margin_agrees_with_the_hull_of_all_vertices() {
         let m = 2 + case % 7;
         let c = random_columns::<2>(&mut rng, m);
         let (lo, hi) = random_bounds(&mut rng, m);
-        let w = [rng.range(-60.0, 60.0), rng.range(-60.0, 60.0)];
-        let d = [rng.range(0.0, 5.0), rng.range(0.0, 5.0)];
+        let w = rng.vector(-60.0, 60.0);
+        let d = rng.vector(0.0, 5.0);
         let scale: f64 = c
             .iter()
             .zip(&hi)
@@ -806,16 +786,8 @@ fn the_margin_agrees_with_the_hull_of_all_vertices() {
         let m = 3 + case % 3;
         let c = random_columns::<3>(&mut rng, m);
         let (lo, hi) = random_bounds(&mut rng, m);
-        let w = [
-            rng.range(-40.0, 40.0),
-            rng.range(-40.0, 40.0),
-            rng.range(-40.0, 40.0),
-        ];
-        let d = [
-            rng.range(0.0, 3.0),
-            rng.range(0.0, 3.0),
-            rng.range(0.0, 3.0),
-        ];
+        let w = rng.vector(-40.0, 40.0);
+        let d = rng.vector(0.0, 3.0);
         let scale: f64 = c
             .iter()
             .zip(&hi)
@@ -890,7 +862,7 @@ fn tensions_brute<const N: usize>(
 fn check_qp<const N: usize>(rng: &mut Rng, m: usize, stats: &mut [usize; 2]) {
     let c = random_columns::<N>(rng, m);
     let (lo, hi) = random_bounds(rng, m);
-    let w: [f64; N] = std::array::from_fn(|_| rng.range(-40.0, 40.0));
+    let w: [f64; N] = rng.vector(-40.0, 40.0);
     let qp = forces::tensions(&c, &lo, &hi, w);
     let scale: f64 = hi.iter().sum::<f64>() + 1.0;
     let margin = match N {
@@ -961,7 +933,7 @@ fn the_tension_polygon_holds_the_chosen_tensions() {
         let (poly, tau, lo, hi) = if case % 2 == 0 {
             let c = random_columns::<2>(&mut rng, 4);
             let (lo, hi) = random_bounds(&mut rng, 4);
-            let w = [rng.range(-30.0, 30.0), rng.range(-30.0, 30.0)];
+            let w = rng.vector(-30.0, 30.0);
             (
                 forces::tension_polygon(&c, &lo, &hi, w),
                 forces::tensions(&c, &lo, &hi, w),
@@ -971,11 +943,7 @@ fn the_tension_polygon_holds_the_chosen_tensions() {
         } else {
             let c = random_columns::<3>(&mut rng, 5);
             let (lo, hi) = random_bounds(&mut rng, 5);
-            let w = [
-                rng.range(-30.0, 30.0),
-                rng.range(-30.0, 30.0),
-                rng.range(-30.0, 30.0),
-            ];
+            let w = rng.vector(-30.0, 30.0);
             (
                 forces::tension_polygon(&c, &lo, &hi, w),
                 forces::tensions(&c, &lo, &hi, w),
@@ -1067,7 +1035,7 @@ fn the_wrench_slice_agrees_with_the_qp() {
         let moment = rng.range(-3.0, 3.0);
         let slice = forces::wrench_slice_3d(&cols, &lo, &hi, moment);
         for _ in 0..40 {
-            let f = [rng.range(-60.0, 60.0), rng.range(-60.0, 60.0)];
+            let f = rng.vector(-60.0, 60.0);
             let dist = signed_distance(&slice, f);
             if dist.abs() < 1e-6 {
                 continue;
@@ -1106,8 +1074,8 @@ fn margins_are_invariant_under_translation_and_relabelling_and_scale_with_the_fo
     let mut rng = Rng(11);
     for _ in 0..50 {
         let (x, y) = (rng.range(0.1, 0.9), rng.range(0.1, 0.9));
-        let w = [rng.range(-20.0, 20.0), rng.range(-20.0, 20.0)];
-        let half = [rng.range(0.0, 2.0), rng.range(0.0, 2.0)];
+        let w = rng.vector(-20.0, 20.0);
+        let half = rng.vector(0.0, 2.0);
         let (lo, hi) = ([3.0, 1.0, 2.0, 4.0], [30.0, 20.0, 25.0, 35.0]);
         let a = columns2(&d, x, y);
         let b = columns2(&moved, x + 12.5, y - 7.25);
@@ -1296,16 +1264,8 @@ fn many_columns_in_3d_agree_with_merged_ones() {
     for _ in 0..50 {
         let c = random_columns::<3>(&mut rng, 7);
         let (lo, hi) = random_bounds(&mut rng, 7);
-        let w = [
-            rng.range(-90.0, 90.0),
-            rng.range(-90.0, 90.0),
-            rng.range(-90.0, 90.0),
-        ];
-        let d = [
-            rng.range(0.0, 3.0),
-            rng.range(0.0, 3.0),
-            rng.range(0.0, 3.0),
-        ];
+        let w = rng.vector(-90.0, 90.0);
+        let d = rng.vector(0.0, 3.0);
         let twice: Vec<[f64; 3]> = c.iter().chain(&c).copied().collect();
         let (l2, h2): (Vec<f64>, Vec<f64>) = (lo.repeat(2), hi.repeat(2));
         let merged = forces::capacity_margin_3d(

@@ -457,12 +457,12 @@ fn random_design(rng: &mut Rng) -> Random {
     for _ in 0..k {
         let a = match anchors.len() {
             n if n > 0 && rng.next() < 0.3 => anchors[(rng.next() * n as f64) as usize],
-            _ => [rng.range(0.0, 1.0), rng.range(0.0, 1.0)],
+            _ => rng.vector(0.0, 1.0),
         };
         let b = match plats.len() {
             _ if !rigid => [0.0, 0.0],
             n if n > 0 && rng.next() < 0.3 => plats[(rng.next() * n as f64) as usize],
-            _ => [rng.range(-0.15, 0.15), rng.range(-0.15, 0.15)],
+            _ => rng.vector(-0.15, 0.15),
         };
         anchors.push(a);
         plats.push(b);
@@ -589,8 +589,8 @@ fn random_touches_within_and_beyond_the_tolerance() {
     // 10 tol does not; either end of cable 2 may be the one at X
     let mut rng = Rng(0x5eed_0000_1111_2222);
     for case in 0..400 {
-        let a1 = [rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)];
-        let b1 = [rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)];
+        let a1 = rng.vector(-1.0, 1.0);
+        let b1 = rng.vector(-1.0, 1.0);
         let e = [b1[0] - a1[0], b1[1] - a1[1]];
         let l = e[0].hypot(e[1]);
         let n = [-e[1] / l, e[0] / l];

@@ -274,7 +274,7 @@ fn random_rigid(rng: &mut Rng) -> Design {
                 2 => [t, 1.0],
                 _ => [0.0, t],
             };
-            let b = [rng.range(-0.1, 0.1), rng.range(-0.1, 0.1)];
+            let b: [f64; 2] = rng.vector(-0.1, 0.1);
             json!({ "base": a, "platform": b })
         })
         .collect();

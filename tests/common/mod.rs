@@ -19,6 +19,11 @@ impl Rng {
         lo + (hi - lo) * self.next()
     }
 
+    /// N coordinates, each uniform in [lo, hi), drawn first to last.
+    pub fn vector<const N: usize>(&mut self, lo: f64, hi: f64) -> [f64; N] {
+        std::array::from_fn(|_| self.range(lo, hi))
+    }
+
     /// Uniform in 0..n (n >= 1).
     pub fn below(&mut self, n: usize) -> usize {
         ((self.next() * n as f64) as usize).min(n - 1)
