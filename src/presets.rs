@@ -62,23 +62,24 @@ pub const TABLE1: [Table1Row; 4] = [
 const C: f64 = 1.0;
 const D: f64 = 1.0;
 
-fn point_design(name: &str, bases: &[[f64; 2]], transmission: Vec<Vec<u8>>) -> Design {
+/// A design of unit axial stiffness on a 101 x 101 grid of `x` x `y` at phi = 0, without
+/// orientation range, characteristic length or forces: what every preset starts from.
+fn design(
+    name: &str,
+    platform: Platform,
+    cables: Vec<Cable>,
+    transmission: Vec<Vec<u8>>,
+    [x, y]: [[f64; 2]; 2],
+) -> Design {
     Design {
         name: name.to_string(),
-        platform: Platform::Point,
-        cables: bases
-            .iter()
-            .map(|&base| Cable {
-                base,
-                platform: None,
-                layer: 0,
-            })
-            .collect(),
+        platform,
+        cables,
         transmission,
         axial_stiffness: AxialStiffness::Uniform(1.0),
         workspace: Workspace {
-            x: [0.0, C],
-            y: [0.0, D],
+            x,
+            y,
             phi: 0.0,
             nx: 101,
             ny: 101,
@@ -88,6 +89,25 @@ fn point_design(name: &str, bases: &[[f64; 2]], transmission: Vec<Vec<u8>>) -> D
         characteristic_length: None,
         forces: None,
     }
+}
+
+/// A point-platform preset over the whole frame.
+fn point_design(name: &str, bases: &[[f64; 2]], transmission: Vec<Vec<u8>>) -> Design {
+    let cables = bases
+        .iter()
+        .map(|&base| Cable {
+            base,
+            platform: None,
+            layer: 0,
+        })
+        .collect();
+    design(
+        name,
+        Platform::Point,
+        cables,
+        transmission,
+        [[0.0, C], [0.0, D]],
+    )
 }
 
 /// Fig. 3a: eight cables in parallelogram pairs, three actuators (eq. 6, ERRATA 1).
@@ -220,25 +240,15 @@ pub fn rigid_traditional() -> Design {
     d
 }
 
+/// A rigid-platform preset over the frame less a 0.1 m margin (where the platform fits).
 fn rigid_design(name: &str, cables: Vec<Cable>, transmission: Vec<Vec<u8>>) -> Design {
-    Design {
-        name: name.to_string(),
-        platform: Platform::Rigid,
+    design(
+        name,
+        Platform::Rigid,
         cables,
         transmission,
-        axial_stiffness: AxialStiffness::Uniform(1.0),
-        workspace: Workspace {
-            x: [0.1, 0.9],
-            y: [0.1, 0.9],
-            phi: 0.0,
-            nx: 101,
-            ny: 101,
-            phi_range: None,
-            nphi: None,
-        },
-        characteristic_length: None,
-        forces: None,
-    }
+        [[0.1, 0.9], [0.1, 0.9]],
+    )
 }
 
 /// Standard gravity, m/s^2: a payload of m kg weighs [0, -G m] in a vertical plane.
@@ -250,24 +260,13 @@ const G: f64 = 9.81;
 /// upper cables pull almost sideways there) nor near the sides: 65 % of the frame is
 /// wrench-feasible (WFW 0.653 on its 101 x 101 grid, mean capacity margin 44.3 N).
 pub fn payload_3b() -> Design {
-    let mut d = fig3b();
-    d.name = "Fig. 3b carrying 5 kg, tensions 5..80 N".to_string();
-    d.forces = Some(Forces {
-        tension: TensionBounds {
-            min: PerActuator::Uniform(5.0),
-            max: PerActuator::Uniform(80.0),
-        },
-        load: Load {
-            force: [0.0, -G * 5.0],
-            at: None,
-            moment: None,
-        },
-        tolerance: Tolerance {
-            force: [2.0, 2.0],
-            moment: None,
-        },
-    });
-    d
+    carrying_5kg(
+        fig3b(),
+        "Fig. 3b carrying 5 kg, tensions 5..80 N",
+        80.0,
+        None,
+        None,
+    )
 }
 
 /// [`rigid_parallelogram`] in a vertical plane carrying 5 kg whose centre of mass sits 0.04 m
@@ -276,21 +275,39 @@ pub fn payload_3b() -> Design {
 /// wrench-feasible workspace (WFW 0.697 on its 101 x 101 grid, mean capacity margin 30.9 N)
 /// loses the top band, more of it on the right: the moment makes it lopsided.
 pub fn rigid_parallelogram_load() -> Design {
-    let mut d = rigid_parallelogram();
-    d.name = "Rigid 4 parallelogram pairs carrying 5 kg off centre".to_string();
+    carrying_5kg(
+        rigid_parallelogram(),
+        "Rigid 4 parallelogram pairs carrying 5 kg off centre",
+        50.0,
+        Some([0.04, 0.0]),
+        Some(0.5),
+    )
+}
+
+/// `d` renamed `name`, in a vertical plane carrying 5 kg whose centre of mass sits at `at`
+/// (platform frame; the reference point when `None`), each actuator's tension within
+/// 5..`max` N, a tolerance of +-2 N each way and +-`moment` N m.
+fn carrying_5kg(
+    mut d: Design,
+    name: &str,
+    max: f64,
+    at: Option<[f64; 2]>,
+    moment: Option<f64>,
+) -> Design {
+    d.name = name.to_string();
     d.forces = Some(Forces {
         tension: TensionBounds {
             min: PerActuator::Uniform(5.0),
-            max: PerActuator::Uniform(50.0),
+            max: PerActuator::Uniform(max),
         },
         load: Load {
             force: [0.0, -G * 5.0],
-            at: Some([0.04, 0.0]),
+            at,
             moment: None,
         },
         tolerance: Tolerance {
             force: [2.0, 2.0],
-            moment: Some(0.5),
+            moment,
         },
     });
     d
