@@ -660,6 +660,19 @@ impl Design {
             .fold(0.0, f64::max);
         if r > 0.0 { r } else { 1.0 }
     }
+
+    /// The largest absolute coordinate of the anchors, platform points and workspace bounds
+    /// (at least 1e-300): the scale of the relative tolerances for a zero-length cable and
+    /// for cables touching.
+    pub fn extent(&self) -> f64 {
+        self.cables
+            .iter()
+            .flat_map(|c| c.base.into_iter().chain(c.platform_point()))
+            .chain(self.workspace.x)
+            .chain(self.workspace.y)
+            .fold(0.0f64, |a, v| a.max(v.abs()))
+            .max(1e-300)
+    }
 }
 
 /// A JSON parser's message with what to do about it appended.

@@ -338,23 +338,11 @@ fn first_edge(hull: &[Edge], b: [f64; 2], tol: f64) -> usize {
         .unwrap_or(0)
 }
 
-/// The largest absolute coordinate of the design's anchors, platform points and workspace.
-fn extent(design: &Design) -> f64 {
-    design
-        .cables
-        .iter()
-        .flat_map(|c| c.base.into_iter().chain(c.platform_point()))
-        .chain(design.workspace.x)
-        .chain(design.workspace.y)
-        .fold(0.0f64, |a, v| a.max(v.abs()))
-        .max(1e-300)
-}
-
 impl Interference {
     /// Validates and compiles a design (its cables' layers included).
     pub fn new(design: &Design) -> Result<Interference> {
         design.validate()?;
-        let tol = TOUCH * extent(design);
+        let tol = TOUCH * design.extent();
         let tol2 = tol * tol;
         let (mut anchor, mut plat, mut layer, mut cables) = (vec![], vec![], vec![], vec![]);
         for (j, c) in design.cables.iter().enumerate() {
