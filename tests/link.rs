@@ -750,7 +750,7 @@ fn command_line_link_and_unlink() {
     let with_new_fields = [payload(presets::fig3b()), layered_rigid(), rigid_load()];
     let designs = presets::all().into_iter().map(|p| p.design);
     for design in designs.chain(with_new_fields) {
-        let (code, out, err) = cdpr(&["link", "-"], &design.to_json());
+        let (code, out, err) = cdpr(&["link", "-"], design.to_json());
         assert_eq!((code, err.as_str()), (0, ""));
         let fragment = out.trim();
         let version = version_of(&LinkState::of(design.clone()));
@@ -765,7 +765,7 @@ fn command_line_link_and_unlink() {
     }
     let (_, out, _) = cdpr(
         &["link", "-", "--url", "https://example.org/cdpr/"],
-        &presets::fig4a().to_json(),
+        presets::fig4a().to_json(),
     );
     assert!(out.starts_with("https://example.org/cdpr/#v1."), "{out}");
     let (_, state, _) = cdpr(&["unlink", out.trim(), "--state"], "");
