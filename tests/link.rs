@@ -4,11 +4,14 @@
 // builds every file in tests/ for the browser
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+
 use base64::Engine as _;
 use base64::engine::general_purpose::URL_SAFE_NO_PAD as B64;
 use cdpr::design::{Forces, Load, PerActuator, TensionBounds, Tolerance};
 use cdpr::link::{self, Compare, Embed, LinkState, View};
 use cdpr::{AxialStiffness, Cable, Design, MapKind, Platform, Workspace, presets};
+use common::cdpr;
 use proptest::prelude::*;
 
 fn full_view() -> View {
@@ -742,24 +745,12 @@ proptest! {
     }
 }
 
-/// Runs `cdpr ARGS` in-process: (exit status, stdout, stderr).
-fn cdpr(args: &[&str], stdin: &str) -> (i32, String, String) {
-    let args: Vec<String> = args.iter().map(|s| s.to_string()).collect();
-    let (mut out, mut err) = (Vec::new(), Vec::new());
-    let code = cdpr::cli::run(&args, &mut stdin.as_bytes(), &mut out, &mut err);
-    (
-        code,
-        String::from_utf8(out).unwrap(),
-        String::from_utf8(err).unwrap(),
-    )
-}
-
 #[test]
 fn command_line_link_and_unlink() {
     let with_new_fields = [payload(presets::fig3b()), layered_rigid(), rigid_load()];
     let designs = presets::all().into_iter().map(|p| p.design);
     for design in designs.chain(with_new_fields) {
-        let (code, out, err) = cdpr(&["link", "-"], &design.to_json());
+        let (code, out, err) = cdpr(&["link", "-"], design.to_json());
         assert_eq!((code, err.as_str()), (0, ""));
         let fragment = out.trim();
         let version = version_of(&LinkState::of(design.clone()));
@@ -774,7 +765,7 @@ fn command_line_link_and_unlink() {
     }
     let (_, out, _) = cdpr(
         &["link", "-", "--url", "https://example.org/cdpr/"],
-        &presets::fig4a().to_json(),
+        presets::fig4a().to_json(),
     );
     assert!(out.starts_with("https://example.org/cdpr/#v1."), "{out}");
     let (_, state, _) = cdpr(&["unlink", out.trim(), "--state"], "");

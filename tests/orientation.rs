@@ -6,10 +6,13 @@
 //! Everything here is a count of 0/1 decisions, so the comparisons are exact: the orientation
 //! counts must equal, pose by pose, the sum of the single-phi wrench-closure maps.
 
+mod common;
+
 use cdpr::design::Design;
 use cdpr::grid::{self, Grid};
 use cdpr::orientation::{self, OrientationCounts, OrientationRows, Tally};
 use cdpr::{Robot, presets};
+use common::Rng;
 use serde_json::json;
 
 fn robot(d: &Design) -> Robot {
@@ -258,21 +261,6 @@ fn two_samples_are_the_two_ends() {
     assert_eq!(orientation::of_design(&robot(&presets::fig3a())), None);
 }
 
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
-
 /// A random rigid design: four to six cables from the frame's edges to a platform of points
 /// within 0.1 m, C = I.
 fn random_rigid(rng: &mut Rng) -> Design {
@@ -286,7 +274,7 @@ fn random_rigid(rng: &mut Rng) -> Design {
                 2 => [t, 1.0],
                 _ => [0.0, t],
             };
-            let b = [rng.range(-0.1, 0.1), rng.range(-0.1, 0.1)];
+            let b: [f64; 2] = rng.vector(-0.1, 0.1);
             json!({ "base": a, "platform": b })
         })
         .collect();
