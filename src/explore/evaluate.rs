@@ -7,7 +7,8 @@ use super::select::{Candidate, Filter, Global, Rank, legs_of, select};
 use crate::design::{AxialStiffness, Design, PerActuator, Platform, limits};
 use crate::error::{Error, Result};
 use crate::forces::{
-    ForceSpec, ForceSums, Required, capacity_margin_2d, capacity_margin_3d, wrench_feasible,
+    Bounds2, ForceSpec, ForceSums, Required, Scratch2, capacity_margin_3d, margin_2d,
+    wrench_feasible,
 };
 use crate::grid::{Accumulator, AverageOver, Grid, Sums};
 use crate::lanes::{Kernel, LANES, Mask, Real};
@@ -123,12 +124,15 @@ pub struct Explorer {
 }
 
 /// What every candidate's force analysis shares: the tension bounds of its m actuators and
-/// the required wrench box at the grid's orientation (the base design's load and tolerance).
+/// the required wrench box at the grid's orientation (the base design's load and tolerance),
+/// and for a point platform the same compiled as the lane margin's [`Bounds2`] (`None`, every
+/// margin undefined, exactly when [`crate::forces::capacity_margin_2d`] refuses them).
 #[derive(Debug, Clone)]
 struct Forces {
     tmin: Vec<f64>,
     tmax: Vec<f64>,
     req: Required,
+    bounds: Option<Bounds2>,
 }
 
 impl Forces {
@@ -158,31 +162,41 @@ impl Forces {
         let Some(spec) = ForceSpec::new(base)? else {
             return Ok(None);
         };
+        let (tmin, tmax, req) = (
+            f.tension.min.values(m),
+            f.tension.max.values(m),
+            spec.required(phi),
+        );
+        let bounds = Bounds2::new(&tmin, &tmax, req.centre2(), req.half2()).filter(|b| b.m == m);
         Ok(Some(Forces {
-            tmin: f.tension.min.values(m),
-            tmax: f.tension.max.values(m),
-            req: spec.required(phi),
+            tmin,
+            tmax,
+            req,
+            bounds,
         }))
     }
 
     /// Adds the capacity margins of the first `valid` lanes of a point platform's columns to
-    /// `sums`, pose by pose: [`capacity_margin_2d`] on each lane's columns (the bits of
+    /// `sums`, pose by pose in grid order: [`margin_2d`] over [`Real`] on the lanes at once
+    /// (per lane the IEEE operations of [`crate::forces::capacity_margin_2d`], so the bits of
     /// [`ForceSpec::margin_2d`] at that pose), undefined where a cable has zero length.
     #[inline(always)]
-    fn add_point(&self, [cx, cy]: [&[Real]; 2], bad: Mask, valid: usize, sums: &mut ForceSums) {
-        let m = cx.len();
-        let mut cols = [[0.0; 2]; limits::MAX_ACTUATORS];
-        for p in 0..valid {
-            let margin = if bad.lane(p) {
-                None
-            } else {
-                for i in 0..m {
-                    cols[i] = [cx[i].lane(p), cy[i].lane(p)];
-                }
-                let (centre, half) = (self.req.centre2(), self.req.half2());
-                capacity_margin_2d(&cols[..m], &self.tmin, &self.tmax, centre, half)
-            };
-            add_margin(sums, margin);
+    fn add_point(
+        &self,
+        [cx, cy]: [&[Real]; 2],
+        bad: Mask,
+        valid: usize,
+        scratch: &mut Scratch2<Real>,
+        sums: &mut ForceSums,
+    ) {
+        let nan = Real::splat(f64::NAN);
+        let margin = match &self.bounds {
+            Some(b) => bad.select(nan, margin_2d(cx, cy, b, scratch)),
+            None => nan,
+        };
+        let margin = margin.to_array();
+        for &v in &margin[..valid] {
+            add_margin(sums, (!v.is_nan()).then_some(v));
         }
     }
 
@@ -439,6 +453,7 @@ impl Explorer {
         let mut lt = [Real::ZERO; limits::MAX_ACTUATORS];
         let mut c3 = [[Real::ZERO; 3]; limits::MAX_ACTUATORS];
         let mut scratch = crate::closure::ClosureLanes::new();
+        let mut margin_scratch = Scratch2::<Real>::new();
         for c in 0..poses.div_ceil(LANES) {
             let t = &self.lanes[c * legs * per..(c + 1) * legs * per];
             // columns of A = U C^T (eq. 8) and l_T = C l (eq. 10)
@@ -472,7 +487,8 @@ impl Explorer {
                 if RIGID {
                     f.add_rigid(&c3[..m], bad, valid, &mut acc.forces);
                 } else {
-                    f.add_point([&cx[..m], &cy[..m]], bad, valid, &mut acc.forces);
+                    let cols = [&cx[..m], &cy[..m]];
+                    f.add_point(cols, bad, valid, &mut margin_scratch, &mut acc.forces);
                 }
             }
             // summed pose by pose in grid order, as the grid's per-pose path does

@@ -38,6 +38,7 @@ mod margin;
 mod qp;
 mod sets;
 
+pub(crate) use lanes::{Bounds2, Scratch2, margin_2d};
 #[cfg(test)]
 pub(crate) use maps::ForcePoses;
 pub(crate) use maps::{ForceBand, LaneColumns, new_maps, rows};
