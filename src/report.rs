@@ -44,6 +44,12 @@ pub struct GlobalView {
     pub wfw: String,
     /// Mean capacity margin over the WFW, N ("—" without forces or without a WFW).
     pub capacity: String,
+    /// Total-orientation workspace ratio ("—" without a phi range; filled by the session).
+    pub orientation_total: String,
+    /// Maximal workspace ratio ("—" without a phi range; filled by the session).
+    pub orientation_maximal: String,
+    /// Interference-free ratio ("—" when not computed; filled by the session).
+    pub interference_free: String,
     /// Grid poses (0 for a ratio).
     pub poses: usize,
     /// Wrench-closure poses (0 for a ratio).
@@ -60,6 +66,9 @@ impl GlobalView {
             wcw: fmt4(Some(g.wcw)),
             wfw: fmt4(g.wfw),
             capacity: fmt4(g.capacity),
+            orientation_total: fmt4(None),
+            orientation_maximal: fmt4(None),
+            interference_free: fmt4(None),
             poses: g.poses,
             wrench_closure_poses: g.wrench_closure_poses,
         }
@@ -78,6 +87,9 @@ impl GlobalView {
             wcw: fmt4(r(Some(a.wcw), Some(b.wcw))),
             wfw: fmt4(r(a.wfw, b.wfw)),
             capacity: fmt4(r(a.capacity, b.capacity)),
+            orientation_total: fmt4(None),
+            orientation_maximal: fmt4(None),
+            interference_free: fmt4(None),
             poses: 0,
             wrench_closure_poses: 0,
         }

@@ -971,3 +971,181 @@ fn with_workers_edits_wait_for_the_job_out_and_the_latest_wins() {
     assert_eq!(s.primary().maps, t.primary().maps);
     assert_eq!(s.primary().global, t.primary().global);
 }
+
+// ------------------------------------------------------------ issue 10: the page's rigid maps
+
+/// rigid4x on a small grid (the preset's phi_range [-0.5, 0.5], nphi 21).
+fn rigid4x_small() -> Session {
+    let mut s = Session::new("rigid4x").unwrap();
+    s.set_field("workspace.nx", "31").unwrap();
+    s.set_field("workspace.ny", "23").unwrap();
+    s
+}
+
+#[test]
+fn the_slots_orientation_fraction_is_orientation_evaluate_and_its_ratios_are_in_the_table() {
+    use cdpr::orientation;
+    let s = rigid4x_small();
+    let p = s.primary();
+    let phis = p
+        .design
+        .workspace
+        .phi_samples()
+        .expect("rigid4x has a phi range");
+    assert_eq!(phis.len(), 21);
+    let (om, counts) = orientation::evaluate(&p.robot, &Grid::of(&p.robot), &phis);
+    let o = p
+        .rigid
+        .orientation
+        .as_ref()
+        .expect("the slot has the orientation maps");
+    // the same kernel on the same poses: the same bits
+    assert_eq!(o.fraction, om.fraction());
+    let g = counts.global();
+    assert_eq!((o.total, o.maximal), (g.total, g.maximal));
+    // an independent count: the single-phi wrench-closure map at each sample
+    let (mut every, mut some) = (0usize, 0usize);
+    let maps: Vec<_> = (phis.iter())
+        .map(|&phi| {
+            grid::evaluate(&p.robot, &Grid { phi, ..p.maps.grid })
+                .0
+                .wrench_closure
+        })
+        .collect();
+    for k in 0..p.maps.grid.poses() {
+        let n = maps.iter().filter(|m| m[k] == 1).count();
+        every += (n == phis.len()) as usize;
+        some += (n > 0) as usize;
+        assert_eq!(o.fraction[k], (n as f64 / 21.0) as f32, "pose {k}");
+    }
+    let poses = p.maps.grid.poses() as f64;
+    assert_eq!(o.total, every as f64 / poses);
+    assert_eq!(o.maximal, some as f64 / poses);
+    // a test that can fail: the range gives a strict band between total and maximal
+    assert!(o.total < o.maximal, "{} {}", o.total, o.maximal);
+    let sum = s.summary(0.0, 0.0);
+    assert_eq!(sum.global.orientation_total, format!("{:.4}", g.total));
+    assert_eq!(sum.global.orientation_maximal, format!("{:.4}", g.maximal));
+    // the boundaries: the total workspace's and the maximal one's, different
+    assert!(!o.maximal_segments.is_empty());
+    assert_ne!(o.total_segments, o.maximal_segments);
+}
+
+#[test]
+fn the_slots_interference_map_is_interference_map_and_usable_is_within_both() {
+    use cdpr::interference::{Interference, interference_map, usable_boundary};
+    let s = rigid4x_small();
+    let p = s.primary();
+    let f = Interference::new(&p.design).unwrap();
+    let (free, count) = interference_map(&f, &p.maps.grid);
+    assert_eq!(p.rigid.interference_free, free);
+    assert_eq!(p.rigid.free, count);
+    // an independent count, pose by pose through the per-pose test
+    let g = p.maps.grid;
+    let n = (0..g.ny)
+        .flat_map(|r| (0..g.nx).map(move |i| (i, r)))
+        .filter(|&(i, r)| f.free_at(g.x_at(i), g.y_at(r), g.phi))
+        .count();
+    assert_eq!(count.free, n);
+    let sum = s.summary(0.0, 0.0);
+    assert_eq!(
+        sum.global.interference_free,
+        format!("{:.4}", count.ratio())
+    );
+    assert_eq!(
+        p.rigid.usable_segments,
+        usable_boundary(&p.maps.wrench_closure, &free, &g)
+    );
+    // a point design has neither map (see RigidMaps: rigid designs only), and "—"
+    let q = fig3a();
+    assert!(q.primary().rigid.interference_free.is_empty());
+    assert!(q.primary().rigid.orientation.is_none());
+    assert_eq!(q.summary(0.0, 0.0).global.interference_free, "—");
+    assert_eq!(q.summary(0.0, 0.0).global.orientation_total, "—");
+}
+
+#[test]
+fn the_csv_has_the_interference_and_orientation_columns_and_the_hover_reads_them() {
+    let mut s = rigid4x_small();
+    let csv = s.csv();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some(
+            "x,y,dexterity,stiffness_index,stiffness_magnitude,wrench_closure,interference_free,orientation_fraction"
+        )
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let p = s.primary();
+    let o = p.rigid.orientation.as_ref().unwrap();
+    assert_eq!(rows.len(), p.maps.grid.poses());
+    for (k, r) in rows.iter().enumerate() {
+        assert_eq!(r.len(), 8);
+        assert_eq!(r[6], p.rigid.interference_free[k].to_string(), "pose {k}");
+        assert_eq!(r[7].parse::<f32>().unwrap(), o.fraction[k], "pose {k}");
+    }
+    // the hover at the centre of cell (3, 5) reads both
+    let g = p.maps.grid;
+    let k = 5 * g.nx + 3;
+    let h = s.hover(0, g.x_at(3), g.y_at(5));
+    assert!(
+        (after(&h, "orientation fraction ") - f64::from(o.fraction[k])).abs() <= 5e-4,
+        "{h}"
+    );
+    let word = match p.rigid.interference_free[k] {
+        1 => "interference-free",
+        _ => "cables interfere",
+    };
+    assert!(h.contains(word), "{h}");
+    // without a phi range: no orientation column; a point design: neither
+    // (the two first edits leave a half-given range: not valid yet, the maps wait)
+    let _ = s.set_field("workspace.nphi", "");
+    let _ = s.set_field("workspace.phi_range[0]", "");
+    s.set_field("workspace.phi_range[1]", "").unwrap();
+    assert!(
+        s.primary().design.workspace.phi_range.is_none(),
+        "{:?}",
+        s.problems()
+    );
+    let head = s.csv().lines().next().unwrap().to_string();
+    assert!(
+        head.ends_with(",wrench_closure,interference_free"),
+        "{head}"
+    );
+    assert!(
+        fig3a()
+            .csv()
+            .lines()
+            .next()
+            .unwrap()
+            .ends_with(",wrench_closure")
+    );
+}
+
+#[test]
+fn compare_mode_gives_the_ratio_of_the_orientation_and_interference_ratios() {
+    let mut s = rigid4x_small();
+    s.set_compare(true).unwrap();
+    s.set_partner("rigid4x").unwrap();
+    let sum = s.summary(0.0, 0.0);
+    let q = s.partner().unwrap();
+    let (a, b) = (s.primary(), q);
+    let (oa, ob) = (
+        a.rigid.orientation.as_ref().unwrap(),
+        b.rigid.orientation.as_ref().unwrap(),
+    );
+    let r = sum.ratio.as_ref().unwrap();
+    assert_eq!(r.orientation_total, format!("{:.4}", oa.total / ob.total));
+    assert_eq!(
+        r.orientation_maximal,
+        format!("{:.4}", oa.maximal / ob.maximal)
+    );
+    let fr = a.rigid.free.ratio() / b.rigid.free.ratio();
+    assert_eq!(r.interference_free, format!("{fr:.4}"));
+    // the partner is the preset's own 101 x 101 grid: a different ratio than 1 is possible,
+    // and the partner row shows its own values
+    assert_eq!(
+        sum.partner.as_ref().unwrap().orientation_total,
+        format!("{:.4}", ob.total)
+    );
+}

@@ -268,11 +268,14 @@ function refresh() {
   const comparing = app.comparing;
   document.body.classList.toggle("comparing", comparing);
   $("compare").checked = comparing;
-  for (const k of ["gdi", "gsi", "gsm", "wcw", "wfw", "capacity"]) {
+  const keys = ["gdi", "gsi", "gsm", "wcw", "wfw", "capacity"];
+  for (const k of [...keys, "orientation_total", "orientation_maximal", "interference_free"]) {
     $("g-" + k).textContent = s.global[k];
     $("g2-" + k).textContent = s.partner ? s.partner[k] : "";
     $("gr-" + k).textContent = s.ratio ? s.ratio[k] : "";
   }
+  showPanels("orient", s.global.orientation_total !== "—");
+  showPanels("interf", s.global.interference_free !== "—");
   $("g-name").textContent = s.name || "(unnamed design)";
   $("g2-name").textContent = s.partner_name || "";
   $("row1-label").textContent = comparing ? "Top: " + (s.name || "(unnamed design)") : "";
@@ -375,9 +378,21 @@ function fileStem() {
   return n.slice(0, 60) || "design";
 }
 
-// The maps shown: the paper's four, and the two force maps with a forces section.
+// Shows the panels of class `${cls}-only` (the orientation fraction with a phi range, the
+// interference map of a rigid design) and lays the maps out again when that changed.
+function showPanels(cls, on) {
+  if (document.body.classList.contains(cls) === on) return;
+  document.body.classList.toggle(cls, on);
+  if (document.body.classList.contains("ready")) relayout();
+}
+
+// The maps shown: the paper's four, the two force maps with a forces section, the
+// orientation fraction and the interference map.
 function shownMaps() {
-  return app.hasForces ? [...MAPS, "wrench_feasible", "capacity_margin"] : MAPS;
+  const out = app.hasForces ? [...MAPS, "wrench_feasible", "capacity_margin"] : [...MAPS];
+  if (document.body.classList.contains("orient")) out.push("orientation_fraction");
+  if (document.body.classList.contains("interf")) out.push("interference_free");
+  return out;
 }
 
 function mapCanvases() {

@@ -394,6 +394,24 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     })
 }
 
+/// How a boundary is drawn over a map: both on a white line, visible on every colour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LineStyle {
+    /// Black dashes.
+    Dashed,
+    /// A solid black line.
+    Solid,
+}
+
+/// One boundary over a map: segments in metres and a line style.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Overlay<'a> {
+    /// The segments (chained into polylines before drawing).
+    pub segments: &'a [[[f64; 2]; 2]],
+    /// How they are drawn.
+    pub style: LineStyle,
+}
+
 /// Draws the WCW boundary dashed over the plot (black dashes on a white line, visible on
 /// every colour of the map) and, when given, a marker at `pose` (metres).
 pub fn draw_overlay<DB: DrawingBackend>(
@@ -403,46 +421,26 @@ pub fn draw_overlay<DB: DrawingBackend>(
     segments: &[[[f64; 2]; 2]],
     pose: Option<(f64, f64)>,
 ) -> DrawResult<DB> {
-    let s = layout.scale;
-    let w = ((1.5 * s).round() as u32).max(1);
-    let under = ShapeStyle {
-        color: WHITE.mix(0.85),
-        filled: false,
-        stroke_width: w + 2,
+    let o = Overlay {
+        segments,
+        style: LineStyle::Dashed,
     };
-    let dash = ShapeStyle {
-        color: BLACK.to_rgba(),
-        filled: false,
-        stroke_width: w,
-    };
-    // Segments along the workspace's edge lie on the plot's frame: leave them out, so that a
-    // WCW covering the whole grid draws no dashes and one touching the edge is open there.
-    let on_edge = |p: [f64; 2]| {
-        let ex = 1e-9 * (grid.x[1] - grid.x[0]).abs();
-        let ey = 1e-9 * (grid.y[1] - grid.y[0]).abs();
-        (p[0] - grid.x[0]).abs() <= ex
-            || (p[0] - grid.x[1]).abs() <= ex
-            || (p[1] - grid.y[0]).abs() <= ey
-            || (p[1] - grid.y[1]).abs() <= ey
-    };
-    let inner: Vec<[[f64; 2]; 2]> = segments
-        .iter()
-        .filter(|s| !(on_edge(s[0]) && on_edge(s[1])))
-        .copied()
-        .collect();
-    for line in chain_segments(&inner) {
-        let px: Vec<(f64, f64)> = line
-            .iter()
-            .map(|p| layout.to_px(p[0], p[1], grid))
-            .collect();
-        let ipx: Vec<(i32, i32)> = px
-            .iter()
-            .map(|p| (p.0.round() as i32, p.1.round() as i32))
-            .collect();
-        root.draw(&PathElement::new(ipx, under))?;
-        dashed_polyline(root, &px, 6.0 * s, 4.0 * s, dash)?;
+    draw_overlays(root, layout, grid, &[o], pose)
+}
+
+/// Draws each boundary of `overlays` in its style, in order, then the marker at `pose`.
+pub fn draw_overlays<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    layout: &MapLayout,
+    grid: &Grid,
+    overlays: &[Overlay<'_>],
+    pose: Option<(f64, f64)>,
+) -> DrawResult<DB> {
+    for o in overlays {
+        draw_boundary(root, layout, grid, o)?;
     }
     if let Some((x, y)) = pose {
+        let s = layout.scale;
         let (px, py) = layout.to_px(x, y, grid);
         let c = (px.round() as i32, py.round() as i32);
         // Rings as nested discs (a stroked circle has gaps on some backends).
@@ -451,6 +449,56 @@ pub fn draw_overlay<DB: DrawingBackend>(
         root.draw(&Circle::new(c, q(6.0), BLACK.filled()))?;
         root.draw(&Circle::new(c, q(4.0), WHITE.filled()))?;
         root.draw(&Circle::new(c, q(1.5), BLACK.filled()))?;
+    }
+    Ok(())
+}
+
+fn draw_boundary<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    layout: &MapLayout,
+    grid: &Grid,
+    overlay: &Overlay<'_>,
+) -> DrawResult<DB> {
+    let s = layout.scale;
+    let w = ((1.5 * s).round() as u32).max(1);
+    let under = ShapeStyle {
+        color: WHITE.mix(0.85),
+        filled: false,
+        stroke_width: w + 2,
+    };
+    let line = ShapeStyle {
+        color: BLACK.to_rgba(),
+        filled: false,
+        stroke_width: w,
+    };
+    // Segments along the workspace's edge lie on the plot's frame: leave them out, so that a
+    // boundary covering the whole grid draws no line and one touching the edge is open there.
+    let on_edge = |p: [f64; 2]| {
+        let ex = 1e-9 * (grid.x[1] - grid.x[0]).abs();
+        let ey = 1e-9 * (grid.y[1] - grid.y[0]).abs();
+        (p[0] - grid.x[0]).abs() <= ex
+            || (p[0] - grid.x[1]).abs() <= ex
+            || (p[1] - grid.y[0]).abs() <= ey
+            || (p[1] - grid.y[1]).abs() <= ey
+    };
+    let inner: Vec<[[f64; 2]; 2]> = (overlay.segments.iter())
+        .filter(|s| !(on_edge(s[0]) && on_edge(s[1])))
+        .copied()
+        .collect();
+    for chain in chain_segments(&inner) {
+        let px: Vec<(f64, f64)> = chain
+            .iter()
+            .map(|p| layout.to_px(p[0], p[1], grid))
+            .collect();
+        let ipx: Vec<(i32, i32)> = px
+            .iter()
+            .map(|p| (p.0.round() as i32, p.1.round() as i32))
+            .collect();
+        root.draw(&PathElement::new(ipx.clone(), under))?;
+        match overlay.style {
+            LineStyle::Dashed => dashed_polyline(root, &px, 6.0 * s, 4.0 * s, line)?,
+            LineStyle::Solid => root.draw(&PathElement::new(ipx, line))?,
+        }
     }
     Ok(())
 }

@@ -17,7 +17,7 @@ mod explore;
 pub mod forces;
 mod history;
 pub mod panel;
-mod rigid;
+pub mod rigid;
 mod saved;
 mod slot;
 pub mod workers;
@@ -29,6 +29,7 @@ pub use explore::{
 };
 pub use forces::ForcesEdit;
 pub use history::History;
+pub use rigid::{OrientationView, RigidMaps};
 pub use saved::Opened;
 pub use slot::{Clock, Slot};
 
@@ -509,7 +510,9 @@ impl Session {
             (true, 0) => "top: ",
             (true, _) => "bottom: ",
         };
-        report::hover(&slot.maps, x, y, self.norm(), label)
+        let mut out = report::hover(&slot.maps, x, y, self.norm(), label);
+        rigid::hover_more(&mut out, slot, x, y);
+        out
     }
 
     /// The cables that share cable j's base anchor (as typed), j among them.
@@ -670,12 +673,21 @@ impl Session {
             status.push_str(" — the maps show the last valid design");
         }
         let [can_undo, can_redo] = self.history_state();
+        let view = |s: &Slot| {
+            let mut v = GlobalView::of(&s.global);
+            rigid::table_cells(&mut v, &s.rigid, &s.maps.grid);
+            v
+        };
         Summary {
             name: p.design.name.clone(),
             partner_name: partner.map(|q| q.design.name.clone()),
-            global: GlobalView::of(g),
-            partner: partner.map(|q| GlobalView::of(&q.global)),
-            ratio: partner.map(|q| GlobalView::ratio(g, &q.global)),
+            global: view(p),
+            partner: partner.map(view),
+            ratio: partner.map(|q| {
+                let mut v = GlobalView::ratio(g, &q.global);
+                rigid::table_ratios(&mut v, p, q);
+                v
+            }),
             m_max: format!("{:.3}", self.norm()),
             status,
             compute_ms: p.compute_ms,
@@ -692,9 +704,10 @@ impl Session {
         report::inspect(&self.primary.robot, self.pose.0, self.pose.1)
     }
 
-    /// The edited design's maps as CSV.
+    /// The edited design's maps as CSV, with `interference_free` and, with a phi range,
+    /// `orientation_fraction` columns.
     pub fn csv(&self) -> String {
-        report::csv(&self.primary.maps)
+        rigid::csv(&self.primary)
     }
 
     /// The 2 x 2 figure of the edited design as SVG; in compare mode both designs, a row each,

@@ -2,31 +2,85 @@
 //! and the size a panel takes in its box. (Drawing maths, here until it can join
 //! `crate::render`.)
 
+use super::{OrientationView, RigidMaps, Slot};
 use crate::grid::{Grid, MapKind, Maps};
-use crate::render::chart::{MARGINS, MapFrame};
+use crate::render::chart::{LineStyle, MARGINS, MapFrame, Overlay};
 use crate::render::colormap::Colormap;
 use crate::render::forces::ForceMap;
 use crate::render::heatmap::{fill_rgba, fill_rgba_wcw};
 
-/// One map panel of a row: one of the paper's four, or one of the two force maps (shown when
-/// the design has a `forces` section).
+/// One map panel of a row: one of the paper's four, one of the two force maps (shown when
+/// the design has a `forces` section), or one of the issue-10 maps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Panel {
     /// One of the paper's maps.
     Index(MapKind),
     /// A force map.
     Force(ForceMap),
+    /// The orientation fraction of wrench closure (a design with a `phi_range`).
+    Orientation,
+    /// The interference-free map.
+    Interference,
+}
+
+/// What a panel is drawn from: a slot's maps, its issue-10 maps and its boundaries.
+#[derive(Debug, Clone, Copy)]
+pub struct Source<'a> {
+    /// The single-phi maps.
+    pub maps: &'a Maps,
+    /// The interference and orientation maps, when computed.
+    pub rigid: Option<&'a RigidMaps>,
+    /// The WCW's boundary.
+    pub wcw: &'a [[[f64; 2]; 2]],
+    /// The WFW's boundary.
+    pub wfw: &'a [[[f64; 2]; 2]],
+}
+
+impl<'a> Source<'a> {
+    /// Maps alone, with the WCW's boundary.
+    pub fn of_maps(maps: &'a Maps, wcw: &'a [[[f64; 2]; 2]]) -> Source<'a> {
+        Source {
+            maps,
+            rigid: None,
+            wcw,
+            wfw: &[],
+        }
+    }
+
+    fn orientation(&self) -> Option<&'a OrientationView> {
+        self.rigid?.orientation_on(&self.maps.grid)
+    }
+
+    fn interference(&self) -> Option<&'a [u8]> {
+        let r = self.rigid?;
+        r.has_interference(&self.maps.grid)
+            .then_some(&r.interference_free[..])
+    }
+}
+
+impl Slot {
+    /// What its panels are drawn from.
+    pub fn source(&self) -> Source<'_> {
+        Source {
+            maps: &self.maps,
+            rigid: Some(&self.rigid),
+            wcw: &self.segments,
+            wfw: &self.wfw_segments,
+        }
+    }
 }
 
 impl Panel {
-    /// The six, in the page's order.
-    pub const ALL: [Panel; 6] = [
+    /// The eight, in the page's order.
+    pub const ALL: [Panel; 8] = [
         Panel::Index(MapKind::Dexterity),
         Panel::Index(MapKind::StiffnessIndex),
         Panel::Index(MapKind::StiffnessMagnitude),
         Panel::Index(MapKind::WrenchClosure),
         Panel::Force(ForceMap::WrenchFeasible),
         Panel::Force(ForceMap::CapacityMargin),
+        Panel::Orientation,
+        Panel::Interference,
     ];
 
     /// The name of its canvas (`#map-<name>`) and of its file.
@@ -34,14 +88,20 @@ impl Panel {
         match self {
             Panel::Index(k) => k.name(),
             Panel::Force(f) => f.name(),
+            Panel::Orientation => "orientation_fraction",
+            Panel::Interference => "interference_free",
         }
     }
 
-    /// Whether `maps` have this panel (the force maps only with a force analysis).
-    pub fn shown(self, maps: &Maps) -> bool {
+    /// Whether `src` has this panel (the force maps only with a force analysis, the
+    /// orientation fraction only with a phi range).
+    pub fn shown(self, src: Source<'_>) -> bool {
+        let maps = src.maps;
         match self {
             Panel::Index(_) => true,
             Panel::Force(_) => maps.wrench_feasible.len() == maps.grid.poses(),
+            Panel::Orientation => src.orientation().is_some(),
+            Panel::Interference => src.interference().is_some(),
         }
     }
 
@@ -50,42 +110,69 @@ impl Panel {
         match self {
             Panel::Index(k) => title(k),
             Panel::Force(f) => f.title().to_string(),
+            Panel::Orientation => "Orientation fraction (wrench closure)".into(),
+            Panel::Interference => "Interference-free workspace".into(),
         }
     }
 
     /// The frame (title given, see [`Panel::title`]).
-    pub fn frame<'a>(self, title: &'a str, maps: &'a Maps) -> MapFrame<'a> {
+    pub fn frame<'a>(self, title: &'a str, src: Source<'a>) -> MapFrame<'a> {
+        let grid = &src.maps.grid;
         match self {
-            Panel::Index(k) => frame(k, title, &maps.grid),
+            Panel::Index(k) => frame(k, title, grid),
             Panel::Force(f) => MapFrame {
                 title,
-                ..f.frame(maps)
+                ..f.frame(src.maps)
+            },
+            Panel::Orientation => frame(MapKind::Dexterity, title, grid),
+            Panel::Interference => frame(MapKind::WrenchClosure, title, grid),
+        }
+    }
+
+    /// The RGBA pixels (see [`rgba`]); a panel `src` does not have is left blank.
+    pub fn rgba(self, src: Source<'_>, norm: f64, out: &mut Vec<u8>) {
+        let maps = src.maps;
+        let (nx, ny) = (maps.grid.nx, maps.grid.ny);
+        out.resize(4 * nx * ny, 0);
+        match self {
+            Panel::Index(k) => rgba(k, maps, norm, out),
+            Panel::Force(f) => f.pixels::<4>(maps, out),
+            Panel::Orientation => match src.orientation() {
+                Some(o) => fill_rgba(&o.fraction, nx, ny, 0.0, 1.0, Colormap::Viridis, out),
+                None => out.fill(0),
+            },
+            Panel::Interference => match src.interference() {
+                Some(f) => fill_rgba_wcw(f, nx, ny, out),
+                None => out.fill(0),
             },
         }
     }
 
-    /// The RGBA pixels (see [`rgba`]).
-    pub fn rgba(self, maps: &Maps, norm: f64, out: &mut Vec<u8>) {
+    /// The boundaries drawn over it: the WCW's dashed over the dexterity, the WFW's over both
+    /// force maps, the total-orientation (solid) and maximal (dashed) workspaces' over the
+    /// orientation fraction, the usable workspace's (dashed) over the interference map.
+    pub fn overlays<'a>(self, src: Source<'a>) -> Vec<Overlay<'a>> {
+        let dashed = |segments: &'a [[[f64; 2]; 2]]| Overlay {
+            segments,
+            style: LineStyle::Dashed,
+        };
         match self {
-            Panel::Index(k) => rgba(k, maps, norm, out),
-            Panel::Force(f) => {
-                out.resize(4 * maps.grid.poses(), 0);
-                f.pixels::<4>(maps, out);
-            }
-        }
-    }
-
-    /// The dashed boundary drawn over it: the WCW's over the dexterity, the WFW's over both
-    /// force maps.
-    pub fn segments<'a>(
-        self,
-        wcw: &'a [[[f64; 2]; 2]],
-        wfw: &'a [[[f64; 2]; 2]],
-    ) -> &'a [[[f64; 2]; 2]] {
-        match self {
-            Panel::Index(MapKind::Dexterity) => wcw,
-            Panel::Force(_) => wfw,
-            Panel::Index(_) => &[],
+            Panel::Index(MapKind::Dexterity) => vec![dashed(src.wcw)],
+            Panel::Force(_) => vec![dashed(src.wfw)],
+            Panel::Index(_) => Vec::new(),
+            Panel::Orientation => src.orientation().map_or_else(Vec::new, |o| {
+                vec![
+                    Overlay {
+                        segments: &o.total_segments,
+                        style: LineStyle::Solid,
+                    },
+                    dashed(&o.maximal_segments),
+                ]
+            }),
+            Panel::Interference => match src.rigid {
+                Some(r) if src.interference().is_some() => vec![dashed(&r.usable_segments)],
+                _ => Vec::new(),
+            },
         }
     }
 

@@ -1,8 +1,16 @@
 //! What the page shows of a rigid platform's cables at its pose: which cables interfere with
-//! another one or cross the platform ([`crate::interference`]), for the robot view's warning.
+//! another one or cross the platform ([`crate::interference`]), for the robot view's warning;
+//! and a slot's issue-10 maps ([`RigidMaps`]): interference-free, usable workspace,
+//! orientation workspaces.
 
 use super::Session;
-use crate::interference::{Interference, Report};
+use crate::design::Platform;
+use crate::grid::{Grid, Maps};
+use crate::interference::{FreeCount, Interference, Report, interference_map, usable_boundary};
+use crate::orientation::{OrientationMaps, OrientationRows, orientation_rows};
+use crate::render::contour::wcw_boundary;
+use crate::report::{GlobalView, fmt4};
+use crate::robot::Robot;
 
 impl Session {
     /// Per cable of the last valid design: whether, at the platform's pose (x, y and the
@@ -21,4 +29,169 @@ impl Session {
             .map(|j| r.crosses(j) || (0..k).any(|o| r.interferes(j, o)))
             .collect()
     }
+}
+
+/// A boundary as segments in metres.
+pub type Segments = Vec<[[f64; 2]; 2]>;
+
+/// The orientation workspaces of a slot whose design has a `phi_range`: the share of sampled
+/// orientations with wrench closure at each pose of the x-y grid, and the boundaries of the
+/// total-orientation and maximal workspaces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrientationView {
+    /// count / nphi per pose, as [`crate::orientation::OrientationMaps::fraction`].
+    pub fraction: Vec<f32>,
+    /// `cdpr eval`'s `global.orientation` (wrench closure only: the page does not sample the
+    /// force analysis over orientations).
+    pub total: f64,
+    /// The maximal workspace ratio.
+    pub maximal: f64,
+    /// The total-orientation workspace's boundary (drawn solid).
+    pub total_segments: Segments,
+    /// The maximal workspace's boundary (drawn dashed).
+    pub maximal_segments: Segments,
+}
+
+/// The issue-10 maps of a slot, taken on the slot's grid at its `phi`: the interference-free
+/// map and the usable workspace's boundary (rigid designs only: they are computed on the main
+/// thread after the workers' maps, and for a point platform's 512 x 512 grid the pairwise
+/// segment tests would cost more than the 60 Hz frame the page keeps), and the orientation
+/// workspaces (a design with a `phi_range`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RigidMaps {
+    /// 1 where no cables interfere and none crosses the platform, 0 elsewhere; empty when the
+    /// interference test could not be set up.
+    pub interference_free: Vec<u8>,
+    /// Its counts (`global.interference_free` is their ratio).
+    pub free: FreeCount,
+    /// The usable workspace's boundary (wrench closure and interference-free), dashed.
+    pub usable_segments: Segments,
+    /// With a `phi_range`.
+    pub orientation: Option<OrientationView>,
+}
+
+impl RigidMaps {
+    /// The maps of `robot` on the grid of `maps` (its single-phi maps, for the usable
+    /// workspace).
+    pub fn of(robot: &Robot, maps: &Maps) -> RigidMaps {
+        let g = &maps.grid;
+        let mut out = RigidMaps::default();
+        let rigid = robot.design().platform == Platform::Rigid;
+        if let Some(f) = (rigid.then(|| Interference::new(robot.design()).ok())).flatten() {
+            (out.interference_free, out.free) = interference_map(&f, g);
+            out.usable_segments = usable_boundary(&maps.wrench_closure, &out.interference_free, g);
+        }
+        out.orientation = robot.design().workspace.phi_samples().map(|phis| {
+            let mut closure = vec![0u32; g.poses()];
+            let rows = OrientationRows {
+                closure: &mut closure,
+                feasible: None,
+            };
+            let counts = orientation_rows(robot, g, &phis, 0..g.ny, rows);
+            let om = OrientationMaps {
+                grid: *g,
+                phis,
+                closure,
+                feasible: Vec::new(),
+            };
+            let global = counts.global();
+            OrientationView {
+                fraction: om.fraction(),
+                total: global.total,
+                maximal: global.maximal,
+                total_segments: wcw_boundary(&om.total(), g),
+                maximal_segments: wcw_boundary(&om.maximal(), g),
+            }
+        });
+        out
+    }
+
+    /// Whether the interference map covers `grid`.
+    pub fn has_interference(&self, grid: &Grid) -> bool {
+        self.interference_free.len() == grid.poses()
+    }
+
+    /// The orientation view, when it covers `grid`.
+    pub fn orientation_on(&self, grid: &Grid) -> Option<&OrientationView> {
+        (self.orientation.as_ref()).filter(|o| o.fraction.len() == grid.poses())
+    }
+}
+
+/// The table's issue-10 cells ("—" where a design has none).
+pub(super) fn table_cells(v: &mut GlobalView, r: &RigidMaps, grid: &Grid) {
+    let o = r.orientation_on(grid);
+    v.orientation_total = fmt4(o.map(|o| o.total));
+    v.orientation_maximal = fmt4(o.map(|o| o.maximal));
+    v.interference_free = fmt4(r.has_interference(grid).then(|| r.free.ratio()));
+}
+
+/// The ratios a / b of the issue-10 cells.
+pub(super) fn table_ratios(v: &mut GlobalView, a: &super::Slot, b: &super::Slot) {
+    let ratio = |x: Option<f64>, y: Option<f64>| match (x, y) {
+        (Some(x), Some(y)) if y != 0.0 => Some(x / y),
+        _ => None,
+    };
+    let (ra, rb) = (&a.rigid, &b.rigid);
+    let (oa, ob) = (
+        ra.orientation_on(&a.maps.grid),
+        rb.orientation_on(&b.maps.grid),
+    );
+    v.orientation_total = fmt4(ratio(oa.map(|o| o.total), ob.map(|o| o.total)));
+    v.orientation_maximal = fmt4(ratio(oa.map(|o| o.maximal), ob.map(|o| o.maximal)));
+    let free = |s: &super::Slot| {
+        s.rigid
+            .has_interference(&s.maps.grid)
+            .then(|| s.rigid.free.ratio())
+    };
+    v.interference_free = fmt4(ratio(free(a), free(b)));
+}
+
+/// Appends the issue-10 values at (x, y) of `slot`'s grid to a hover readout.
+pub(super) fn hover_more(out: &mut String, slot: &super::Slot, x: f64, y: f64) {
+    let g = &slot.maps.grid;
+    let Some((i, r)) = g.cell_of(x, y).filter(|_| !out.is_empty()) else {
+        return;
+    };
+    let p = r * g.nx + i;
+    if slot.rigid.has_interference(g) {
+        out.push_str(match slot.rigid.interference_free[p] {
+            1 => " · interference-free",
+            _ => " · cables interfere",
+        });
+    }
+    if let Some(o) = slot.rigid.orientation_on(g) {
+        out.push_str(&format!(" · orientation fraction {:.3}", o.fraction[p]));
+    }
+}
+
+/// [`crate::report::csv`] of the slot's maps with an `interference_free` column (0/1) and,
+/// with a phi range, an `orientation_fraction` column, when they cover the grid.
+pub(super) fn csv(slot: &super::Slot) -> String {
+    let g = &slot.maps.grid;
+    let base = crate::report::csv(&slot.maps);
+    let free = (slot.rigid.has_interference(g)).then_some(&slot.rigid.interference_free);
+    let orient = slot.rigid.orientation_on(g).map(|o| &o.fraction);
+    if free.is_none() && orient.is_none() {
+        return base;
+    }
+    let mut out = String::with_capacity(base.len() + g.poses() * 12);
+    for (k, line) in base.lines().enumerate() {
+        out.push_str(line);
+        if k == 0 {
+            out.push_str(match (free, orient) {
+                (Some(_), Some(_)) => ",interference_free,orientation_fraction",
+                (Some(_), None) => ",interference_free",
+                _ => ",orientation_fraction",
+            });
+        } else {
+            if let Some(f) = free {
+                out.push_str(&format!(",{}", f[k - 1]));
+            }
+            if let Some(o) = orient {
+                out.push_str(&format!(",{}", o[k - 1]));
+            }
+        }
+        out.push('\n');
+    }
+    out
 }

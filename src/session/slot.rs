@@ -29,6 +29,9 @@ pub struct Slot {
     pub segments: Vec<[[f64; 2]; 2]>,
     /// The dashed boundary of the wrench-feasible workspace (empty without forces).
     pub wfw_segments: Vec<[[f64; 2]; 2]>,
+    /// The interference-free map, the usable workspace and the orientation workspaces, on
+    /// the maps' grid (computed here, on this thread, also when the maps come from workers).
+    pub rigid: super::RigidMaps,
     /// The largest M over the map.
     pub m_max: f64,
     /// Identifies the maps' values (unique within a session), so that a panel refills its
@@ -58,6 +61,7 @@ impl Slot {
             global: acc.global(over),
             segments: Vec::new(),
             wfw_segments: Vec::new(),
+            rigid: super::RigidMaps::default(),
             m_max: 0.0,
             maps,
             generation,
@@ -77,6 +81,11 @@ impl Slot {
     }
 
     fn finish(&mut self) {
+        self.finish_index_maps();
+        self.rigid = super::RigidMaps::of(&self.robot, &self.maps);
+    }
+
+    fn finish_index_maps(&mut self) {
         self.segments =
             crate::render::contour::wcw_boundary(&self.maps.wrench_closure, &self.maps.grid);
         self.m_max = self.maps.max(MapKind::StiffnessMagnitude);
@@ -124,12 +133,20 @@ impl Slot {
     /// `design` stays pending if it has changed since.
     pub(super) fn install(&mut self, generation: u64, maps: Maps, acc: grid::Accumulator, ms: f64) {
         (self.maps, self.acc, self.global) = (maps, acc, acc.global(self.over));
-        self.finish();
-        self.generation = generation;
-        self.compute_ms = ms;
         if self.pending == Some(generation) {
             self.pending = None;
         }
+        if self.pending.is_none() {
+            self.finish();
+        } else {
+            // `robot` is a newer design than these maps: keep the issue-10 maps of the last
+            // one computed until its own maps come back.
+            let rigid = std::mem::take(&mut self.rigid);
+            self.finish_index_maps();
+            self.rigid = rigid;
+        }
+        self.generation = generation;
+        self.compute_ms = ms;
     }
 
     /// The centre of the design's workspace.

@@ -398,6 +398,7 @@ impl DesignHandle {
         c.fit(&maps.grid, None);
         let wcw = crate::render::contour::wcw_boundary(&maps.wrench_closure, &maps.grid);
         let norm = maps.max(MapKind::StiffnessMagnitude);
-        c.draw(kind, &maps, kind.segments(&wcw, &[]), norm, None, true, 0)
+        let src = crate::session::panel::Source::of_maps(&maps, &wcw);
+        c.draw(kind, src, &kind.overlays(src), norm, None, true, 0)
     }
 }

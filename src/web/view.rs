@@ -5,12 +5,12 @@
 
 use super::js_error;
 use crate::design::Design;
-use crate::grid::{Grid, Maps};
-use crate::render::chart::{MapLayout, draw_map_frame, draw_overlay};
+use crate::grid::Grid;
+use crate::render::chart::{MapLayout, Overlay, draw_map_frame, draw_overlays};
 use crate::render::forces::{ForceView, draw_cable_tensions, draw_forces};
 use crate::render::robot::{RobotView, draw_robot_warned};
 use crate::session::Slot;
-use crate::session::panel::{self, Panel};
+use crate::session::panel::{self, Panel, Source};
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
 use wasm_bindgen::{Clamped, JsCast, JsValue};
@@ -135,17 +135,17 @@ impl MapCanvas {
     pub(crate) fn draw(
         &mut self,
         kind: Panel,
-        maps: &Maps,
-        segments: &[[[f64; 2]; 2]],
+        src: Source<'_>,
+        overlays: &[Overlay<'_>],
         norm: f64,
         pose: Option<(f64, f64)>,
         force_frame: bool,
         generation: u64,
     ) -> Result<(), JsValue> {
-        let g = &maps.grid;
+        let g = &src.maps.grid;
         let layout = self.layout(g);
         let title = kind.title();
-        let spec = kind.frame(&title, maps);
+        let spec = kind.frame(&title, src);
         let (w, h) = (self.canvas.width(), self.canvas.height());
         let key = (w, h, g.x, g.y, kind, spec.hi.to_bits());
         if force_frame || self.frame != Some(key) {
@@ -158,7 +158,7 @@ impl MapCanvas {
         let norm_key = kind.norm_key(norm);
         let resized = self.image.width() != nx || self.image.height() != ny;
         if self.pixels != Some((generation, norm_key)) || resized {
-            kind.rgba(maps, norm, &mut self.rgba);
+            kind.rgba(src, norm, &mut self.rgba);
             if resized {
                 self.image.set_width(nx);
                 self.image.set_height(ny);
@@ -174,7 +174,7 @@ impl MapCanvas {
         let (x, y, w, h) = (f64::from(x), f64::from(y), f64::from(w), f64::from(h));
         (self.ctx).draw_image_with_html_canvas_element_and_dw_and_dh(&self.image, x, y, w, h)?;
         let root = backend(&self.canvas)?.into_drawing_area();
-        draw_overlay(&root, &layout, g, segments, pose).map_err(draw_error)?;
+        draw_overlays(&root, &layout, g, overlays, pose).map_err(draw_error)?;
         root.present().map_err(draw_error)
     }
 }
@@ -202,9 +202,17 @@ impl MapRow {
     ) -> Result<(), JsValue> {
         for (k, c) in self.0.iter_mut().enumerate() {
             let p = Panel::ALL[k];
-            if p.shown(&s.maps) {
-                let segs = p.segments(&s.segments, &s.wfw_segments);
-                c.draw(p, &s.maps, segs, norm, Some(pose), frames, s.generation)?;
+            if p.shown(s.source()) {
+                let lines = p.overlays(s.source());
+                c.draw(
+                    p,
+                    s.source(),
+                    &lines,
+                    norm,
+                    Some(pose),
+                    frames,
+                    s.generation,
+                )?;
             }
         }
         Ok(())
