@@ -232,6 +232,62 @@ test('the orientation range control sets phi_range and nphi (degrees on the page
   await close();
 });
 
+/** The table's orientation and interference cells, and `cdpr eval` on the page's design. */
+async function rigidCells(page) {
+  const cells = await page.evaluate(() => ['orientation_total', 'orientation_maximal', 'interference_free'].map((k) => document.getElementById('g-' + k).textContent));
+  const design = await page.evaluate(() => window.cdprApp.designJson());
+  const cli = JSON.parse(execFileSync(CDPR_BIN, ['eval', '-'], { input: design, encoding: 'utf8' })).global;
+  return { cells, cli };
+}
+
+/** Distinct colours inside a canvas (a blank or one-colour panel has 1 or 2). */
+const colours = (page, id) => page.$eval(id, (c) => {
+  const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+  const seen = new Set();
+  for (let i = 0; i < d.length; i += 4 * 7) seen.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
+  return seen.size;
+});
+
+test('rigid4x: the orientation-fraction and interference panels, their ratios as cdpr eval, the range control', async () => {
+  const { page, errors, close } = await open();
+  await preset(page, 'rigid4x');
+  for (const id of ['#map-orientation_fraction', '#map-interference_free']) {
+    assert.ok(await page.isVisible(id), `${id} is not shown for rigid4x`);
+    const n = await colours(page, id);
+    log(`${id}: ${n} colours`);
+    assert.ok(n > 20, `${id} looks blank (${n} colours)`);
+  }
+  const { cells, cli } = await rigidCells(page);
+  log(`table ${cells.join(' ')}; cdpr eval ${JSON.stringify(cli.orientation)} interference_free ${cli.interference_free}`);
+  assert.equal(cells[0], cli.orientation.total.toFixed(4));
+  assert.equal(cells[1], cli.orientation.maximal.toFixed(4));
+  assert.equal(cells[2], cli.interference_free.toFixed(4));
+  assert.ok(cli.orientation.total < cli.orientation.maximal, 'rigid4x: no band between total and maximal');
+  // the hover reads both maps
+  const box = await (await page.$('#map-orientation_fraction')).boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  const hover = await page.textContent('#hover');
+  assert.match(hover, /orientation fraction [\d.]+/);
+  assert.match(hover, /interference-free|cables interfere/);
+  // a narrower range: the total workspace grows, as cdpr eval predicts
+  for (const [f, v] of [['#ws-phi-lo', '-5'], ['#ws-phi-hi', '5']]) {
+    await page.fill(f, v);
+    await page.press(f, 'Enter');
+  }
+  await settle(page);
+  const after = await rigidCells(page);
+  log(`range -5..5 deg: table ${after.cells.join(' ')}; cdpr eval ${JSON.stringify(after.cli.orientation)}`);
+  assert.equal(after.cells[0], after.cli.orientation.total.toFixed(4));
+  assert.equal(after.cells[1], after.cli.orientation.maximal.toFixed(4));
+  assert.notEqual(after.cells[0], cells[0], 'the range changed but the total ratio did not');
+  assert.ok(after.cli.orientation.total > cli.orientation.total, 'a narrower range gives a larger total workspace');
+  // a point design: neither panel
+  await preset(page, 'fig3a');
+  assert.ok(!(await page.isVisible('#map-orientation_fraction')) && !(await page.isVisible('#map-interference_free')));
+  assert.deepEqual(errors, []);
+  await close();
+});
+
 test('screenshot of a rigid design with an orientation range (www/assets/screenshot-rigid.png)', async () => {
   const { page, close } = await open();
   await preset(page, 'rigid4x');
