@@ -674,24 +674,14 @@ impl Robot {
         for g in 0..self.leg_base.len() {
             lanes::per_lane_loop();
             let dx = self.leg_base[g][0] - xs;
-            let l2 = dx * dx + s.dy2[g];
-            bad |= l2.le(zero2);
-            let l = l2.sqrt();
-            let inv = 1.0 / l;
-            s.ux[g] = dx * inv;
-            s.uy[g] = s.dy[g] * inv;
+            let (ux, uy, l) = unit_lanes(dx, s.dy[g], s.dy2[g], zero2, &mut bad);
+            s.ux[g] = ux;
+            s.uy[g] = uy;
             s.len[g] = l;
         }
         // columns of A = U C^T (eq. 8) and l_T = C l (eq. 10)
         for i in 0..self.m {
-            let (mut cx, mut cy, mut lt) = (Real::ZERO, Real::ZERO, Real::ZERO);
-            for d in self.drive_start[i]..self.drive_start[i + 1] {
-                lanes::per_lane_loop();
-                let (g, w) = (self.drive_leg[d], self.drive_count[d]);
-                cx += w * s.ux[g];
-                cy += w * s.uy[g];
-                lt += w * s.len[g];
-            }
+            let [cx, cy, lt] = self.drive_sums(i, [&s.ux, &s.uy, &s.len]);
             s.cx[i] = cx;
             s.cy[i] = cy;
             s.lt[i] = lt;
@@ -701,6 +691,40 @@ impl Robot {
         let cols = [&s.cx[..m], &s.cy[..m], &s.lt[..m]];
         point_indices_lanes(cols, &self.stiffness, bad, &mut s.closure)
     }
+}
+
+impl Robot {
+    /// Actuator `i`'s sums over its drive of the per-leg lanes `legs[k]`, each weighted by
+    /// the leg's count (C times a per-leg quantity, eqs. 8 and 10), the legs in drive order.
+    /// The point and rigid kernels share it, so each sum adds in the same order as before.
+    #[inline(always)]
+    fn drive_sums<const K: usize>(
+        &self,
+        i: usize,
+        legs: [&[Real; limits::MAX_CABLES]; K],
+    ) -> [Real; K] {
+        let mut sums = [Real::ZERO; K];
+        for d in self.drive_start[i]..self.drive_start[i + 1] {
+            lanes::per_lane_loop();
+            let (g, w) = (self.drive_leg[d], self.drive_count[d]);
+            for (sum, leg) in sums.iter_mut().zip(legs) {
+                *sum += w * leg[g];
+            }
+        }
+        sums
+    }
+}
+
+/// The unit vector (ux, uy) and length l of one cable vector (dx, dy) on lanes, given
+/// dy^2 (eqs. 1-2); sets `bad` where the squared length is at most `zero2`. The one
+/// arithmetic of the point and rigid kernels' leg loops.
+#[inline(always)]
+fn unit_lanes(dx: Real, dy: f64, dy2: f64, zero2: Real, bad: &mut Mask) -> (Real, Real, Real) {
+    let l2 = dx * dx + dy2;
+    *bad |= l2.le(zero2);
+    let l = l2.sqrt();
+    let inv = 1.0 / l;
+    (dx * inv, dy * inv, l)
 }
 
 /// The local indices of a point platform at [`LANES`](crate::lanes::LANES) poses from the columns `[cx, cy, lt]`
@@ -862,11 +886,7 @@ impl Robot {
             lanes::per_lane_loop();
             let [rbx, rby] = s.rb[g];
             let dx = self.leg_base[g][0] - xs - rbx;
-            let l2 = dx * dx + s.dy2[g];
-            bad |= l2.le(zero2);
-            let l = l2.sqrt();
-            let inv = 1.0 / l;
-            let (ux, uy) = (dx * inv, s.dy[g] * inv);
+            let (ux, uy, l) = unit_lanes(dx, s.dy[g], s.dy2[g], zero2, &mut bad);
             s.ux[g] = ux;
             s.uy[g] = uy;
             s.um[g] = (rbx * uy - rby * ux) * inv_l;
@@ -874,15 +894,7 @@ impl Robot {
         }
         // columns of A = U C^T (eq. 8) and l_T = C l (eq. 10)
         for i in 0..self.m {
-            let (mut cx, mut cy, mut cm, mut lt) = (Real::ZERO, Real::ZERO, Real::ZERO, Real::ZERO);
-            for d in self.drive_start[i]..self.drive_start[i + 1] {
-                lanes::per_lane_loop();
-                let (g, w) = (self.drive_leg[d], self.drive_count[d]);
-                cx += w * s.ux[g];
-                cy += w * s.uy[g];
-                cm += w * s.um[g];
-                lt += w * s.len[g];
-            }
+            let [cx, cy, cm, lt] = self.drive_sums(i, [&s.ux, &s.uy, &s.um, &s.len]);
             s.c3[i] = [cx, cy, cm];
             s.lt[i] = lt;
         }
