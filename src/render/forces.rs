@@ -208,6 +208,19 @@ fn title<DB: DrawingBackend>(
     ))
 }
 
+/// The plotting box of a picture in the pixel rectangle `area` (see [`inner`]), its title
+/// `heading` drawn above it.
+fn panel<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    area: (i32, i32, i32, i32),
+    heading: &str,
+    s: f64,
+) -> Result<Area, DrawingAreaErrorKind<DB::ErrorType>> {
+    let a = inner(area, s);
+    title(root, a, heading, s)?;
+    Ok(a)
+}
+
 fn note<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     a: Area,
@@ -248,8 +261,7 @@ pub fn draw_tension_bars<DB: DrawingBackend>(
     v: &ForceView,
     s: f64,
 ) -> DrawResult<DB> {
-    let a = inner(area, s);
-    title(root, a, "Tensions τ (N) within their bounds", s)?;
+    let a = panel(root, area, "Tensions τ (N) within their bounds", s)?;
     let m = v.tmax.len().max(1);
     let top = v.tmax.iter().copied().fold(0.0, f64::max).max(1e-9) * 1.08;
     let (ticks, d) = nice_ticks(0.0, top, 4);
@@ -314,13 +326,12 @@ pub fn draw_wrench_set<DB: DrawingBackend>(
     v: &ForceView,
     s: f64,
 ) -> DrawResult<DB> {
-    let a = inner(area, s);
     let name = if v.dof == 2 {
         "Available wrench set W (N)"
     } else {
         "W at the required moment (N)"
     };
-    title(root, a, name, s)?;
+    let a = panel(root, area, name, s)?;
     let (c, h) = (v.required.centre2(), v.required.half2());
     let corners = [
         [c[0] - h[0], c[1] - h[1]],
@@ -358,8 +369,7 @@ pub fn draw_tension_polygon<DB: DrawingBackend>(
     v: &ForceView,
     s: f64,
 ) -> DrawResult<DB> {
-    let a = inner(area, s);
-    title(root, a, "Feasible tensions (null space of A)", s)?;
+    let a = panel(root, area, "Feasible tensions (null space of A)", s)?;
     let Some((poly, z)) = &v.tension_polygon else {
         return Ok(());
     };
