@@ -4,6 +4,8 @@
 // builds every file in tests/ for the browser
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+
 use cdpr::render::chart::{MapFrame, MapLayout, draw_map_frame, draw_overlay};
 use cdpr::render::colormap::{Colormap, NAN_GREY, lightness};
 use cdpr::render::contour::{wcw_boundary, wcw_polylines};
@@ -13,26 +15,8 @@ use cdpr::render::palette::{actuator_css, actuator_rgb};
 use cdpr::render::robot::{RobotView, draw_robot, platform_point_at};
 use cdpr::render::scatter::{PARETO, ScatterLayout, draw_scatter};
 use cdpr::*;
+use common::fonts;
 use plotters::prelude::*;
-use std::sync::Once;
-
-/// Natively, plotters draws text with a font registered under "sans-serif"; take the
-/// system's DejaVu Sans (or Liberation Sans).
-fn fonts() {
-    static ONCE: Once = Once::new();
-    ONCE.call_once(|| {
-        let dirs = [
-            "/usr/share/fonts/truetype/dejavu/DejaVuSans",
-            "/usr/share/fonts/truetype/liberation/LiberationSans-Regular",
-        ];
-        let regular = dirs
-            .iter()
-            .find_map(|d| std::fs::read(format!("{d}.ttf")).ok())
-            .expect("a sans-serif TTF (apt-get install fonts-dejavu-core)");
-        let bytes: &'static [u8] = Box::leak(regular.into_boxed_slice());
-        assert!(plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).is_ok());
-    });
-}
 
 fn grid_of(design: &Design) -> Grid {
     Grid::of(&Robot::new(design).unwrap())

@@ -4,32 +4,16 @@
 //! works it by hand: tensions 5, 5, b, b with b = 5 + 49.05 / sqrt 2 = 39.68 N; W the square
 //! of half-diagonal 45 sqrt 2 N about the origin; margin 45 - 53.05 / sqrt 2 = 7.49 N).
 
+mod common;
+
 use cdpr::forces::Required;
 use cdpr::render::forces::{ForceView, HELD, NOT_HELD, SET_FILL, draw_cable_tensions, draw_forces};
 use cdpr::render::palette::actuator_rgb;
 use cdpr::render::robot::RobotView;
 use cdpr::statics::PoseForces;
 use cdpr::{Design, Robot};
+use common::fonts;
 use plotters::prelude::*;
-use std::sync::Once;
-
-fn fonts() {
-    static ONCE: Once = Once::new();
-    ONCE.call_once(|| {
-        let dirs = [
-            "/usr/share/fonts/truetype/dejavu/DejaVuSans",
-            "/usr/share/fonts/truetype/liberation/LiberationSans-Regular",
-        ];
-        let regular = dirs
-            .iter()
-            .find_map(|d| std::fs::read(format!("{d}.ttf")).ok())
-            .expect("a sans-serif TTF (apt-get install fonts-dejavu-core)");
-        let bytes: &'static [u8] = Box::leak(regular.into_boxed_slice());
-        for style in [FontStyle::Normal, FontStyle::Bold] {
-            assert!(plotters::style::register_font("sans-serif", style, bytes).is_ok());
-        }
-    });
-}
 
 fn b() -> f64 {
     5.0 + 49.05 / std::f64::consts::SQRT_2

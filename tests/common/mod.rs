@@ -1,7 +1,10 @@
 //! Helpers shared by the native test files (`mod common;` in each): a small deterministic
-//! generator and the in-process `cdpr` runner. Not a test target of its own (it sits in a
+//! generator, the in-process `cdpr` runner and the fonts of the bitmap tests. Not a test target of its own (it sits in a
 //! folder); each file uses only part of it, hence the `dead_code` allowance.
 #![allow(dead_code)]
+
+use plotters::style::FontStyle;
+use std::sync::Once;
 
 /// A small deterministic generator (xorshift64), uniform in [0, 1).
 pub struct Rng(pub u64);
@@ -40,4 +43,25 @@ pub fn cdpr(args: &[&str], stdin: impl AsRef<[u8]>) -> (i32, String, String) {
         String::from_utf8(out).expect("stdout is UTF-8"),
         String::from_utf8(err).expect("stderr is UTF-8"),
     )
+}
+
+/// Natively, plotters draws text with a font registered under "sans-serif"; take the
+/// system's DejaVu Sans (or Liberation Sans), once per test binary. The regular face serves
+/// the bold style too: the very glyphs plotters falls back to when no bold face is registered.
+pub fn fonts() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        let dirs = [
+            "/usr/share/fonts/truetype/dejavu/DejaVuSans",
+            "/usr/share/fonts/truetype/liberation/LiberationSans-Regular",
+        ];
+        let regular = dirs
+            .iter()
+            .find_map(|d| std::fs::read(format!("{d}.ttf")).ok())
+            .expect("a sans-serif TTF (apt-get install fonts-dejavu-core)");
+        let bytes: &'static [u8] = Box::leak(regular.into_boxed_slice());
+        for style in [FontStyle::Normal, FontStyle::Bold] {
+            assert!(plotters::style::register_font("sans-serif", style, bytes).is_ok());
+        }
+    });
 }
