@@ -1,4 +1,4 @@
-// Shared setup of the end-to-end tests in tests/e2e/*.test.mjs (e2e.mjs keeps its own): the
+// Shared setup of the end-to-end tests in tests/e2e/*.test.mjs (e2e.mjs takes its paths and flags): the
 // paths, headless Chromium, a page opened on the served dist/, waiting for the page to settle,
 // canvas statistics, the error shown at a field, and the statistics of timings.
 import fs from 'node:fs';
@@ -12,9 +12,9 @@ export const ROOT = path.resolve(HERE, '../..');
 export const DIST = process.env.CDPR_DIST || path.join(ROOT, 'dist');
 export const CDPR_BIN = process.env.CDPR_BIN || path.join(ROOT, 'target/debug/cdpr');
 export const SHOTS = path.join(ROOT, 'www/assets');
-const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
-// As in e2e.mjs: no sandbox as root, and no background networking on the closed network.
-const CHROMIUM_ARGS = [
+export const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
+// No sandbox as root, and no background networking on the closed network (e2e.mjs uses these too).
+export const CHROMIUM_ARGS = [
   '--no-sandbox',
   '--headless',
   '--disable-gpu',

@@ -10,28 +10,10 @@ import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 import zlib from 'node:zlib';
-import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 import { serveDir, serveHtml } from './server.mjs';
 
-const HERE = path.dirname(fileURLToPath(import.meta.url));
-const ROOT = path.resolve(HERE, '../..');
-const DIST = process.env.CDPR_DIST || path.join(ROOT, 'dist');
-const CDPR_BIN = process.env.CDPR_BIN || path.join(ROOT, 'target/debug/cdpr');
-const SHOTS = path.join(ROOT, 'www/assets');
-const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
-// As root in this sandbox Chromium needs --no-sandbox, and the background-networking flags keep
-// it from trying to reach hosts the closed network refuses.
-const CHROMIUM_ARGS = [
-  '--no-sandbox',
-  '--headless',
-  '--disable-gpu',
-  '--disable-background-networking',
-  '--disable-component-update',
-  '--disable-sync',
-  '--no-first-run',
-  '--disable-quic',
-];
+import { ROOT, DIST, CDPR_BIN, SHOTS, CHROMIUM, CHROMIUM_ARGS } from './common.mjs';
 const PRESETS = ['fig3a', 'fig3b', 'fig4a', 'fig4b', 'rigid8p', 'rigid4x'];
 const MAPS = ['dexterity', 'stiffness_index', 'stiffness_magnitude', 'wrench_closure'];
 const READY_TIMEOUT = 30_000;
