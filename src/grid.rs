@@ -381,8 +381,27 @@ fn f(v: Option<f64>) -> f32 {
     v.map_or(f32::NAN, |v| v as f32)
 }
 
+impl MapRows<'_> {
+    /// The views of row `k` (from the band's first row) of rows `nx` cells wide.
+    fn row(&mut self, k: usize, nx: usize) -> MapRows<'_> {
+        let at = k * nx..(k + 1) * nx;
+        MapRows {
+            dexterity: &mut self.dexterity[at.clone()],
+            stiffness_index: &mut self.stiffness_index[at.clone()],
+            stiffness_magnitude: &mut self.stiffness_magnitude[at.clone()],
+            wrench_closure: &mut self.wrench_closure[at.clone()],
+            forces: (self.forces.as_mut()).map(|f| ForceRows {
+                wrench_feasible: &mut f.wrench_feasible[at.clone()],
+                capacity_margin: &mut f.capacity_margin[at],
+            }),
+        }
+    }
+}
+
 /// Evaluates rows `rows` of the grid, writing into `out` (indexed from the band's first row)
-/// when given, and returns the band's sums. No allocation per pose.
+/// when given, and returns the band's sums: each row's, merged in row order ([`merged`]), so
+/// they are the same bits however the rows are split into bands (the page's workers). No
+/// allocation per pose.
 ///
 /// Both platforms go through the lane-parallel row kernel (`Robot::point_chunk`,
 /// `Robot::rigid_chunk`: the same arithmetic as the per-pose path, so the same bits), in the
@@ -393,7 +412,40 @@ pub fn evaluate_rows(
     rows: Range<usize>,
     out: Option<MapRows<'_>>,
 ) -> Accumulator {
-    evaluate_rows_lanes(robot, grid, rows, out)
+    merged(&row_sums(robot, grid, rows, out))
+}
+
+/// As [`evaluate_rows`], returning the sums of each row, in order.
+pub fn row_sums(
+    robot: &Robot,
+    grid: &Grid,
+    rows: Range<usize>,
+    out: Option<MapRows<'_>>,
+) -> Vec<Accumulator> {
+    each_row(grid, rows, out, |r, o| {
+        evaluate_rows_lanes(robot, grid, r, o)
+    })
+}
+
+/// Rows' sums merged in order, from zero: the sums of those rows by [`evaluate_rows`].
+pub fn merged(rows: &[Accumulator]) -> Accumulator {
+    let mut acc = Accumulator::default();
+    for r in rows {
+        acc.merge(r);
+    }
+    acc
+}
+
+/// `band` on each row of `rows` alone, with its views of `out`.
+fn each_row(
+    grid: &Grid,
+    rows: Range<usize>,
+    mut out: Option<MapRows<'_>>,
+    mut band: impl FnMut(Range<usize>, Option<MapRows<'_>>) -> Accumulator,
+) -> Vec<Accumulator> {
+    let start = rows.start;
+    rows.map(|r| band(r..r + 1, out.as_mut().map(|o| o.row(r - start, grid.nx))))
+        .collect()
 }
 
 /// The per-pose path, for any platform ([`Robot::indices_with`]): the reference the lane
@@ -676,7 +728,9 @@ pub fn evaluate_with_kernel(
 ) -> Option<(Maps, Accumulator)> {
     kernel.available().then(|| {
         evaluate_by(robot, grid, |r, g, rows, out| {
-            evaluate_rows_by(kernel, r, g, rows, out)
+            merged(&each_row(g, rows, out, |rows, o| {
+                evaluate_rows_by(kernel, r, g, rows, o)
+            }))
         })
     })
 }

@@ -886,6 +886,12 @@ fn maps_from_bands_equal_one_pass_bit_for_bit_and_the_printed_globals_too() {
             if n == 1 {
                 assert_eq!(acc, acc1, "one band is one pass");
             }
+            // the rows' sums merged in row order: one pass's bits in any number of bands
+            assert_eq!(
+                acc, acc1,
+                "{} in {n} bands: the sums are not one pass's",
+                p.id
+            );
             for (s, t) in [(acc.grid, acc1.grid), (acc.wcw, acc1.wcw)] {
                 assert_eq!((s.poses, s.defined), (t.poses, t.defined));
                 for q in 0..3 {
@@ -1148,4 +1154,55 @@ fn compare_mode_gives_the_ratio_of_the_orientation_and_interference_ratios() {
         sum.partner.as_ref().unwrap().orientation_total,
         format!("{:.4}", ob.total)
     );
+}
+
+/// The page's globals, printed and unprinted, are the same bits with 0, 1, 2 and 3 workers
+/// (and with 16 on a grid of 3 rows, fewer rows than workers): an edit of each kind of design
+/// (point, rigid, with forces), its maps computed by the page's flow, compared with `==` on
+/// [`cdpr::grid::GlobalIndices`] for both averaging sets and on the printed texts.
+#[test]
+fn the_globals_are_the_same_bits_with_any_number_of_workers() {
+    let run = |job: &workers::Job| {
+        let r = Robot::new(&Design::from_json(&job.design).unwrap()).unwrap();
+        let b = job
+            .bands
+            .iter()
+            .map(|&[a, e]| workers::evaluate_band(&r, a..e));
+        b.collect::<Vec<_>>()
+    };
+    let page = |d: &Design, workers: usize| {
+        let mut s = Session::with_clock("fig3a", || 0.0).unwrap();
+        s.import_json(&d.to_json()).unwrap();
+        s.set_workers(workers).unwrap();
+        let x = d.cables[0].base[0] + 0.01;
+        s.set_field("cables[0].base[0]", &format!("{x}")).unwrap();
+        if let Some(job) = s.take_job() {
+            assert_eq!(
+                job.bands.len(),
+                workers.min(d.workspace.ny),
+                "one band per worker"
+            );
+            s.finish_job(job.generation, run(&job), 1.0).unwrap();
+        }
+        assert!(!s.job_pending());
+        let wcw = s.primary().global;
+        s.set_average_over(AverageOver::Grid);
+        (wcw, s.primary().global, s.summary(0.0, 0.0).global)
+    };
+    for id in ["fig3a", "rigid8p", "payload3b", "rigid8p-load"] {
+        let mut d = presets::get(id).unwrap();
+        // small grids for the force presets (a tension QP per pose)
+        let n = if d.forces.is_some() { 24 } else { 90 };
+        (d.workspace.nx, d.workspace.ny) = (n, n + 7);
+        let one = page(&d, 0);
+        assert!(
+            one.0.gdi.is_some() && one.0.wcw > 0.0,
+            "{id}: nothing to compare"
+        );
+        for w in [1, 2, 3] {
+            assert_eq!(page(&d, w), one, "{id}: {w} workers");
+        }
+        d.workspace.ny = 3;
+        assert_eq!(page(&d, 16), page(&d, 0), "{id}: 16 workers on 3 rows");
+    }
 }

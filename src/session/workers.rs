@@ -2,11 +2,10 @@
 //! out, what one worker computes ([`Band`], by [`grid::evaluate_rows`], the one function every
 //! path uses), and the maps and sums put back together ([`assemble`]).
 //!
-//! The maps are the same bits as one pass (each pose's values do not depend on the band it is
-//! computed in). The sums of the global indices are merged band by band in row order
-//! ([`Accumulator::merge`]): floating-point addition in another order, so GDI, GSI and GSM may
-//! differ from one pass in the last bits of the f64 (relative 1e-13 at most on the page's
-//! grids, far below the four decimals printed); the counts (poses, WCW) are exact.
+//! The maps and the sums are the same bits as one pass, however the rows are split: each
+//! pose's values do not depend on the band it is computed in, and a band hands back the sums
+//! of each of its rows ([`grid::row_sums`]), merged here in row order as one pass merges them
+//! ([`grid::merged`]), so GDI, GSI, GSM and the force sums are the one thread's to the bit.
 
 use crate::error::{Error, Result};
 use crate::forces::ForceSums;
@@ -18,8 +17,8 @@ use std::ops::Range;
 /// The most threads the page spreads a grid over.
 pub const MAX_WORKERS: usize = 16;
 
-/// Numbers in [`Band::sums`]: poses, three sums, three counts, for the grid then the WCW;
-/// then the force maps' poses, wrench-feasible poses and sum of margins.
+/// Numbers a row takes in [`Band::sums`]: poses, three sums, three counts, for the grid then
+/// the WCW; then the force maps' poses, wrench-feasible poses and sum of margins.
 pub const SUMS_LEN: usize = 17;
 
 /// `n` contiguous bands of rows covering `0..ny`, in order, their sizes differing by at most
@@ -56,8 +55,8 @@ pub struct Band {
     pub wrench_feasible: Vec<u8>,
     /// The capacity margin, N (empty for a design without forces).
     pub capacity_margin: Vec<f32>,
-    /// The band's sums.
-    pub acc: Accumulator,
+    /// The sums of each of the band's rows, in order.
+    pub acc: Vec<Accumulator>,
 }
 
 /// Evaluates rows `rows` of `robot`'s grid (what one worker does).
@@ -75,7 +74,7 @@ pub fn evaluate_band(robot: &Robot, rows: Range<usize>) -> Band {
         wrench_closure: &mut wc,
         forces: crate::forces::rows(&mut wf, &mut cm),
     };
-    let acc = grid::evaluate_rows(robot, &g, rows.clone(), Some(out));
+    let acc = grid::row_sums(robot, &g, rows.clone(), Some(out));
     Band {
         rows,
         dexterity: d,
@@ -89,57 +88,67 @@ pub fn evaluate_band(robot: &Robot, rows: Range<usize>) -> Band {
 }
 
 impl Band {
-    /// The sums as plain numbers (counts are exact in an f64 up to 2^53), for a message.
-    pub fn sums(&self) -> [f64; SUMS_LEN] {
-        let mut out = [0.0; SUMS_LEN];
-        for (k, s) in [&self.acc.grid, &self.acc.wcw].into_iter().enumerate() {
-            let o = &mut out[7 * k..7 * k + 7];
-            o[0] = s.poses as f64;
-            o[1..4].copy_from_slice(&s.sum);
-            for q in 0..3 {
-                o[4 + q] = s.defined[q] as f64;
-            }
-        }
-        let f = &self.acc.forces;
-        out[14..].copy_from_slice(&[f.poses as f64, f.feasible as f64, f.margin_sum]);
-        out
+    /// The rows' sums as plain numbers, [`SUMS_LEN`] a row (counts are exact in an f64 up to
+    /// 2^53), for a message.
+    pub fn sums(&self) -> Vec<f64> {
+        self.acc.iter().flat_map(row_numbers).collect()
     }
 
-    /// The sums back from [`Band::sums`].
-    pub fn sums_from(v: &[f64]) -> Result<Accumulator> {
-        let count = |x: f64| {
-            (x >= 0.0 && x.fract() == 0.0 && x < 9.0e15)
-                .then_some(x as usize)
-                .ok_or_else(|| internal("a band's count is not a whole number"))
-        };
-        if v.len() != SUMS_LEN {
+    /// The rows' sums back from [`Band::sums`].
+    pub fn sums_from(v: &[f64]) -> Result<Vec<Accumulator>> {
+        if v.len() % SUMS_LEN != 0 {
             return Err(internal("a band's sums have the wrong length"));
         }
-        let one = |o: &[f64]| -> Result<Sums> {
-            Ok(Sums {
-                poses: count(o[0])?,
-                sum: [o[1], o[2], o[3]],
-                defined: [count(o[4])?, count(o[5])?, count(o[6])?],
-            })
-        };
-        Ok(Accumulator {
-            grid: one(&v[..7])?,
-            wcw: one(&v[7..14])?,
-            forces: ForceSums {
-                poses: count(v[14])?,
-                feasible: count(v[15])?,
-                margin_sum: v[16],
-            },
-        })
+        v.chunks(SUMS_LEN).map(row_from).collect()
     }
+}
+
+fn row_numbers(a: &Accumulator) -> [f64; SUMS_LEN] {
+    let mut out = [0.0; SUMS_LEN];
+    for (k, s) in [&a.grid, &a.wcw].into_iter().enumerate() {
+        let o = &mut out[7 * k..7 * k + 7];
+        o[0] = s.poses as f64;
+        o[1..4].copy_from_slice(&s.sum);
+        for q in 0..3 {
+            o[4 + q] = s.defined[q] as f64;
+        }
+    }
+    let f = &a.forces;
+    out[14..].copy_from_slice(&[f.poses as f64, f.feasible as f64, f.margin_sum]);
+    out
+}
+
+fn row_from(v: &[f64]) -> Result<Accumulator> {
+    let count = |x: f64| {
+        (x >= 0.0 && x.fract() == 0.0 && x < 9.0e15)
+            .then_some(x as usize)
+            .ok_or_else(|| internal("a band's count is not a whole number"))
+    };
+    let one = |o: &[f64]| -> Result<Sums> {
+        Ok(Sums {
+            poses: count(o[0])?,
+            sum: [o[1], o[2], o[3]],
+            defined: [count(o[4])?, count(o[5])?, count(o[6])?],
+        })
+    };
+    Ok(Accumulator {
+        grid: one(&v[..7])?,
+        wcw: one(&v[7..14])?,
+        forces: ForceSums {
+            poses: count(v[14])?,
+            feasible: count(v[15])?,
+            margin_sum: v[16],
+        },
+    })
 }
 
 fn internal(what: &str) -> Error {
     Error::Usage(format!("internal: {what} (reload the page)"))
 }
 
-/// The maps of `grid` from bands covering its rows in order, and their sums merged in row
-/// order; an error if the bands leave a gap, overlap or have the wrong size.
+/// The maps of `grid` from bands covering its rows in order, and their rows' sums merged in
+/// row order (one pass's bits); an error if the bands leave a gap, overlap or have the wrong
+/// size.
 pub fn assemble(grid: Grid, mut bands: Vec<Band>) -> Result<(Maps, Accumulator)> {
     bands.sort_by_key(|b| b.rows.start);
     let n = grid.poses();
@@ -156,7 +165,7 @@ pub fn assemble(grid: Grid, mut bands: Vec<Band>) -> Result<(Maps, Accumulator)>
     if forces {
         (maps.wrench_feasible, maps.capacity_margin) = (vec![0; n], vec![f32::NAN; n]);
     }
-    let mut acc = Accumulator::default();
+    let mut rows = Vec::with_capacity(grid.ny);
     let mut next = 0;
     for b in &bands {
         let n = b.rows.len() * grid.nx;
@@ -169,7 +178,8 @@ pub fn assemble(grid: Grid, mut bands: Vec<Band>) -> Result<(Maps, Accumulator)>
             b.wrench_feasible.len() + n - nf,
             b.capacity_margin.len() + n - nf,
         ];
-        if b.rows.start != next || b.rows.end > grid.ny || sizes.iter().any(|&s| s != n) {
+        let tiles = b.rows.start == next && b.rows.end <= grid.ny && b.acc.len() == b.rows.len();
+        if !tiles || sizes.iter().any(|&s| s != n) {
             return Err(internal("the workers' bands do not tile the grid"));
         }
         let at = b.rows.start * grid.nx..b.rows.end * grid.nx;
@@ -181,13 +191,13 @@ pub fn assemble(grid: Grid, mut bands: Vec<Band>) -> Result<(Maps, Accumulator)>
             maps.wrench_feasible[at.clone()].copy_from_slice(&b.wrench_feasible);
             maps.capacity_margin[at].copy_from_slice(&b.capacity_margin);
         }
-        acc.merge(&b.acc);
+        rows.extend_from_slice(&b.acc);
         next = b.rows.end;
     }
     if next != grid.ny {
         return Err(internal("the workers' bands do not cover the grid"));
     }
-    Ok((maps, acc))
+    Ok((maps, grid::merged(&rows)))
 }
 
 /// The page's workers as a [`Session`] sees them: how many, and the job they are on.
