@@ -919,6 +919,28 @@ fn a_band_s_sums_travel_as_numbers_and_back() {
     let mut v = b.sums();
     v[0] = 1.5;
     assert!(Band::sums_from(&v).is_err());
+    // the three arrays a worker posts, with forces (4 f32 and 2 u8 maps) and without (3, 1)
+    for id in ["rigid8p", "payload3b"] {
+        let robot = Robot::new(&presets::get(id).unwrap()).unwrap();
+        let b = workers::evaluate_band(&robot, 5..9);
+        let (f, u, sums) = b.pack();
+        let maps = if robot.forces().is_some() { 2 } else { 1 };
+        assert_eq!(u.len(), maps * 4 * Grid::of(&robot).nx, "{id}");
+        assert_eq!(f.len(), (maps + 2) * 4 * Grid::of(&robot).nx, "{id}");
+        let back = Band::unpack(5..9, &f, &u, &sums).unwrap();
+        // every map back in its field, as bits (NaN != NaN: undefined cells and margins)
+        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let f32s = |b: &Band| {
+            let m = [&b.dexterity, &b.stiffness_index, &b.stiffness_magnitude];
+            (m.map(|v| bits(v)), bits(&b.capacity_margin))
+        };
+        assert_eq!(f32s(&back), f32s(&b), "{id}");
+        assert_eq!(back.wrench_closure, b.wrench_closure, "{id}");
+        assert_eq!(back.wrench_feasible, b.wrench_feasible, "{id}");
+        assert_eq!((back.rows, back.acc), (b.rows, b.acc), "{id}");
+        assert!(Band::unpack(5..9, &f[1..], &u, &sums).is_err(), "{id}");
+        assert!(Band::unpack(5..9, &f, &u[1..], &sums).is_err(), "{id}");
+    }
 }
 
 /// The page's flow with workers: an edit leaves the maps pending, one job goes out at a time,

@@ -94,9 +94,46 @@ impl Band {
         self.acc.iter().flat_map(row_numbers).collect()
     }
 
+    /// The band as three arrays for a message: its f32 maps one after the other (dexterity,
+    /// stiffness index, stiffness magnitude, then the capacity margin with forces), its u8
+    /// maps (wrench closure, then wrench feasible) and [`Band::sums`].
+    pub fn pack(&self) -> (Vec<f32>, Vec<u8>, Vec<f64>) {
+        let f = [
+            &self.dexterity,
+            &self.stiffness_index,
+            &self.stiffness_magnitude,
+            &self.capacity_margin,
+        ];
+        let u = [&self.wrench_closure, &self.wrench_feasible];
+        let f = f.into_iter().flatten().copied().collect();
+        (f, u.into_iter().flatten().copied().collect(), self.sums())
+    }
+
+    /// Band `rows` back from [`Band::pack`]'s arrays (with forces when there are two u8 maps:
+    /// 4 n f32 and 2 n u8, else 3 n and n); an error if their lengths disagree.
+    pub fn unpack(rows: Range<usize>, f: &[f32], u: &[u8], sums: &[f64]) -> Result<Band> {
+        let forces = f.len() != 3 * u.len();
+        let n = if forces { u.len() / 2 } else { u.len() };
+        let nf = if forces { n } else { 0 };
+        if f.len() != 3 * n + nf || u.len() != n + nf {
+            return Err(internal("a band's maps have the wrong length"));
+        }
+        let part = |k: usize| f[k * n..(k + 1) * n].to_vec();
+        Ok(Band {
+            rows,
+            dexterity: part(0),
+            stiffness_index: part(1),
+            stiffness_magnitude: part(2),
+            capacity_margin: f[3 * n..].to_vec(),
+            wrench_closure: u[..n].to_vec(),
+            wrench_feasible: u[n..].to_vec(),
+            acc: Band::sums_from(sums)?,
+        })
+    }
+
     /// The rows' sums back from [`Band::sums`].
     pub fn sums_from(v: &[f64]) -> Result<Vec<Accumulator>> {
-        if v.len() % SUMS_LEN != 0 {
+        if !v.len().is_multiple_of(SUMS_LEN) {
             return Err(internal("a band's sums have the wrong length"));
         }
         v.chunks(SUMS_LEN).map(row_from).collect()
