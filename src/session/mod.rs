@@ -8,14 +8,17 @@
 //!   [`Session::restore_state`]) and the share link ([`Session::share_link`],
 //!   [`Session::open_link`], [`crate::link`]).
 //! - [`Redraw`]: what a front end has to draw again after a call ([`Session::take_redraw`]).
+//! - [`page::Page`]: a session drawn on its canvases ([`canvas`]), for any front end.
 //! - [`ExploreRun`]: the candidates of an explorer run, filtered and ranked for the page.
 //!
 //! The texts shown (summary, hover readout, inspector, CSV) come from [`crate::report`].
 
+pub mod canvas;
 pub mod edit;
 mod explore;
 pub mod forces;
 mod history;
+pub mod page;
 pub mod panel;
 pub mod rigid;
 mod saved;

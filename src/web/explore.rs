@@ -6,12 +6,11 @@
 //! - [`ExploreResults`] (the panel, `www/explore.js`): an [`ExploreRun`]; counts and times a
 //!   run before it starts, filters and ranks the candidates, draws the scatter plot.
 
-use super::view::backend;
+use super::view::{area, set_pixels};
 use super::{js_error, now, to_js};
 use crate::explore::{Candidate, Explorer};
 use crate::render::scatter::ScatterLayout;
 use crate::session::{ExploreRun, PlotSpec, RunSpec, Selection, candidate_index};
-use plotters::prelude::*;
 use serde::de::DeserializeOwned;
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
@@ -108,12 +107,8 @@ impl ExploreResults {
     ) -> Result<usize, JsValue> {
         let p: PlotSpec = from_js(spec, "the plot")?;
         let (w, h, _) = p.device();
-        if canvas.width() != w || canvas.height() != h {
-            canvas.set_width(w);
-            canvas.set_height(h);
-        }
-        let root = backend(canvas)?.into_drawing_area();
-        let (layout, front) = self.run.draw_scatter(&root, &p)?;
+        set_pixels(canvas, (w, h));
+        let (layout, front) = self.run.draw_scatter(&area(canvas)?, &p)?;
         self.layout = Some(layout);
         Ok(front)
     }
