@@ -523,6 +523,39 @@ fn an_explore_run_is_counted_and_timed_before_it_starts() {
     );
 }
 
+#[test]
+fn an_explore_run_takes_a_workers_json_and_gives_a_candidates_design_file() {
+    let d = presets::fig4a();
+    let mut run = ExploreRun::new(&d, 2, 16, false).unwrap();
+    let ex = run.explorer().unwrap();
+    // what a worker sends: the candidates of the range, clipped to the enumeration's 3
+    let text = cdpr::session::evaluate_json(&ex, 1.0, 10.0).unwrap();
+    let list = ex.evaluate_range(1..3);
+    assert_eq!(text, serde_json::to_string(&list).unwrap());
+    assert_eq!(run.push_json(&text).unwrap(), 2);
+    assert_eq!(run.push_json("[]").unwrap(), 2);
+    let e = run.push_json("[{\"index\": ").unwrap_err().to_string();
+    assert!(e.contains("a chunk from the worker is damaged"), "{e}");
+    for bad in [-1.0, 0.5, f64::NAN] {
+        let e = cdpr::session::evaluate_json(&ex, bad, 3.0)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("start") && e.contains("is not a candidate number"),
+            "{e}"
+        );
+    }
+    // candidate 2's design file: run.design's, on the design's own grid
+    let json = run.design_json(2.0).unwrap();
+    assert_eq!(json, run.design(2).unwrap().to_json());
+    assert_eq!(Design::from_json(&json).unwrap().workspace, d.workspace);
+    assert!(
+        run.design_json(3.0).is_err(),
+        "there are 3 candidates, from 0"
+    );
+    assert!(run.design_json(1.5).is_err());
+}
+
 /// The unit square with a point platform at its centre, one cable per actuator, bounds
 /// [5, 50] N, a weight of 49.05 N and a tolerance of 2 N each way (src/statics.rs works its
 /// centre by hand).

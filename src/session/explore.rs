@@ -189,6 +189,14 @@ impl ExploreRun {
         self.all.len()
     }
 
+    /// Adds a chunk as a worker sends it ([`evaluate_json`]); returns the number received.
+    pub fn push_json(&mut self, chunk: &str) -> Result<usize> {
+        let list: Vec<Candidate> = serde_json::from_str(chunk).map_err(|e| {
+            Error::Usage(format!("explore: a chunk from the worker is damaged: {e}"))
+        })?;
+        Ok(self.push(list))
+    }
+
     /// The named candidates.
     pub fn named(&self) -> &[Named] {
         &self.named
@@ -300,6 +308,22 @@ impl ExploreRun {
         d.workspace = self.workspace.clone();
         Ok(d)
     }
+
+    /// The design file of candidate `index` as a front end sends it, see [`ExploreRun::design`].
+    pub fn design_json(&self, index: f64) -> Result<String> {
+        Ok(self.design(candidate_index(index, "candidate")?)?.to_json())
+    }
+}
+
+/// Candidates `start..end` (clipped) of `ex`, numbers as a front end sends them, as the JSON
+/// `[{index, transmission, global}]` a worker sends back.
+pub fn evaluate_json(ex: &explore::Explorer, start: f64, end: f64) -> Result<String> {
+    let (s, e) = (
+        candidate_index(start, "start")?,
+        candidate_index(end, "end")?,
+    );
+    let list = ex.evaluate_range(s..e);
+    serde_json::to_string(&list).map_err(|e| Error::Usage(format!("internal: {e}")))
 }
 
 /// What [`ExploreRun::plot`] gives to draw.

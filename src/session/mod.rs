@@ -28,7 +28,7 @@ pub mod workers;
 pub use edit::{CableEdit, Edit, WorkspaceEdit, num};
 pub use explore::{
     Estimate, ExploreRun, Named, Plot, PlotSpec, Row, RunSpec, Sample, Selection, axis_label,
-    candidate_index, options, parse_index,
+    candidate_index, evaluate_json, options, parse_index,
 };
 pub use forces::ForcesEdit;
 pub use history::History;

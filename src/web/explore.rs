@@ -8,9 +8,9 @@
 
 use super::view::{area, set_pixels};
 use super::{js_error, now, to_js};
-use crate::explore::{Candidate, Explorer};
+use crate::explore::Explorer;
 use crate::render::scatter::ScatterLayout;
-use crate::session::{ExploreRun, PlotSpec, RunSpec, Selection, candidate_index};
+use crate::session::{ExploreRun, PlotSpec, RunSpec, Selection, evaluate_json};
 use serde::de::DeserializeOwned;
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
@@ -38,12 +38,7 @@ impl ExplorerHandle {
     /// Evaluates candidates `start..end` (clipped): JSON `[{index, transmission, global}]`.
     #[wasm_bindgen(js_name = evaluateRange)]
     pub fn evaluate_range(&self, start: f64, end: f64) -> Result<String, JsValue> {
-        let (s, e) = (
-            candidate_index(start, "start")?,
-            candidate_index(end, "end")?,
-        );
-        let list = self.0.evaluate_range(s..e);
-        serde_json::to_string(&list).map_err(|e| js_error(&format!("internal: {e}")))
+        Ok(evaluate_json(&self.0, start, end)?)
     }
 }
 
@@ -78,9 +73,7 @@ impl ExploreResults {
     }
     /// Adds a chunk from the worker; returns the number received so far.
     pub fn push(&mut self, chunk: &str) -> Result<usize, JsValue> {
-        let list: Vec<Candidate> = serde_json::from_str(chunk)
-            .map_err(|e| js_error(&format!("explore: a chunk from the worker is damaged: {e}")))?;
-        Ok(self.run.push(list))
+        Ok(self.run.push_json(chunk)?)
     }
     /// `[{index, label}]` of the named candidates (the paper's designs, the current design).
     pub fn named(&self) -> Result<JsValue, JsValue> {
@@ -119,9 +112,6 @@ impl ExploreResults {
     /// The design file of candidate `index`, on the grid of the design the run started from.
     #[wasm_bindgen(js_name = designJson)]
     pub fn design_json(&self, index: f64) -> Result<String, JsValue> {
-        Ok(self
-            .run
-            .design(candidate_index(index, "candidate")?)?
-            .to_json())
+        Ok(self.run.design_json(index)?)
     }
 }
