@@ -105,12 +105,12 @@ impl App {
     /// The page editing preset `preset`.
     #[wasm_bindgen(constructor)]
     pub fn new(preset: &str) -> Result<App, JsValue> {
+        let s = Session::with_clock(preset, now)?;
         let canvases = Canvases {
             robot: WebCanvas::by_id("robot")?,
             rows: [row("map-")?, row("map2-")?],
             forces: WebCanvas::by_id("forces-canvas").ok(),
         };
-        let s = Session::with_clock(preset, now)?;
         Ok(App(Page::new(s, canvases, now, frame_ms)))
     }
 }
