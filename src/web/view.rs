@@ -13,7 +13,7 @@ use wasm_bindgen::{Clamped, JsCast, JsValue};
 use web_sys::{CanvasRenderingContext2d as Ctx, HtmlCanvasElement as Canvas, ImageData};
 
 fn page_error(what: &str) -> impl Fn(JsValue) -> Error + '_ {
-    move |e| Error::Usage(format!("{what}: {}", e.as_string().unwrap_or_default()))
+    move |e| Error::Usage(format!("{what}: {e:?}"))
 }
 
 fn context(c: &Canvas) -> Result<Ctx, JsValue> {
