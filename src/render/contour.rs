@@ -16,22 +16,34 @@ use std::collections::HashMap;
 /// from centre (i, j) to (i + 1, j) and 1 for (i, j) to (i, j + 1); indices start at -1.
 type Edge = (u8, i64, i64);
 
-/// The segments of marching squares as pairs of edges, in one pass over the padded squares.
+/// Row `j` of the map padded with one outside cell at each end, as 0/1 (outside for rows
+/// beyond the map), into `buf`.
+fn padded_row(wc: &[u8], nx: usize, ny: usize, j: i64, buf: &mut Vec<u8>) {
+    buf.clear();
+    buf.push(0);
+    match usize::try_from(j) {
+        Ok(j) if j < ny => buf.extend(wc[j * nx..(j + 1) * nx].iter().map(|&v| (v != 0) as u8)),
+        _ => buf.resize(nx + 1, 0),
+    }
+    buf.push(0);
+}
+
+/// The segments of marching squares as pairs of edges, in one pass over the padded squares
+/// (two padded rows at a time; squares all inside or all outside cost one comparison).
 fn march(wc: &[u8], nx: usize, ny: usize, mut emit: impl FnMut(Edge, Edge)) {
     if nx == 0 || ny == 0 || wc.len() < nx * ny {
         return;
     }
-    let (nxi, nyi) = (nx as i64, ny as i64);
-    let at = |i: i64, j: i64| -> u8 {
-        if i < 0 || j < 0 || i >= nxi || j >= nyi {
-            0
-        } else {
-            (wc[(j * nxi + i) as usize] != 0) as u8
-        }
-    };
-    for j in -1..nyi {
-        for i in -1..nxi {
-            let code = at(i, j) | at(i + 1, j) << 1 | at(i + 1, j + 1) << 2 | at(i, j + 1) << 3;
+    let (mut below, mut above) = (Vec::with_capacity(nx + 2), Vec::with_capacity(nx + 2));
+    padded_row(wc, nx, ny, -1, &mut below);
+    for j in -1..ny as i64 {
+        padded_row(wc, nx, ny, j + 1, &mut above);
+        for (k, (lo, hi)) in below.windows(2).zip(above.windows(2)).enumerate() {
+            let code = lo[0] | lo[1] << 1 | hi[1] << 2 | hi[0] << 3;
+            if code == 0 || code == 15 {
+                continue;
+            }
+            let i = k as i64 - 1;
             let b = (0, i, j);
             let r = (1, i + 1, j);
             let t = (0, i, j + 1);
@@ -56,6 +68,7 @@ fn march(wc: &[u8], nx: usize, ny: usize, mut emit: impl FnMut(Edge, Edge)) {
                 _ => {}
             }
         }
+        std::mem::swap(&mut below, &mut above);
     }
 }
 
@@ -183,5 +196,53 @@ mod tests {
         let g = grid(2, 2);
         let lines = wcw_polylines(&[1, 0, 0, 1], &g);
         assert_eq!(lines.len(), 1);
+    }
+
+    /// The boundary's defining property, checked without marching squares' table: the
+    /// segments' ends are the midpoints of exactly the edges between a centre inside and one
+    /// outside (the padding outside), each twice (once from each of the edge's two squares).
+    #[test]
+    fn random_maps_cross_exactly_the_edges_between_inside_and_outside() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        for case in 0..200 {
+            let (nx, ny) = (1 + (next() % 9) as usize, 1 + (next() % 7) as usize);
+            let density = next() % 4;
+            let wc: Vec<u8> = (0..nx * ny)
+                .map(|_| (next() % 4 < density) as u8 * (1 + (case % 3) as u8))
+                .collect();
+            let g = grid(nx, ny);
+            let inside = |i: i64, j: i64| {
+                (i >= 0 && j >= 0 && i < nx as i64 && j < ny as i64)
+                    && wc[j as usize * nx + i as usize] != 0
+            };
+            // edges between padded centres whose sides differ, by their midpoints (x2, exact)
+            let mut want = Vec::new();
+            for j in -1..=ny as i64 {
+                for i in -1..=nx as i64 {
+                    if inside(i, j) != inside(i + 1, j) {
+                        want.push((2 * i + 2, 2 * j + 1));
+                    }
+                    if inside(i, j) != inside(i, j + 1) {
+                        want.push((2 * i + 1, 2 * j + 2));
+                    }
+                }
+            }
+            let mut got: Vec<(i64, i64)> = wcw_boundary(&wc, &g)
+                .iter()
+                .flat_map(|s| s.iter().map(|p| ((2.0 * p[0]) as i64, (2.0 * p[1]) as i64)))
+                .collect();
+            got.sort_unstable();
+            want.sort_unstable();
+            // each crossed edge is the end of exactly two segments (its two squares)
+            let mut twice: Vec<(i64, i64)> = want.iter().flat_map(|&e| [e, e]).collect();
+            twice.sort_unstable();
+            assert_eq!(got, twice, "case {case}: {nx} x {ny} {wc:?}");
+        }
     }
 }

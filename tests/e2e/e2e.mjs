@@ -365,6 +365,9 @@ test('an invalid value is marked at its field with the message; the maps keep th
  * that `pick` chooses among them (default: the top-left-most cluster).
  */
 async function anchorPagePx(page, pick = 'first') {
+  // an anchor off the viewport (the page scrolled to a field) would take no mouse event
+  await page.$eval('#robot', (e) => e.scrollIntoView({ block: 'center' }));
+  await settle(page);
   const box = await (await page.$('#robot')).boundingBox();
   const hit = await page.evaluate((how) => {
     const c = document.getElementById('robot');

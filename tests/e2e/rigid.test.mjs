@@ -76,18 +76,28 @@ function p90(xs) {
 
 /** Drags cable 1's base anchor right by `dx` CSS px in `steps` moves; the page's frame times. */
 async function drag(page, dx, steps) {
+  // an anchor off the viewport (the page scrolled to a field) would take no mouse event
+  await page.$eval('#robot', (e) => e.scrollIntoView({ block: 'center' }));
+  await settle(page);
   const box = await (await page.$('#robot')).boundingBox();
   const [ax, ay] = await page.evaluate(() => window.cdprApp.anchorPx(0));
+  const before = await page.evaluate(() => window.cdprApp.designJson());
   const frames = [];
+  let moved = 0;
   await page.mouse.move(box.x + ax, box.y + ay);
   await page.mouse.down();
   for (let k = 1; k <= steps; k++) {
+    const last = await page.evaluate(() => window.cdprApp.designJson());
     await page.mouse.move(box.x + ax + (dx * k) / steps, box.y + ay);
     await settle(page);
     frames.push(await page.evaluate(() => window.cdprLastFrameMs));
+    if ((await page.evaluate(() => window.cdprApp.designJson())) !== last) moved++;
   }
   await page.mouse.up();
   await settle(page);
+  assert.notEqual(await page.evaluate(() => window.cdprApp.designJson()), before, 'the drag moved no anchor');
+  // every timed move must have changed the design, or its frame time is an old one
+  assert.ok(moved >= steps - 1, `only ${moved} of ${steps} moves changed the design`);
   return frames;
 }
 
