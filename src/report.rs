@@ -48,6 +48,10 @@ pub struct GlobalView {
     pub orientation_total: String,
     /// Maximal workspace ratio ("—" without a phi range; filled by the session).
     pub orientation_maximal: String,
+    /// Total-orientation ratio of wrench feasibility ("—" without a phi range and forces).
+    pub orientation_wfw_total: String,
+    /// Maximal workspace ratio of wrench feasibility ("—" without a phi range and forces).
+    pub orientation_wfw_maximal: String,
     /// Interference-free ratio ("—" when not computed; filled by the session).
     pub interference_free: String,
     /// Grid poses (0 for a ratio).
@@ -68,6 +72,8 @@ impl GlobalView {
             capacity: fmt4(g.capacity),
             orientation_total: fmt4(None),
             orientation_maximal: fmt4(None),
+            orientation_wfw_total: fmt4(None),
+            orientation_wfw_maximal: fmt4(None),
             interference_free: fmt4(None),
             poses: g.poses,
             wrench_closure_poses: g.wrench_closure_poses,
@@ -89,6 +95,8 @@ impl GlobalView {
             capacity: fmt4(r(a.capacity, b.capacity)),
             orientation_total: fmt4(None),
             orientation_maximal: fmt4(None),
+            orientation_wfw_total: fmt4(None),
+            orientation_wfw_maximal: fmt4(None),
             interference_free: fmt4(None),
             poses: 0,
             wrench_closure_poses: 0,

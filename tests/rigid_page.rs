@@ -189,3 +189,83 @@ fn the_robot_view_draws_cables_in_warning_over_a_red_halo_and_nothing_else_chang
         }
     }
 }
+
+/// rigid8p-load (a forces section) given an orientation range on the page: the
+/// wrench-feasible orientation panel's fraction at every pose is the share of the sampled phi
+/// whose single-phi map (`grid::evaluate` at that phi, an independent path through the force
+/// kernel) says wrench-feasible, exactly (counts of equal bits, divided as the page does); its
+/// table cells are `cdpr eval`'s `global.orientation.wrench_feasible` (orientation::of_design)
+/// to four decimals; the wrench-closure panel is unchanged by the forces; and rigid8p
+/// (no forces) has no such panel.
+#[test]
+fn the_wrench_feasible_orientation_fraction_counts_the_single_phi_maps() {
+    use cdpr::grid::{self, Grid};
+    let mut s = Session::new("rigid8p-load").unwrap();
+    for (f, v) in [
+        ("workspace.nx", "24"),
+        ("workspace.ny", "20"),
+        ("workspace.phi_range[0]", "-20"),
+        ("workspace.phi_range[1]", "20"),
+        ("workspace.nphi", "5"),
+    ] {
+        let _ = s.set_field(f, v);
+    }
+    assert!(s.problems().is_empty(), "{:?}", s.problems());
+    let slot = s.primary();
+    let robot = &slot.robot;
+    let g = Grid::of(robot);
+    let phis = s.design().workspace.phi_samples().unwrap();
+    assert_eq!(phis.len(), 5);
+    let (mut feasible, mut closure) = (vec![0u32; g.poses()], vec![0u32; g.poses()]);
+    for &phi in &phis {
+        let (maps, _) = grid::evaluate(robot, &Grid { phi, ..g });
+        for p in 0..g.poses() {
+            feasible[p] += u32::from(maps.wrench_feasible[p] != 0);
+            closure[p] += u32::from(maps.wrench_closure[p] != 0);
+        }
+    }
+    let view = slot
+        .rigid
+        .orientation_feasible_on(&g)
+        .expect("the wrench-feasible view");
+    let wc = slot
+        .rigid
+        .orientation_on(&g)
+        .expect("the wrench-closure view");
+    for p in 0..g.poses() {
+        assert_eq!(
+            view.fraction[p],
+            (feasible[p] as f64 / 5.0) as f32,
+            "pose {p}"
+        );
+        assert_eq!(wc.fraction[p], (closure[p] as f64 / 5.0) as f32, "pose {p}");
+    }
+    // a test that can fail: the design is neither everywhere nor nowhere feasible
+    assert!(feasible.contains(&5) && feasible.iter().any(|&c| c < 5));
+    let total = feasible.iter().filter(|&&c| c == 5).count() as f64 / g.poses() as f64;
+    let maximal = feasible.iter().filter(|&&c| c > 0).count() as f64 / g.poses() as f64;
+    let (_, counts) = cdpr::orientation::of_design(robot).unwrap();
+    let r = counts.global().wrench_feasible.unwrap();
+    assert_eq!((r.total, r.maximal), (total, maximal));
+    let v = s.summary(0.0, 0.0).global;
+    assert_eq!(v.orientation_wfw_total, format!("{total:.4}"));
+    assert_eq!(v.orientation_wfw_maximal, format!("{maximal:.4}"));
+    assert!(
+        s.csv()
+            .lines()
+            .next()
+            .unwrap()
+            .ends_with(",orientation_fraction,orientation_fraction_wrench_feasible")
+    );
+    let mut plain = Session::new("rigid8p").unwrap();
+    for (f, v) in [
+        ("workspace.phi_range[0]", "-20"),
+        ("workspace.phi_range[1]", "20"),
+        ("workspace.nphi", "5"),
+    ] {
+        let _ = plain.set_field(f, v);
+    }
+    assert!(plain.primary().rigid.orientation.is_some());
+    assert!(plain.primary().rigid.orientation_feasible.is_none());
+    assert_eq!(plain.summary(0.0, 0.0).global.orientation_wfw_total, "—");
+}

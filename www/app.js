@@ -269,12 +269,14 @@ function refresh() {
   document.body.classList.toggle("comparing", comparing);
   $("compare").checked = comparing;
   const keys = ["gdi", "gsi", "gsm", "wcw", "wfw", "capacity"];
-  for (const k of [...keys, "orientation_total", "orientation_maximal", "interference_free"]) {
+  const more = ["orientation_total", "orientation_maximal", "orientation_wfw_total", "orientation_wfw_maximal", "interference_free"];
+  for (const k of [...keys, ...more]) {
     $("g-" + k).textContent = s.global[k];
     $("g2-" + k).textContent = s.partner ? s.partner[k] : "";
     $("gr-" + k).textContent = s.ratio ? s.ratio[k] : "";
   }
   showPanels("orient", s.global.orientation_total !== "—");
+  showPanels("orientwf", s.global.orientation_wfw_total !== "—");
   showPanels("interf", s.global.interference_free !== "—");
   $("g-name").textContent = s.name || "(unnamed design)";
   $("g2-name").textContent = s.partner_name || "";
@@ -378,8 +380,8 @@ function fileStem() {
   return n.slice(0, 60) || "design";
 }
 
-// Shows the panels of class `${cls}-only` (the orientation fraction with a phi range, the
-// interference map of a rigid design) and lays the maps out again when that changed.
+// Shows the panels of class `${cls}-only` (the orientation fraction with a phi range, its
+// wrench-feasible twin with forces too, the interference map of a rigid design) and lays the maps out again when that changed.
 function showPanels(cls, on) {
   if (document.body.classList.contains(cls) === on) return;
   document.body.classList.toggle(cls, on);
@@ -387,10 +389,11 @@ function showPanels(cls, on) {
 }
 
 // The maps shown: the paper's four, the two force maps with a forces section, the
-// orientation fraction and the interference map.
+// orientation fractions and the interference map.
 function shownMaps() {
   const out = app.hasForces ? [...MAPS, "wrench_feasible", "capacity_margin"] : [...MAPS];
   if (document.body.classList.contains("orient")) out.push("orientation_fraction");
+  if (document.body.classList.contains("orientwf")) out.push("orientation_fraction_wrench_feasible");
   if (document.body.classList.contains("interf")) out.push("interference_free");
   return out;
 }

@@ -19,6 +19,8 @@ pub enum Panel {
     Force(ForceMap),
     /// The orientation fraction of wrench closure (a design with a `phi_range`).
     Orientation,
+    /// The orientation fraction of wrench feasibility (a `phi_range` and a `forces` section).
+    OrientationFeasible,
     /// The interference-free map.
     Interference,
 }
@@ -51,6 +53,19 @@ impl<'a> Source<'a> {
         self.rigid?.orientation_on(&self.maps.grid)
     }
 
+    fn orientation_feasible(&self) -> Option<&'a OrientationView> {
+        self.rigid?.orientation_feasible_on(&self.maps.grid)
+    }
+
+    /// The orientation view a panel shows, if it is one and `self` has it.
+    fn orientation_of(&self, p: Panel) -> Option<&'a OrientationView> {
+        match p {
+            Panel::Orientation => self.orientation(),
+            Panel::OrientationFeasible => self.orientation_feasible(),
+            _ => None,
+        }
+    }
+
     fn interference(&self) -> Option<&'a [u8]> {
         let r = self.rigid?;
         r.has_interference(&self.maps.grid)
@@ -71,8 +86,8 @@ impl Slot {
 }
 
 impl Panel {
-    /// The eight, in the page's order.
-    pub const ALL: [Panel; 8] = [
+    /// The nine, in the page's order.
+    pub const ALL: [Panel; 9] = [
         Panel::Index(MapKind::Dexterity),
         Panel::Index(MapKind::StiffnessIndex),
         Panel::Index(MapKind::StiffnessMagnitude),
@@ -80,6 +95,7 @@ impl Panel {
         Panel::Force(ForceMap::WrenchFeasible),
         Panel::Force(ForceMap::CapacityMargin),
         Panel::Orientation,
+        Panel::OrientationFeasible,
         Panel::Interference,
     ];
 
@@ -89,6 +105,7 @@ impl Panel {
             Panel::Index(k) => k.name(),
             Panel::Force(f) => f.name(),
             Panel::Orientation => "orientation_fraction",
+            Panel::OrientationFeasible => "orientation_fraction_wrench_feasible",
             Panel::Interference => "interference_free",
         }
     }
@@ -100,7 +117,7 @@ impl Panel {
         match self {
             Panel::Index(_) => true,
             Panel::Force(_) => maps.wrench_feasible.len() == maps.grid.poses(),
-            Panel::Orientation => src.orientation().is_some(),
+            Panel::Orientation | Panel::OrientationFeasible => src.orientation_of(self).is_some(),
             Panel::Interference => src.interference().is_some(),
         }
     }
@@ -110,7 +127,8 @@ impl Panel {
         match self {
             Panel::Index(k) => title(k),
             Panel::Force(f) => f.title().to_string(),
-            Panel::Orientation => "Orientation fraction (wrench closure)".into(),
+            Panel::Orientation => "Orientation fraction (WCW)".into(),
+            Panel::OrientationFeasible => "Orientation fraction (WFW)".into(),
             Panel::Interference => "Interference-free workspace".into(),
         }
     }
@@ -124,7 +142,9 @@ impl Panel {
                 title,
                 ..f.frame(src.maps)
             },
-            Panel::Orientation => frame(MapKind::Dexterity, title, grid),
+            Panel::Orientation | Panel::OrientationFeasible => {
+                frame(MapKind::Dexterity, title, grid)
+            }
             Panel::Interference => frame(MapKind::WrenchClosure, title, grid),
         }
     }
@@ -137,7 +157,7 @@ impl Panel {
         match self {
             Panel::Index(k) => rgba(k, maps, norm, out),
             Panel::Force(f) => f.pixels::<4>(maps, out),
-            Panel::Orientation => match src.orientation() {
+            Panel::Orientation | Panel::OrientationFeasible => match src.orientation_of(self) {
                 Some(o) => fill_rgba(&o.fraction, nx, ny, 0.0, 1.0, Colormap::Viridis, out),
                 None => out.fill(0),
             },
@@ -160,15 +180,17 @@ impl Panel {
             Panel::Index(MapKind::Dexterity) => vec![dashed(src.wcw)],
             Panel::Force(_) => vec![dashed(src.wfw)],
             Panel::Index(_) => Vec::new(),
-            Panel::Orientation => src.orientation().map_or_else(Vec::new, |o| {
-                vec![
-                    Overlay {
-                        segments: &o.total_segments,
-                        style: LineStyle::Solid,
-                    },
-                    dashed(&o.maximal_segments),
-                ]
-            }),
+            Panel::Orientation | Panel::OrientationFeasible => {
+                src.orientation_of(self).map_or_else(Vec::new, |o| {
+                    vec![
+                        Overlay {
+                            segments: &o.total_segments,
+                            style: LineStyle::Solid,
+                        },
+                        dashed(&o.maximal_segments),
+                    ]
+                })
+            }
             Panel::Interference => match src.rigid {
                 Some(r) if src.interference().is_some() => vec![dashed(&r.usable_segments)],
                 _ => Vec::new(),

@@ -7,7 +7,7 @@ use super::Session;
 use crate::design::Platform;
 use crate::grid::{Grid, Maps};
 use crate::interference::{FreeCount, Interference, Report, interference_map, usable_boundary};
-use crate::orientation::{OrientationMaps, OrientationRows, orientation_rows};
+use crate::orientation::{OrientationRows, orientation_rows};
 use crate::render::contour::wcw_boundary;
 use crate::report::{GlobalView, fmt4};
 use crate::robot::Robot;
@@ -35,14 +35,14 @@ impl Session {
 pub type Segments = Vec<[[f64; 2]; 2]>;
 
 /// The orientation workspaces of a slot whose design has a `phi_range`: the share of sampled
-/// orientations with wrench closure at each pose of the x-y grid, and the boundaries of the
-/// total-orientation and maximal workspaces.
+/// orientations with wrench closure (or, with a `forces` section, wrench feasibility) at each
+/// pose of the x-y grid, and the boundaries of the total-orientation and maximal workspaces.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OrientationView {
     /// count / nphi per pose, as [`crate::orientation::OrientationMaps::fraction`].
     pub fraction: Vec<f32>,
-    /// `cdpr eval`'s `global.orientation` (wrench closure only: the page does not sample the
-    /// force analysis over orientations).
+    /// `cdpr eval`'s `global.orientation.total` (or, for the wrench-feasible view,
+    /// `global.orientation.wrench_feasible.total`).
     pub total: f64,
     /// The maximal workspace ratio.
     pub maximal: f64,
@@ -66,8 +66,28 @@ pub struct RigidMaps {
     pub free: FreeCount,
     /// The usable workspace's boundary (wrench closure and interference-free), dashed.
     pub usable_segments: Segments,
-    /// With a `phi_range`.
+    /// With a `phi_range`: wrench closure.
     pub orientation: Option<OrientationView>,
+    /// With a `phi_range` and a `forces` section: wrench feasibility.
+    pub orientation_feasible: Option<OrientationView>,
+}
+
+impl OrientationView {
+    /// The view of one condition's counts per pose (`counts` of `nphi` samples on `g`) and
+    /// its global ratios.
+    fn of(counts: &[u32], nphi: usize, g: &Grid, ratios: crate::orientation::Ratios) -> Self {
+        let n = nphi as u32;
+        let total: Vec<u8> = counts.iter().map(|&c| (n > 0 && c == n) as u8).collect();
+        let maximal: Vec<u8> = counts.iter().map(|&c| (c > 0) as u8).collect();
+        let nf = nphi.max(1) as f64;
+        OrientationView {
+            fraction: counts.iter().map(|&c| (c as f64 / nf) as f32).collect(),
+            total: ratios.total,
+            maximal: ratios.maximal,
+            total_segments: wcw_boundary(&total, g),
+            maximal_segments: wcw_boundary(&maximal, g),
+        }
+    }
 }
 
 impl RigidMaps {
@@ -81,28 +101,25 @@ impl RigidMaps {
             (out.interference_free, out.free) = interference_map(&f, g);
             out.usable_segments = usable_boundary(&maps.wrench_closure, &out.interference_free, g);
         }
-        out.orientation = robot.design().workspace.phi_samples().map(|phis| {
-            let mut closure = vec![0u32; g.poses()];
+        if let Some(phis) = robot.design().workspace.phi_samples() {
+            let n = g.poses();
+            let forces = robot.forces().is_some();
+            let (mut closure, mut feasible) =
+                (vec![0u32; n], vec![0u32; if forces { n } else { 0 }]);
             let rows = OrientationRows {
                 closure: &mut closure,
-                feasible: None,
+                feasible: forces.then_some(&mut feasible[..]),
             };
             let counts = orientation_rows(robot, g, &phis, 0..g.ny, rows);
-            let om = OrientationMaps {
-                grid: *g,
-                phis,
-                closure,
-                feasible: Vec::new(),
-            };
             let global = counts.global();
-            OrientationView {
-                fraction: om.fraction(),
+            let closure_ratios = crate::orientation::Ratios {
                 total: global.total,
                 maximal: global.maximal,
-                total_segments: wcw_boundary(&om.total(), g),
-                maximal_segments: wcw_boundary(&om.maximal(), g),
-            }
-        });
+            };
+            out.orientation = Some(OrientationView::of(&closure, phis.len(), g, closure_ratios));
+            out.orientation_feasible =
+                (global.wrench_feasible).map(|r| OrientationView::of(&feasible, phis.len(), g, r));
+        }
         out
     }
 
@@ -115,6 +132,11 @@ impl RigidMaps {
     pub fn orientation_on(&self, grid: &Grid) -> Option<&OrientationView> {
         (self.orientation.as_ref()).filter(|o| o.fraction.len() == grid.poses())
     }
+
+    /// The wrench-feasible orientation view, when it covers `grid`.
+    pub fn orientation_feasible_on(&self, grid: &Grid) -> Option<&OrientationView> {
+        (self.orientation_feasible.as_ref()).filter(|o| o.fraction.len() == grid.poses())
+    }
 }
 
 /// The table's issue-10 cells ("—" where a design has none).
@@ -122,6 +144,9 @@ pub(super) fn table_cells(v: &mut GlobalView, r: &RigidMaps, grid: &Grid) {
     let o = r.orientation_on(grid);
     v.orientation_total = fmt4(o.map(|o| o.total));
     v.orientation_maximal = fmt4(o.map(|o| o.maximal));
+    let f = r.orientation_feasible_on(grid);
+    v.orientation_wfw_total = fmt4(f.map(|o| o.total));
+    v.orientation_wfw_maximal = fmt4(f.map(|o| o.maximal));
     v.interference_free = fmt4(r.has_interference(grid).then(|| r.free.ratio()));
 }
 
@@ -138,6 +163,12 @@ pub(super) fn table_ratios(v: &mut GlobalView, a: &super::Slot, b: &super::Slot)
     );
     v.orientation_total = fmt4(ratio(oa.map(|o| o.total), ob.map(|o| o.total)));
     v.orientation_maximal = fmt4(ratio(oa.map(|o| o.maximal), ob.map(|o| o.maximal)));
+    let (fa, fb) = (
+        ra.orientation_feasible_on(&a.maps.grid),
+        rb.orientation_feasible_on(&b.maps.grid),
+    );
+    v.orientation_wfw_total = fmt4(ratio(fa.map(|o| o.total), fb.map(|o| o.total)));
+    v.orientation_wfw_maximal = fmt4(ratio(fa.map(|o| o.maximal), fb.map(|o| o.maximal)));
     let free = |s: &super::Slot| {
         s.rigid
             .has_interference(&s.maps.grid)
@@ -162,32 +193,43 @@ pub(super) fn hover_more(out: &mut String, slot: &super::Slot, x: f64, y: f64) {
     if let Some(o) = slot.rigid.orientation_on(g) {
         out.push_str(&format!(" · orientation fraction {:.3}", o.fraction[p]));
     }
+    if let Some(o) = slot.rigid.orientation_feasible_on(g) {
+        out.push_str(&format!(" (wrench-feasible {:.3})", o.fraction[p]));
+    }
 }
 
 /// [`crate::report::csv`] of the slot's maps with an `interference_free` column (0/1) and,
-/// with a phi range, an `orientation_fraction` column, when they cover the grid.
+/// with a phi range, an `orientation_fraction` column (and, with forces too, an
+/// `orientation_fraction_wrench_feasible` column), when they cover the grid.
 pub(super) fn csv(slot: &super::Slot) -> String {
     let g = &slot.maps.grid;
     let base = crate::report::csv(&slot.maps);
-    let free = (slot.rigid.has_interference(g)).then_some(&slot.rigid.interference_free);
-    let orient = slot.rigid.orientation_on(g).map(|o| &o.fraction);
+    let r = &slot.rigid;
+    let free = (r.has_interference(g)).then_some(&r.interference_free);
+    let orient = r.orientation_on(g).map(|o| &o.fraction);
+    let feasible = r.orientation_feasible_on(g).map(|o| &o.fraction);
     if free.is_none() && orient.is_none() {
         return base;
     }
-    let mut out = String::with_capacity(base.len() + g.poses() * 12);
+    let mut out = String::with_capacity(base.len() + g.poses() * 20);
     for (k, line) in base.lines().enumerate() {
         out.push_str(line);
         if k == 0 {
-            out.push_str(match (free, orient) {
-                (Some(_), Some(_)) => ",interference_free,orientation_fraction",
-                (Some(_), None) => ",interference_free",
-                _ => ",orientation_fraction",
-            });
+            for (name, on) in [
+                ("interference_free", free.is_some()),
+                ("orientation_fraction", orient.is_some()),
+                ("orientation_fraction_wrench_feasible", feasible.is_some()),
+            ] {
+                if on {
+                    out.push(',');
+                    out.push_str(name);
+                }
+            }
         } else {
             if let Some(f) = free {
                 out.push_str(&format!(",{}", f[k - 1]));
             }
-            if let Some(o) = orient {
+            for o in [orient, feasible].into_iter().flatten() {
                 out.push_str(&format!(",{}", o[k - 1]));
             }
         }

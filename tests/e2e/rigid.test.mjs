@@ -298,6 +298,36 @@ test('rigid4x: the orientation-fraction and interference panels, their ratios as
   await close();
 });
 
+test('rigid8p-load with a range: the wrench-feasible orientation panel and its ratios as cdpr eval', async () => {
+  const { page, errors, close } = await open();
+  await preset(page, 'rigid8p-load');
+  assert.ok(!(await page.isVisible('#map-orientation_fraction_wrench_feasible')), 'shown without a range');
+  for (const [f, v] of [['#ws-phi-lo', '-20'], ['#ws-phi-hi', '20'], ['#ws-nphi', '5']]) {
+    await page.fill(f, v);
+    await page.press(f, 'Enter');
+  }
+  await settle(page);
+  for (const id of ['#map-orientation_fraction', '#map-orientation_fraction_wrench_feasible']) {
+    assert.ok(await page.isVisible(id), `${id} is not shown`);
+    const n = await colours(page, id);
+    log(`${id}: ${n} colours`);
+    assert.ok(n > 20, `${id} looks blank (${n} colours)`);
+  }
+  const cells = await page.evaluate(() => ['orientation_wfw_total', 'orientation_wfw_maximal'].map((k) => document.getElementById('g-' + k).textContent));
+  const design = await page.evaluate(() => window.cdprApp.designJson());
+  const cli = JSON.parse(execFileSync(CDPR_BIN, ['eval', '-'], { input: design, encoding: 'utf8' })).global;
+  log(`table ${cells.join(' ')}; cdpr eval orientation ${JSON.stringify(cli.orientation)}`);
+  assert.equal(cells[0], cli.orientation.wrench_feasible.total.toFixed(4));
+  assert.equal(cells[1], cli.orientation.wrench_feasible.maximal.toFixed(4));
+  assert.ok(cli.orientation.wrench_feasible.total < cli.orientation.wrench_feasible.maximal, 'no band between total and maximal');
+  await page.$eval('#map-orientation_fraction_wrench_feasible', (e) => e.scrollIntoView({ block: 'center' }));
+  const box = await (await page.$('#map-orientation_fraction_wrench_feasible')).boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  assert.match(await page.textContent('#hover'), /wrench-feasible [\d.]+/);
+  assert.deepEqual(errors, []);
+  await close();
+});
+
 test('screenshot of a rigid design with an orientation range (www/assets/screenshot-rigid.png)', async () => {
   const { page, close } = await open();
   await preset(page, 'rigid4x');
