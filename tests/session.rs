@@ -915,13 +915,14 @@ fn a_band_s_sums_travel_as_numbers_and_back() {
     assert!(Band::sums_from(&v).is_err());
 }
 
-/// The page's flow with workers: an edit leaves the maps pending, one job goes out at a time,
-/// newer edits wait (the latest only), and the maps that come back are the one-thread maps.
+/// The page's flow with workers: an edit leaves the maps pending, one job goes out at a time
+/// (a band for this thread, one per worker), newer edits wait (the latest only), and the maps
+/// that come back are the one-thread maps.
 #[test]
 fn with_workers_edits_wait_for_the_job_out_and_the_latest_wins() {
     let mut s = fig3a();
-    s.set_workers(2).unwrap();
-    assert_eq!(s.workers(), 2);
+    s.set_workers(1).unwrap();
+    assert_eq!(s.workers(), 1);
     assert!(s.take_job().is_none(), "nothing pending");
     let before = s.primary().maps.clone();
     s.set_field("cables[0].base[0]", "0.1").unwrap();
@@ -952,7 +953,11 @@ fn with_workers_edits_wait_for_the_job_out_and_the_latest_wins() {
     t.set_field("cables[0].base[0]", "0.14").unwrap();
     assert_eq!(s.primary().maps, t.primary().maps);
     assert_eq!(s.summary(1.0, 2.0).global, t.summary(1.0, 2.0).global);
-    assert!(s.summary(1.0, 2.0).status.contains("(maps by 2 workers)"));
+    assert!(
+        s.summary(1.0, 2.0)
+            .status
+            .contains("(maps by this thread and 1 worker)")
+    );
     assert!(
         t.summary(1.0, 2.0)
             .status
@@ -970,6 +975,45 @@ fn with_workers_edits_wait_for_the_job_out_and_the_latest_wins() {
     t.set_field("cables[0].base[0]", "0.22").unwrap();
     assert_eq!(s.primary().maps, t.primary().maps);
     assert_eq!(s.primary().global, t.primary().global);
+}
+
+/// This thread's band (`run_band`) and two workers' bands (`put_band`) make the one-thread
+/// maps; a band run for a job that is not out, or after the design changed, is dropped.
+#[test]
+fn this_thread_computes_the_first_band_while_the_workers_compute_theirs() {
+    let mut s = Session::new("rigid8p").unwrap();
+    s.set_workers(2).unwrap();
+    s.run_band(1, 0, 10); // no job out: nothing kept
+    s.set_field("cables[0].base[0]", "0.05").unwrap();
+    let job = s.take_job().unwrap();
+    assert_eq!(job.bands, vec![[0, 34], [34, 68], [68, 101]]);
+    assert!(
+        s.summary(0.0, 0.0)
+            .status
+            .contains("(maps by this thread and 2 workers)")
+    );
+    let r = Robot::new(&Design::from_json(&job.design).unwrap()).unwrap();
+    s.run_band(job.generation, 0, 34);
+    for &[a, e] in &job.bands[1..] {
+        s.put_band(job.generation, workers::evaluate_band(&r, a..e));
+    }
+    s.finish_bands(job.generation, 1.0).unwrap();
+    let mut t = Session::new("rigid8p").unwrap();
+    t.set_field("cables[0].base[0]", "0.05").unwrap();
+    assert_eq!(s.primary().maps, t.primary().maps);
+    assert_eq!(s.summary(0.0, 0.0).global, t.summary(0.0, 0.0).global);
+    // an edit between the job and this thread's band: the band is not computed for it
+    s.set_field("cables[0].base[0]", "0.07").unwrap();
+    let job = s.take_job().unwrap();
+    s.set_field("cables[0].base[0]", "0.09").unwrap();
+    s.run_band(job.generation, 0, 34);
+    for &[a, e] in &job.bands[1..] {
+        s.put_band(job.generation, workers::evaluate_band(&r, a..e));
+    }
+    assert!(
+        s.finish_bands(job.generation, 1.0).is_err(),
+        "two bands do not cover the grid"
+    );
 }
 
 // ------------------------------------------------------------ issue 10: the page's rigid maps

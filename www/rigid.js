@@ -1,5 +1,6 @@
 // The page's grid workers (www/workers.js) wired to the App: started once at boot, kicked after
-// every edit. ?workers=N (0 or 1: one thread) overrides navigator.hardwareConcurrency.
+// every edit. One thread per core: this page's and navigator.hardwareConcurrency - 1 workers;
+// ?workers=N (0: this thread alone) overrides the count of workers.
 
 import { GridPool } from "./workers.js";
 
@@ -8,11 +9,11 @@ let theApp = null;
 
 function wanted() {
   const q = new URLSearchParams(location.search).get("workers");
-  if (q !== null && /^\d+$/.test(q)) return Math.min(16, Number(q));
-  return Math.min(16, navigator.hardwareConcurrency || 1);
+  if (q !== null && /^\d+$/.test(q)) return Math.min(15, Number(q));
+  return Math.min(15, (navigator.hardwareConcurrency || 1) - 1);
 }
 
-/** Starts one worker per core for `app`; on failure the App keeps computing on this thread. */
+/** Starts a worker for each core but one for `app`; on failure the App keeps computing on this thread. */
 export async function startGridPool(app, module, { refresh, notice }) {
   theApp = app;
   pool = await GridPool.create(wanted(), module);

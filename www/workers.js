@@ -1,13 +1,15 @@
-// The page's grid pool: one module worker per core (navigator.hardwareConcurrency), each with
-// its own instance of the wasm module, computing a band of the grid's rows (www/grid-worker.js).
-// The App (src/session/workers.rs) says what to compute (takeJob) and assembles the bands; one
-// job is out at a time, and edits made meanwhile wait as one pending design (the latest), so a
-// drag never queues work. Without workers (or on one core) the App computes on this thread.
+// The page's grid pool: the page's own thread and one module worker per other core
+// (navigator.hardwareConcurrency - 1), each worker with its own instance of the wasm module,
+// computing bands of the grid's rows (www/grid-worker.js). The App (src/session/workers.rs)
+// says what to compute (takeJob: band 0 for this thread, one band per worker), computes band 0
+// itself (runBand) while the workers compute theirs, and assembles the bands; one job is out
+// at a time, and edits made meanwhile wait as one pending design (the latest), so a drag never
+// queues work. Without workers (or on one core) the App computes on this thread alone.
 
 export class GridPool {
   /** A pool of `n` workers sharing the compiled `module`; null if workers are not available. */
   static async create(n, module) {
-    if (typeof Worker === "undefined" || !(n >= 2)) return null;
+    if (typeof Worker === "undefined" || !(n >= 1)) return null;
     const workers = [];
     try {
       for (let k = 0; k < n; k++) workers.push(new Worker(new URL("grid-worker.js", document.baseURI), { type: "module" }));
@@ -42,9 +44,18 @@ export class GridPool {
     const job = app.takeJob();
     if (!job) return;
     this.app = app;
-    this.job = { generation: job.generation, left: job.bands.length, t0: performance.now() };
-    job.bands.forEach(([start, end], k) =>
+    const t0 = performance.now();
+    this.job = { generation: job.generation, left: job.bands.length - 1, t0 };
+    job.bands.slice(1).forEach(([start, end], k) =>
       this.workers[k].postMessage({ type: "band", generation: job.generation, design: job.design, start, end }));
+    // this thread's band, while the workers compute theirs
+    const [start, end] = job.bands[0];
+    try {
+      app.runBand(job.generation, start, end);
+    } catch (e) {
+      this.job = null;
+      this.onError(e);
+    }
   }
 
   receive(msg) {

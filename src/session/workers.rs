@@ -193,7 +193,7 @@ pub fn assemble(grid: Grid, mut bands: Vec<Band>) -> Result<(Maps, Accumulator)>
 /// The page's workers as a [`Session`] sees them: how many, and the job they are on.
 #[derive(Debug, Clone, Default)]
 pub struct Pool {
-    /// Workers computing the maps (0 or 1: one thread, the session computes them itself).
+    /// Workers computing the maps besides this thread (0: this thread alone, at once).
     workers: usize,
     /// The generation and grid of the design the workers are computing.
     in_flight: Option<(u64, Grid)>,
@@ -205,33 +205,36 @@ impl Pool {
     /// The status line's words for who computed the maps.
     pub fn label(&self) -> String {
         match self.workers {
-            0 | 1 => "maps on one thread".into(),
-            n => format!("maps by {n} workers"),
+            0 => "maps on one thread".into(),
+            1 => "maps by this thread and 1 worker".into(),
+            n => format!("maps by this thread and {n} workers"),
         }
     }
 }
 
-/// A design whose maps the workers are to compute: the design file, and a band of rows for
-/// each worker.
+/// A design whose maps are to be computed: the design file, and a band of rows for this
+/// thread ([`Session::run_band`]) then one for each worker.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Job {
     /// Identifies the job (the slot's generation).
     pub generation: u64,
     /// The design file.
     pub design: String,
-    /// `[start, end)` of rows, one band per worker.
+    /// `[start, end)` of rows: this thread's band, then one band per worker.
     pub bands: Vec<[usize; 2]>,
 }
 
 impl Session {
-    /// Spreads the edited design's maps over `n` workers from now on (a front end computes
-    /// them: [`Session::take_job`], [`Session::finish_job`]); 0 or 1 computes them here, at once.
+    /// Spreads the edited design's maps over this thread and `n` workers from now on (a front
+    /// end hands out the bands: [`Session::take_job`], [`Session::run_band`],
+    /// [`Session::finish_job`]); 0 computes them here, at once.
     pub fn set_workers(&mut self, n: usize) -> Result<()> {
-        self.pool.workers = n.min(MAX_WORKERS);
-        self.primary.deferred = n > 1;
+        let n = n.min(MAX_WORKERS - 1);
+        self.pool.workers = n;
+        self.primary.deferred = n > 0;
         self.pool.in_flight = None;
         self.pool.back.clear();
-        if n <= 1 && self.primary.pending.is_some() {
+        if n == 0 && self.primary.pending.is_some() {
             let (d, g) = (self.primary.design.clone(), self.generation());
             self.primary.deferred = false;
             self.primary.set_design(d, g, self.clock)?;
@@ -240,7 +243,7 @@ impl Session {
         Ok(())
     }
 
-    /// Workers computing the maps (0 or 1: one thread).
+    /// Workers computing the maps besides this thread (0: this thread alone).
     pub fn workers(&self) -> usize {
         self.pool.workers
     }
@@ -254,7 +257,7 @@ impl Session {
         }
         let g = Grid::of(&self.primary.robot);
         self.pool.in_flight = Some((generation, g));
-        let bands = split(g.ny, self.pool.workers).into_iter();
+        let bands = split(g.ny, self.pool.workers + 1).into_iter();
         Some(Job {
             generation,
             design: self.primary.design.to_json(),
@@ -271,6 +274,18 @@ impl Session {
     /// job is dropped).
     pub fn put_band(&mut self, generation: u64, band: Band) {
         if self.pool.in_flight.map(|j| j.0) == Some(generation) {
+            self.pool.back.push(band);
+        }
+    }
+
+    /// Computes rows `start..end` of job `generation` on this thread (its first band, while
+    /// the workers compute theirs) and keeps them as [`Session::put_band`] does; nothing for
+    /// a job that is not out, or whose design has changed since.
+    pub fn run_band(&mut self, generation: u64, start: usize, end: usize) {
+        if self.pool.in_flight.map(|j| j.0) == Some(generation)
+            && self.primary.pending == Some(generation)
+        {
+            let band = evaluate_band(&self.primary.robot, start..end);
             self.pool.back.push(band);
         }
     }

@@ -64,7 +64,7 @@ fn array(o: &JsValue, key: &str) -> Result<JsValue, JsValue> {
 
 #[wasm_bindgen]
 impl App {
-    /// Computes the maps on `n` workers from now on (0 or 1: on this thread).
+    /// Computes the maps on this thread and `n` workers from now on (0: this thread alone).
     #[wasm_bindgen(js_name = setWorkers)]
     pub fn set_workers(&mut self, n: usize) -> Result<(), JsValue> {
         let r = self.s.set_workers(n);
@@ -107,6 +107,11 @@ impl App {
         };
         self.s.put_band(u64::from(generation), b);
         Ok(())
+    }
+    /// Computes rows `start..end` of job `generation` on this thread (its first band).
+    #[wasm_bindgen(js_name = runBand)]
+    pub fn run_band(&mut self, generation: u32, start: usize, end: usize) {
+        self.s.run_band(u64::from(generation), start, end);
     }
     /// Shows job `generation`'s maps, `ms` after it went out, and draws them.
     #[wasm_bindgen(js_name = finishJob)]

@@ -101,9 +101,9 @@ async function drag(page, dx, steps) {
   return frames;
 }
 
-const STATUS = /in ([\d.]+) ms, drawn in ([\d.]+) ms \((maps by (\d+) workers|maps on one thread)\)/;
+const STATUS = /in ([\d.]+) ms, drawn in ([\d.]+) ms \((maps by this thread and (\d+) workers?|maps on one thread)\)/;
 
-test('the status line says how many workers computed the maps (one per core, or one thread)', async () => {
+test('the status line says how many workers computed the maps (one thread per core: the page\'s and a worker per other core)', async () => {
   const cores = await (async () => {
     const { page, close } = await open();
     const n = await page.evaluate(() => navigator.hardwareConcurrency);
@@ -111,11 +111,16 @@ test('the status line says how many workers computed the maps (one per core, or 
     log(`hardwareConcurrency ${n}; status: ${s}`);
     const m = STATUS.exec(s);
     assert.ok(m, `the status line lacks "in X ms, drawn in Y ms (...)": ${s}`);
-    if (n >= 2) assert.equal(Number(m[4]), n, 'not one worker per core');
+    if (n >= 2) assert.equal(Number(m[4]), n - 1, 'not one thread per core (the page\'s and n - 1 workers)');
     else assert.equal(m[3], 'maps on one thread');
     await close();
     return n;
   })();
+  const one = await open('?workers=1');
+  await preset(one.page, 'fig3b');
+  assert.match(await status(one.page), /\(maps by this thread and 1 worker\)/);
+  assert.deepEqual(one.errors, []);
+  await one.close();
   const { page, errors, close } = await open('?workers=0');
   await preset(page, 'fig3b');
   const s = await status(page);
@@ -128,7 +133,7 @@ test('the status line says how many workers computed the maps (one per core, or 
 
 test('maps computed by workers are the bits of one thread: the CSV export and the globals', async () => {
   const shown = {};
-  for (const q of ['?workers=0', '?workers=2', '?workers=3']) {
+  for (const q of ['?workers=0', '?workers=1', '?workers=3']) {
     const { page, errors, close } = await open(q);
     shown[q] = {};
     for (const id of ['fig3a', 'rigid8p', 'rigid4x']) {
@@ -145,7 +150,7 @@ test('maps computed by workers are the bits of one thread: the CSV export and th
   }
   for (const id of ['fig3a', 'rigid8p', 'rigid4x']) {
     const one = shown['?workers=0'][id];
-    for (const q of ['?workers=2', '?workers=3']) {
+    for (const q of ['?workers=1', '?workers=3']) {
       assert.equal(shown[q][id].design, one.design, `${id}: the drags differ, nothing to compare`);
       assert.ok(shown[q][id].csv === one.csv, `${id} ${q}: the CSV differs from one thread's`);
       assert.deepEqual(shown[q][id].g, one.g, `${id} ${q}: the printed globals differ`);
@@ -166,7 +171,7 @@ test('performance (printed, not asserted): drag frames at 256 and 512, point and
         await preset(page, id, n);
         const frames = await drag(page, 30, 30);
         const m = STATUS.exec(await status(page));
-        log(`PERF ${id} ${n}x${n} drag ${q || '(one worker per core)'}: recompute+redraw over ${frames.length} moves: ` +
+        log(`PERF ${id} ${n}x${n} drag ${q || '(one thread per core)'}: recompute+redraw over ${frames.length} moves: ` +
           `median ${median(frames).toFixed(1)} ms, p90 ${p90(frames).toFixed(1)} ms; last: compute ${m?.[1]} ms, draw ${m?.[2]} ms, ${m?.[3]}`);
       }
     }
