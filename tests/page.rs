@@ -21,6 +21,9 @@ use std::cell::RefCell;
 use std::rc::Rc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
+/// The panels after the paper's four (force, orientation, interference): none for fig3a.
+const OTHERS: usize = Panel::ALL.len() - 4;
+
 /// What was done to a canvas.
 #[derive(Debug, Default)]
 struct State {
@@ -130,7 +133,7 @@ struct Logs {
 fn page(id: &str) -> (Page<Fake>, Logs) {
     common::fonts();
     let row = || {
-        (0..8)
+        (0..Panel::ALL.len())
             .map(|_| log(10.0, Some(400.0), 2.0))
             .collect::<Vec<_>>()
     };
@@ -226,9 +229,10 @@ fn a_panel_draws_its_frame_and_refills_its_cells_only_when_due() {
     p.layout(None).unwrap();
     let row = &logs.rows[0];
     // the paper's four panels: frame and overlays, cells once; fig3a has no other panel
+    assert_eq!(row.len(), Panel::ALL.len());
     let drawn = [(2, 1); 4]
         .into_iter()
-        .chain([(0, 0); 4])
+        .chain([(0, 0); OTHERS])
         .collect::<Vec<_>>();
     assert_eq!(counts(row), drawn);
     // the cells shown are the panel's pixels, into the plot of its layout
@@ -251,21 +255,21 @@ fn a_panel_draws_its_frame_and_refills_its_cells_only_when_due() {
     let before = counts(row);
     let r = p.session.set_pose(g.x_at(3), g.y_at(4));
     p.done(r).unwrap();
-    let once = [(1, 0); 4].into_iter().chain([(0, 0); 4]);
+    let once = [(1, 0); 4].into_iter().chain([(0, 0); OTHERS]);
     assert_eq!(delta(&counts(row), &before), once.collect::<Vec<_>>());
     // new maps on the same bounds: the cells refilled, the frames kept
     let before = counts(row);
     let x = p.session.design().cables[0].base[0] + 0.05;
     let r = p.session.set_field("cables[0].base[0]", &format!("{x}"));
     p.done(r).unwrap();
-    let refill = [(1, 1); 4].into_iter().chain([(0, 0); 4]);
+    let refill = [(1, 1); 4].into_iter().chain([(0, 0); OTHERS]);
     assert_eq!(delta(&counts(row), &before), refill.collect::<Vec<_>>());
     // other bounds: the frames too
     let before = counts(row);
     let x1 = g.x[1] + 0.1;
     let r = p.session.set_field("workspace.x[1]", &format!("{x1}"));
     p.done(r).unwrap();
-    let all = [(2, 1); 4].into_iter().chain([(0, 0); 4]);
+    let all = [(2, 1); 4].into_iter().chain([(0, 0); OTHERS]);
     assert_eq!(delta(&counts(row), &before), all.collect::<Vec<_>>());
     // a partner twice as stiff: M's normalisation changes, so M's cells alone are refilled
     let mut d = p.session.design().clone();
@@ -282,7 +286,9 @@ fn a_panel_draws_its_frame_and_refills_its_cells_only_when_due() {
     let r = p.session.set_compare(true);
     p.done(r).unwrap();
     let m = (1, 1);
-    let norm = [(1, 0), (1, 0), m, (1, 0)].into_iter().chain([(0, 0); 4]);
+    let norm = [(1, 0), (1, 0), m, (1, 0)]
+        .into_iter()
+        .chain([(0, 0); OTHERS]);
     assert_eq!(delta(&counts(row), &before), norm.collect::<Vec<_>>());
     assert_eq!(
         counts(&logs.rows[1]),
@@ -361,7 +367,10 @@ fn each_redraw_is_timed_and_reported() {
     let f = || Fake(log(400.0, None, 1.0));
     let canvases = Canvases {
         robot: f(),
-        rows: [(0..8).map(|_| f()).collect(), (0..8).map(|_| f()).collect()],
+        rows: [
+            (0..Panel::ALL.len()).map(|_| f()).collect(),
+            (0..Panel::ALL.len()).map(|_| f()).collect(),
+        ],
         forces: None,
     };
     let s = Session::with_clock("fig3a", system_clock).unwrap();

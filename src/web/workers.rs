@@ -55,6 +55,11 @@ impl App {
         self.0.session.put_band(u64::from(generation), b);
         Ok(())
     }
+    /// Computes rows `start..end` of job `generation` on this thread (its first band).
+    #[wasm_bindgen(js_name = runBand)]
+    pub fn run_band(&mut self, generation: u32, start: usize, end: usize) {
+        self.0.session.run_band(u64::from(generation), start, end);
+    }
     /// Shows job `generation`'s maps, `ms` after it went out, and draws them.
     #[wasm_bindgen(js_name = finishJob)]
     pub fn finish_job(&mut self, generation: u32, ms: f64) -> Result<(), JsValue> {

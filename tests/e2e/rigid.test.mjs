@@ -76,24 +76,34 @@ function p90(xs) {
 
 /** Drags cable 1's base anchor right by `dx` CSS px in `steps` moves; the page's frame times. */
 async function drag(page, dx, steps) {
+  // an anchor off the viewport (the page scrolled to a field) would take no mouse event
+  await page.$eval('#robot', (e) => e.scrollIntoView({ block: 'center' }));
+  await settle(page);
   const box = await (await page.$('#robot')).boundingBox();
   const [ax, ay] = await page.evaluate(() => window.cdprApp.anchorPx(0));
+  const before = await page.evaluate(() => window.cdprApp.designJson());
   const frames = [];
+  let moved = 0;
   await page.mouse.move(box.x + ax, box.y + ay);
   await page.mouse.down();
   for (let k = 1; k <= steps; k++) {
+    const last = await page.evaluate(() => window.cdprApp.designJson());
     await page.mouse.move(box.x + ax + (dx * k) / steps, box.y + ay);
     await settle(page);
     frames.push(await page.evaluate(() => window.cdprLastFrameMs));
+    if ((await page.evaluate(() => window.cdprApp.designJson())) !== last) moved++;
   }
   await page.mouse.up();
   await settle(page);
+  assert.notEqual(await page.evaluate(() => window.cdprApp.designJson()), before, 'the drag moved no anchor');
+  // every timed move must have changed the design, or its frame time is an old one
+  assert.ok(moved >= steps - 1, `only ${moved} of ${steps} moves changed the design`);
   return frames;
 }
 
-const STATUS = /in ([\d.]+) ms, drawn in ([\d.]+) ms \((maps by (\d+) workers|maps on one thread)\)/;
+const STATUS = /in ([\d.]+) ms, drawn in ([\d.]+) ms \((maps by this thread and (\d+) workers?|maps on one thread)\)/;
 
-test('the status line says how many workers computed the maps (one per core, or one thread)', async () => {
+test('the status line says how many workers computed the maps (one thread per core: the page\'s and a worker per other core)', async () => {
   const cores = await (async () => {
     const { page, close } = await open();
     const n = await page.evaluate(() => navigator.hardwareConcurrency);
@@ -101,11 +111,16 @@ test('the status line says how many workers computed the maps (one per core, or 
     log(`hardwareConcurrency ${n}; status: ${s}`);
     const m = STATUS.exec(s);
     assert.ok(m, `the status line lacks "in X ms, drawn in Y ms (...)": ${s}`);
-    if (n >= 2) assert.equal(Number(m[4]), n, 'not one worker per core');
+    if (n >= 2) assert.equal(Number(m[4]), n - 1, 'not one thread per core (the page\'s and n - 1 workers)');
     else assert.equal(m[3], 'maps on one thread');
     await close();
     return n;
   })();
+  const one = await open('?workers=1');
+  await preset(one.page, 'fig3b');
+  assert.match(await status(one.page), /\(maps by this thread and 1 worker\)/);
+  assert.deepEqual(one.errors, []);
+  await one.close();
   const { page, errors, close } = await open('?workers=0');
   await preset(page, 'fig3b');
   const s = await status(page);
@@ -118,7 +133,7 @@ test('the status line says how many workers computed the maps (one per core, or 
 
 test('maps computed by workers are the bits of one thread: the CSV export and the globals', async () => {
   const shown = {};
-  for (const q of ['?workers=0', '?workers=2', '?workers=3']) {
+  for (const q of ['?workers=0', '?workers=1', '?workers=3']) {
     const { page, errors, close } = await open(q);
     shown[q] = {};
     for (const id of ['fig3a', 'rigid8p', 'rigid4x']) {
@@ -135,7 +150,7 @@ test('maps computed by workers are the bits of one thread: the CSV export and th
   }
   for (const id of ['fig3a', 'rigid8p', 'rigid4x']) {
     const one = shown['?workers=0'][id];
-    for (const q of ['?workers=2', '?workers=3']) {
+    for (const q of ['?workers=1', '?workers=3']) {
       assert.equal(shown[q][id].design, one.design, `${id}: the drags differ, nothing to compare`);
       assert.ok(shown[q][id].csv === one.csv, `${id} ${q}: the CSV differs from one thread's`);
       assert.deepEqual(shown[q][id].g, one.g, `${id} ${q}: the printed globals differ`);
@@ -156,7 +171,7 @@ test('performance (printed, not asserted): drag frames at 256 and 512, point and
         await preset(page, id, n);
         const frames = await drag(page, 30, 30);
         const m = STATUS.exec(await status(page));
-        log(`PERF ${id} ${n}x${n} drag ${q || '(one worker per core)'}: recompute+redraw over ${frames.length} moves: ` +
+        log(`PERF ${id} ${n}x${n} drag ${q || '(one thread per core)'}: recompute+redraw over ${frames.length} moves: ` +
           `median ${median(frames).toFixed(1)} ms, p90 ${p90(frames).toFixed(1)} ms; last: compute ${m?.[1]} ms, draw ${m?.[2]} ms, ${m?.[3]}`);
       }
     }
@@ -284,6 +299,36 @@ test('rigid4x: the orientation-fraction and interference panels, their ratios as
   // a point design: neither panel
   await preset(page, 'fig3a');
   assert.ok(!(await page.isVisible('#map-orientation_fraction')) && !(await page.isVisible('#map-interference_free')));
+  assert.deepEqual(errors, []);
+  await close();
+});
+
+test('rigid8p-load with a range: the wrench-feasible orientation panel and its ratios as cdpr eval', async () => {
+  const { page, errors, close } = await open();
+  await preset(page, 'rigid8p-load');
+  assert.ok(!(await page.isVisible('#map-orientation_fraction_wrench_feasible')), 'shown without a range');
+  for (const [f, v] of [['#ws-phi-lo', '-20'], ['#ws-phi-hi', '20'], ['#ws-nphi', '5']]) {
+    await page.fill(f, v);
+    await page.press(f, 'Enter');
+  }
+  await settle(page);
+  for (const id of ['#map-orientation_fraction', '#map-orientation_fraction_wrench_feasible']) {
+    assert.ok(await page.isVisible(id), `${id} is not shown`);
+    const n = await colours(page, id);
+    log(`${id}: ${n} colours`);
+    assert.ok(n > 20, `${id} looks blank (${n} colours)`);
+  }
+  const cells = await page.evaluate(() => ['orientation_wfw_total', 'orientation_wfw_maximal'].map((k) => document.getElementById('g-' + k).textContent));
+  const design = await page.evaluate(() => window.cdprApp.designJson());
+  const cli = JSON.parse(execFileSync(CDPR_BIN, ['eval', '-'], { input: design, encoding: 'utf8' })).global;
+  log(`table ${cells.join(' ')}; cdpr eval orientation ${JSON.stringify(cli.orientation)}`);
+  assert.equal(cells[0], cli.orientation.wrench_feasible.total.toFixed(4));
+  assert.equal(cells[1], cli.orientation.wrench_feasible.maximal.toFixed(4));
+  assert.ok(cli.orientation.wrench_feasible.total < cli.orientation.wrench_feasible.maximal, 'no band between total and maximal');
+  await page.$eval('#map-orientation_fraction_wrench_feasible', (e) => e.scrollIntoView({ block: 'center' }));
+  const box = await (await page.$('#map-orientation_fraction_wrench_feasible')).boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  assert.match(await page.textContent('#hover'), /wrench-feasible [\d.]+/);
   assert.deepEqual(errors, []);
   await close();
 });
