@@ -251,7 +251,7 @@ methods! {
 // Pointer input and layout: the `Page` method of the same name, in JS's types.
 methods! {
     /// Sizes every canvas to its box and redraws everything, no map taller than `max_map_h`.
-    [] fn layout(&mut self, max_map_h: Option<f64>) -> Result<(), JsValue> {
+    [js_name = layout] fn layout(&mut self, max_map_h: Option<f64>) -> Result<(), JsValue> {
         Ok(self.0.layout(max_map_h)?)
     }
     /// The pose under pixel (px, py) of a map canvas of row `row`, if inside its plot.
