@@ -381,23 +381,6 @@ fn f(v: Option<f64>) -> f32 {
     v.map_or(f32::NAN, |v| v as f32)
 }
 
-impl MapRows<'_> {
-    /// The views of row `k` (from the band's first row) of rows `nx` cells wide.
-    fn row(&mut self, k: usize, nx: usize) -> MapRows<'_> {
-        let at = k * nx..(k + 1) * nx;
-        MapRows {
-            dexterity: &mut self.dexterity[at.clone()],
-            stiffness_index: &mut self.stiffness_index[at.clone()],
-            stiffness_magnitude: &mut self.stiffness_magnitude[at.clone()],
-            wrench_closure: &mut self.wrench_closure[at.clone()],
-            forces: (self.forces.as_mut()).map(|f| ForceRows {
-                wrench_feasible: &mut f.wrench_feasible[at.clone()],
-                capacity_margin: &mut f.capacity_margin[at],
-            }),
-        }
-    }
-}
-
 /// Evaluates rows `rows` of the grid, writing into `out` (indexed from the band's first row)
 /// when given, and returns the band's sums: each row's, merged in row order ([`merged`]), so
 /// they are the same bits however the rows are split into bands (the page's workers). No
@@ -422,9 +405,7 @@ pub fn row_sums(
     rows: Range<usize>,
     out: Option<MapRows<'_>>,
 ) -> Vec<Accumulator> {
-    each_row(grid, rows, out, |r, o| {
-        evaluate_rows_lanes(robot, grid, r, o)
-    })
+    evaluate_rows_lanes(robot, grid, rows, out)
 }
 
 /// Rows' sums merged in order, from zero: the sums of those rows by [`evaluate_rows`].
@@ -434,18 +415,6 @@ pub fn merged(rows: &[Accumulator]) -> Accumulator {
         acc.merge(r);
     }
     acc
-}
-
-/// `band` on each row of `rows` alone, with its views of `out`.
-fn each_row(
-    grid: &Grid,
-    rows: Range<usize>,
-    mut out: Option<MapRows<'_>>,
-    mut band: impl FnMut(Range<usize>, Option<MapRows<'_>>) -> Accumulator,
-) -> Vec<Accumulator> {
-    let start = rows.start;
-    rows.map(|r| band(r..r + 1, out.as_mut().map(|o| o.row(r - start, grid.nx))))
-        .collect()
 }
 
 /// The per-pose path, for any platform ([`Robot::indices_with`]): the reference the lane
@@ -493,18 +462,18 @@ fn evaluate_rows_lanes(
     grid: &Grid,
     rows: Range<usize>,
     out: Option<MapRows<'_>>,
-) -> Accumulator {
+) -> Vec<Accumulator> {
     evaluate_rows_by(Kernel::best(), robot, grid, rows, out)
 }
 
-/// The lane kernel of the robot's platform in build `kernel`.
+/// The lane kernel of the robot's platform in build `kernel`: each row's sums, in order.
 fn evaluate_rows_by(
     kernel: Kernel,
     robot: &Robot,
     grid: &Grid,
     rows: Range<usize>,
     out: Option<MapRows<'_>>,
-) -> Accumulator {
+) -> Vec<Accumulator> {
     match robot.design().platform {
         Platform::Point => kernel.run(
             #[inline(always)]
@@ -590,7 +559,7 @@ pub fn point_kernel() -> Kernel {
     Kernel::best()
 }
 
-/// Per-lane sums of one set of poses, reduced into [`Sums`] at the end of a band.
+/// Per-lane sums of one set of poses, reduced into [`Sums`] at the end of a row.
 struct LaneSums {
     poses: Real,
     sum: [Real; 3],
@@ -638,17 +607,17 @@ fn store(dst: &mut [f32], src: Real, valid: usize) {
 }
 
 /// The row kernel: chunks of [`LANES`] poses along x, through `kernel` (the same arithmetic
-/// as the per-pose path, so the same bits).
+/// as the per-pose path, so the same bits); each row's sums, in order.
 #[inline(always)]
 fn evaluate_rows_impl<K: RowLanes>(
     kernel: &K,
     grid: &Grid,
     rows: Range<usize>,
     mut out: Option<MapRows<'_>>,
-) -> Accumulator {
+) -> Vec<Accumulator> {
     let mut lanes = kernel.scratch();
     let mut forces = ForceBand::new(kernel.robot(), grid);
-    let (mut all, mut wcw) = (LaneSums::new(), LaneSums::new());
+    let mut sums = Vec::with_capacity(rows.len());
     let nx = grid.nx;
     // x of every cell, padded to whole chunks with the last x (padding lanes are discarded)
     let chunks = nx.div_ceil(LANES);
@@ -656,6 +625,8 @@ fn evaluate_rows_impl<K: RowLanes>(
         .map(|c| Real::from_fn(|p| grid.x_at((c * LANES + p).min(nx - 1))))
         .collect();
     for (band_row, r) in rows.enumerate() {
+        // each row summed from zero alone: the same bits however rows are split into bands
+        let (mut all, mut wcw) = (LaneSums::new(), LaneSums::new());
         kernel.row(grid.y_at(r), &mut lanes);
         for (c, &x) in xs.iter().enumerate() {
             let res = kernel.chunk(x, &mut lanes);
@@ -680,14 +651,15 @@ fn evaluate_rows_impl<K: RowLanes>(
                 }
             }
         }
+        let mut acc = Accumulator::default();
+        all.reduce(&mut acc.grid);
+        wcw.reduce(&mut acc.wcw);
+        if let Some(fb) = forces.as_mut() {
+            fb.take_sums(&mut acc.forces);
+        }
+        sums.push(acc);
     }
-    let mut acc = Accumulator::default();
-    all.reduce(&mut acc.grid);
-    wcw.reduce(&mut acc.wcw);
-    if let Some(fb) = &forces {
-        fb.reduce(&mut acc.forces);
-    }
-    acc
+    sums
 }
 
 /// Maps and sums of the whole grid by one row-band kernel.
@@ -728,9 +700,7 @@ pub fn evaluate_with_kernel(
 ) -> Option<(Maps, Accumulator)> {
     kernel.available().then(|| {
         evaluate_by(robot, grid, |r, g, rows, out| {
-            merged(&each_row(g, rows, out, |rows, o| {
-                evaluate_rows_by(kernel, r, g, rows, o)
-            }))
+            merged(&evaluate_rows_by(kernel, r, g, rows, out))
         })
     })
 }

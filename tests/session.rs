@@ -1255,6 +1255,33 @@ fn compare_mode_gives_the_ratio_of_the_orientation_and_interference_ratios() {
     );
 }
 
+/// A band's sums are its rows' sums, each from zero: row r of `row_sums` over a band is the
+/// band of row r alone, to the bit, for each kind of kernel (point, rigid, with forces in
+/// lanes and per pose); `evaluate_rows` merges them in order.
+#[test]
+fn a_bands_sums_are_each_rows_alone_merged_in_order() {
+    for id in ["fig3a", "rigid8p", "payload3b", "rigid8p-load"] {
+        let mut d = presets::get(id).unwrap();
+        (d.workspace.nx, d.workspace.ny) = (21, 13);
+        let r = Robot::new(&d).unwrap();
+        let g = Grid::of(&r);
+        let rows = grid::row_sums(&r, &g, 2..11, None);
+        assert_eq!(rows.len(), 9, "{id}");
+        for (k, acc) in rows.iter().enumerate() {
+            let alone = grid::evaluate_rows(&r, &g, 2 + k..3 + k, None);
+            assert_eq!(*acc, alone, "{id}: row {}", 2 + k);
+            assert_eq!(acc.grid.poses, 21, "{id}");
+        }
+        assert_eq!(
+            grid::evaluate_rows(&r, &g, 2..11, None),
+            grid::merged(&rows)
+        );
+        if d.forces.is_some() {
+            assert!(rows.iter().all(|a| a.forces.poses == 21), "{id}");
+        }
+    }
+}
+
 /// The page's globals, printed and unprinted, are the same bits with 0, 1, 2 and 3 workers
 /// besides this thread (and with 16 on a grid of 3 rows, fewer rows than bands): an edit of each kind of design
 /// (point, rigid, with forces), its maps computed by the page's flow, compared with `==` on

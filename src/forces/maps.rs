@@ -313,4 +313,15 @@ impl<'a> ForceBand<'a> {
             ForceBand::Poses(_, f, _) => into.merge(&f.sums),
         }
     }
+
+    /// Adds the sums so far to `into` and starts them again from zero (a row's sums alone).
+    pub fn take_sums(&mut self, into: &mut ForceSums) {
+        self.reduce(into);
+        match self {
+            ForceBand::Lanes(_, f) => {
+                (f.poses, f.feasible, f.sum) = (Real::ZERO, Real::ZERO, Real::ZERO)
+            }
+            ForceBand::Poses(_, f, _) => f.sums = ForceSums::default(),
+        }
+    }
 }
