@@ -2,11 +2,14 @@
 //! global sums) of each preset on an n x n grid over its workspace, single-threaded, and
 //! prints poses per second: the best of `--repeat` runs, and the slowest for the spread.
 //! `--kernel portable|avx2|avx512` picks the build of the point-platform kernel (default:
-//! the widest this CPU runs).
+//! the widest this CPU runs). A rigid preset gets a second line: the interference-free map
+//! alone ([`crate::interference::interference_map`]), best of the same runs.
 
 use super::args::BenchArgs;
 use super::{Io, Outcome, printable, usage, write_json};
+use crate::design::Platform;
 use crate::grid::{self, Grid};
+use crate::interference::{Interference, interference_map};
 use crate::lanes::Kernel;
 use crate::presets;
 use crate::robot::Robot;
@@ -87,6 +90,22 @@ pub fn run(args: &BenchArgs, io: &mut Io<'_>) -> Outcome {
                 fig.worst_poses_per_second / 1e6,
                 best * 1e3,
                 checksum / runs as f64
+            )?;
+        }
+        if !json && p.design.platform == Platform::Rigid {
+            let f = Interference::new(&p.design)?;
+            let (mut best, mut free) = (f64::INFINITY, 0);
+            for _ in 0..runs {
+                let t = Instant::now();
+                free += interference_map(&f, &g).1.free;
+                best = best.min(t.elapsed().as_secs_f64());
+            }
+            writeln!(
+                io.stdout,
+                "{:<8} interference {n} x {n}: {:.2} ms per map  [{} free poses]",
+                fig.id,
+                best * 1e3,
+                free / runs
             )?;
         }
         figures.push(fig);
