@@ -61,7 +61,39 @@
 //! that can interfere are listed once at compile time, with the kind of endpoint they share.
 //! At a pose: one rotation per strand into the platform frame (where the b_j are constants),
 //! then O(k^2) pair tests of a few multiplications each, most rejected by the first two
-//! orientations, and O(k h) clipping steps for a hull of h edges.
+//! orientations, and O(k h) clipping steps for a hull of h edges. A map decides most poses a
+//! row at a time instead (next section): 512 x 512 of rigid8p or rigid4x in well under 1 ms,
+//! against about 10 ms pose by pose.
+//!
+//! # Maps
+//!
+//! [`interference_rows`] gives at every cell centre exactly the answer of
+//! [`Interference::free_at`], bit for bit, but decides most cells a row at a time. Along a
+//! row (y and phi fixed) the anchor in the platform frame is a' = a0 + x (-cos phi, sin phi),
+//! and e = b - a'; so w = a'_h - a'_g is constant, and every quantity whose sign the per-pose
+//! test takes is affine in x: a pair's four orientations, a fan's e_g x e_h, and for the
+//! platform crossing the depths fs_i of a' inside the hull's edges moved `tol` inwards and the
+//! clipping comparisons Q_ij = fs_j fe_i - fs_i fe_j (entry parameter t_i below exit
+//! parameter t_j exactly when Q_ij > 0; fe_i, the same depth of b_g, is a constant). For each
+//! such function the row filter finds the cells where it may lie within a threshold of 0 (one
+//! division, widened by a cell on each side); on the other cells its sign is known, and the
+//! test's answer follows from the signs. A cell where some pair touches or some cable crosses
+//! for certain is 0, one where every test is certainly free is 1, and every other cell goes
+//! through `free_at` itself. That leaves exact contacts (collinear cables, a cable along a
+//! hull edge, a tangency) to the per-pose test: there the answer is the rounding's, and the
+//! filter never guesses it.
+//!
+//! Thresholds, with X the largest absolute coordinate of the design and of the grid's bounds
+//! (so |a'| < 3 X, |e| < 4.5 X, and the per-pose lengths and depths stay below 10 X):
+//! orientations and cross products 8 TOUCH X^2, which is 3.5 TOUCH X^2 beyond the per-pose
+//! test's own band tol |e| < 4.5 TOUCH X^2; depths TOUCH X; clipping comparisons TOUCH X^2,
+//! and an entry edge needs fe_i > TOUCH X (so that t_i rounds below 1). Rounding errors are
+//! below 10^3 eps X^2 (eps = 2.2e-16) in the per-pose products and the filter's coefficients,
+//! below 10^2 eps X in depths, and the rounded t_i, t_j compare right once |Q_ij| exceeds
+//! 4 eps (7.5 X)^2. Every margin is four or more orders above the error it covers: a sign the
+//! filter takes as known is the one the per-pose test computes, beyond the test's own
+//! threshold. A grid with coordinates outside 1e-60..1e60 or cells narrower than 1e-6 X
+//! (where a band's end could land a cell off) goes pose by pose.
 
 use crate::design::{Design, Platform, limits};
 use crate::error::Result;
@@ -101,6 +133,8 @@ pub struct Interference {
     /// Edges of the platform outline, counter-clockwise; empty when it has no interior.
     hull: Vec<Edge>,
     k: usize,
+    /// The largest absolute coordinate of the design ([`Design::extent`]).
+    extent: f64,
     tol: f64,
     tol2: f64,
 }
@@ -386,6 +420,7 @@ impl Interference {
             first_edge,
             hull,
             k: design.cables.len(),
+            extent: design.extent(),
             tol,
             tol2,
         })
@@ -402,14 +437,19 @@ impl Interference {
         !self.hull.is_empty()
     }
 
-    /// The strands at the pose in the platform frame: a' = R(phi)^T (a_g - p), e = b_g - a'.
-    #[inline(always)]
-    fn place<const N: usize>(&self, x: f64, y: f64, phi: f64) -> Placed<N> {
-        let (s, c) = if self.rigid {
+    /// (sin phi, cos phi) of the platform's orientation; (0, 1) for a point platform.
+    fn rotation(&self, phi: f64) -> (f64, f64) {
+        if self.rigid {
             phi.sin_cos()
         } else {
             (0.0, 1.0)
-        };
+        }
+    }
+
+    /// The strands at the pose in the platform frame: a' = R(phi)^T (a_g - p), e = b_g - a',
+    /// with (s, c) = [`Self::rotation`].
+    #[inline(always)]
+    fn place<const N: usize>(&self, x: f64, y: f64, (s, c): (f64, f64)) -> Placed<N> {
         let mut p = Placed {
             a: [[0.0; 2]; N],
             e: [[0.0; 2]; N],
@@ -449,6 +489,12 @@ impl Interference {
         fan_overlap(p.e[g], p.l[g], p.e[h], p.l[h], self.tol2)
     }
 
+    /// How far `v` (platform frame) lies inside `edge` moved `tol` inwards (negative outside).
+    #[inline(always)]
+    fn inside(&self, edge: &Edge, v: [f64; 2]) -> f64 {
+        dot(edge.n, v) - edge.c - self.tol
+    }
+
     /// Whether strand `g`, from `s` to b_g (platform frame), goes deeper than `tol` into the
     /// outline: Cyrus-Beck clipping against the edges moved `tol` inwards, open interval.
     #[inline(always)]
@@ -460,8 +506,8 @@ impl Interference {
         let (mut t0, mut t1) = (0.0f64, 1.0f64);
         let first = self.first_edge[g];
         for edge in self.hull[first..].iter().chain(&self.hull[..first]) {
-            let fs = dot(edge.n, s) - edge.c - self.tol;
-            let fe = dot(edge.n, e) - edge.c - self.tol;
+            let fs = self.inside(edge, s);
+            let fe = self.inside(edge, e);
             if fs <= 0.0 && fe <= 0.0 {
                 return false;
             }
@@ -479,16 +525,17 @@ impl Interference {
 
     /// Everything at the pose (x, y, phi) into `out` (cleared first); no allocation.
     pub fn at(&self, x: f64, y: f64, phi: f64, out: &mut Report) {
+        let sc = self.rotation(phi);
         match self.anchor.len() {
-            0..=8 => self.at_n::<8>(x, y, phi, out),
-            9..=16 => self.at_n::<16>(x, y, phi, out),
-            _ => self.at_n::<{ limits::MAX_CABLES }>(x, y, phi, out),
+            0..=8 => self.at_n::<8>(x, y, sc, out),
+            9..=16 => self.at_n::<16>(x, y, sc, out),
+            _ => self.at_n::<{ limits::MAX_CABLES }>(x, y, sc, out),
         }
     }
 
-    fn at_n<const N: usize>(&self, x: f64, y: f64, phi: f64, out: &mut Report) {
+    fn at_n<const N: usize>(&self, x: f64, y: f64, sc: (f64, f64), out: &mut Report) {
         out.clear(self.k);
-        let p = self.place::<N>(x, y, phi);
+        let p = self.place::<N>(x, y, sc);
         let touching = (self.apart.iter().filter(|&&t| self.apart_touch(t, &p)))
             .chain(self.fans.iter().filter(|&&t| self.fan_touch(t, &p)));
         for &[g, h] in touching {
@@ -510,15 +557,20 @@ impl Interference {
     /// Whether the pose (x, y, phi) has neither an interfering pair nor a cable crossing the
     /// platform; stops at the first contact found.
     pub fn free_at(&self, x: f64, y: f64, phi: f64) -> bool {
+        self.free_rotated(x, y, self.rotation(phi))
+    }
+
+    /// [`Self::free_at`] with the rotation (s, c) = [`Self::rotation`] of phi given.
+    fn free_rotated(&self, x: f64, y: f64, sc: (f64, f64)) -> bool {
         match self.anchor.len() {
-            0..=8 => self.free_at_n::<8>(x, y, phi),
-            9..=16 => self.free_at_n::<16>(x, y, phi),
-            _ => self.free_at_n::<{ limits::MAX_CABLES }>(x, y, phi),
+            0..=8 => self.free_at_n::<8>(x, y, sc),
+            9..=16 => self.free_at_n::<16>(x, y, sc),
+            _ => self.free_at_n::<{ limits::MAX_CABLES }>(x, y, sc),
         }
     }
 
-    fn free_at_n<const N: usize>(&self, x: f64, y: f64, phi: f64) -> bool {
-        let p = self.place::<N>(x, y, phi);
+    fn free_at_n<const N: usize>(&self, x: f64, y: f64, sc: (f64, f64)) -> bool {
+        let p = self.place::<N>(x, y, sc);
         if self.fans.iter().any(|&t| self.fan_touch(t, &p))
             || self.apart.iter().any(|&t| self.apart_touch(t, &p))
         {
@@ -539,6 +591,353 @@ impl Interference {
         let mut r = Report::new();
         self.at(x, y, phi, &mut r);
         r.platform_crossing().collect()
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// The map a row at a time: see "Maps" in the module docs.
+
+/// Bit of a row's flags: some pair touches, or some cable crosses the platform, for certain.
+const CONTACT: u8 = 1;
+/// Bit of a row's flags: some test the filter cannot decide; the per-pose test decides.
+const UNSURE: u8 = 2;
+
+/// The affine function a + b x along a row.
+#[derive(Debug, Clone, Copy)]
+struct Affine {
+    a: f64,
+    b: f64,
+}
+
+impl Affine {
+    fn plus(self, o: Affine) -> Affine {
+        Affine {
+            a: self.a + o.a,
+            b: self.b + o.b,
+        }
+    }
+
+    fn minus(self, o: Affine) -> Affine {
+        Affine {
+            a: self.a - o.a,
+            b: self.b - o.b,
+        }
+    }
+}
+
+/// The cells [lo, hi) of a row where an affine function may lie within its threshold of 0;
+/// its sign (+1 or -1) on the cells before them (`left`) and after them (`right`).
+#[derive(Debug, Clone, Copy)]
+struct Band {
+    lo: usize,
+    hi: usize,
+    left: i8,
+    right: i8,
+}
+
+impl Band {
+    /// The function's sign on the cells [s0, s1), which lie either all in the band (0) or all
+    /// on one side of it (the stretches between [`cuts`]).
+    #[inline]
+    fn sign(&self, s0: usize, s1: usize) -> i8 {
+        if s1 <= self.lo {
+            self.left
+        } else if s0 >= self.hi {
+            self.right
+        } else {
+            0
+        }
+    }
+}
+
+/// The ends of `bands` strictly between `from` and `to`, with `from` and `to`, sorted and
+/// distinct, into `out`: on each stretch between two of them every band's sign is one.
+fn cuts(bands: &[Band], from: usize, to: usize, out: &mut Vec<usize>) {
+    out.clear();
+    out.extend([from, to]);
+    for b in bands {
+        out.extend([b.lo, b.hi].into_iter().filter(|&v| v > from && v < to));
+    }
+    out.sort_unstable();
+    out.dedup();
+}
+
+/// Sets `bit` in `flags[s0..s1]`.
+fn mark(flags: &mut [u8], s0: usize, s1: usize, bit: u8) {
+    for f in &mut flags[s0..s1] {
+        *f |= bit;
+    }
+}
+
+/// What the signs of a pair's four orientations d3, d4 (the ends of cable h against cable g's
+/// line), d1, d2 (the ends of g against h's line) say, as [`segments_touch`] decides: both
+/// ends of one cable on one side of the other's line, free; each cable across the other's
+/// line, a proper crossing; an unknown sign (0) otherwise.
+fn apart_verdict([s3, s4, s1, s2]: [i8; 4]) -> u8 {
+    let same = |a: i8, b: i8| a != 0 && a == b;
+    if same(s3, s4) || same(s1, s2) {
+        0
+    } else if s1 != 0 && s2 != 0 && s3 != 0 && s4 != 0 {
+        CONTACT
+    } else {
+        UNSURE
+    }
+}
+
+/// Reused storage of [`Sweep::row`].
+#[derive(Default)]
+struct Scratch {
+    flags: Vec<u8>,
+    /// Per strand: the placed anchor at x = 0 of the row (platform frame).
+    a0: Vec<[f64; 2]>,
+    bands: Vec<Band>,
+    cuts: Vec<usize>,
+    signs: Vec<i8>,
+    clip_bands: Vec<Band>,
+    clip_cuts: Vec<usize>,
+}
+
+/// A grid's interference-free map, a row at a time (see "Maps" in the module docs).
+struct Sweep<'a> {
+    f: &'a Interference,
+    /// (sin phi, cos phi), as [`Interference::rotation`] gives it.
+    sc: (f64, f64),
+    /// x of the grid's left edge, cells per metre along x, cells in a row.
+    x0: f64,
+    per_x: f64,
+    nx: usize,
+    /// Thresholds of the filter: orientations and cross products (m^2), distances to hull
+    /// edges (m), clipping comparisons (m^2).
+    t_cross: f64,
+    t_len: f64,
+    t_clip: f64,
+    /// Per strand g and hull edge i (at g * hull + i): how far b_g lies inside the edge
+    /// moved `tol` inwards, as [`Interference::enters`] computes it.
+    fe: Vec<f64>,
+}
+
+impl<'a> Sweep<'a> {
+    /// The sweep of `grid`, or None where the filter's error bounds do not hold (coordinates
+    /// beyond 1e-60..1e60 m, cells narrower than 1e-6 of the largest coordinate).
+    fn new(f: &'a Interference, grid: &Grid) -> Option<Sweep<'a>> {
+        let [x0, x1] = grid.x;
+        let ends = [x0, x1, grid.y[0], grid.y[1]];
+        let xe = ends.iter().fold(f.extent, |m, v| m.max(v.abs()));
+        let width = x1 - x0;
+        let usable = grid.nx > 0
+            && (1e-60..1e60).contains(&xe)
+            && width >= 1e-6 * xe * grid.nx as f64
+            && ends.iter().all(|v| v.is_finite());
+        if !usable {
+            return None;
+        }
+        let fe = f
+            .plat
+            .iter()
+            .flat_map(|&b| f.hull.iter().map(move |edge| f.inside(edge, b)))
+            .collect();
+        Some(Sweep {
+            f,
+            sc: f.rotation(grid.phi),
+            x0,
+            per_x: grid.nx as f64 / width,
+            nx: grid.nx,
+            t_cross: 8.0 * TOUCH * xe * xe,
+            t_len: TOUCH * xe,
+            t_clip: TOUCH * xe * xe,
+            fe,
+        })
+    }
+
+    /// The cell coordinate of x (cell i's centre at i), clamped to a little beyond the row.
+    fn cell(&self, x: f64) -> f64 {
+        ((x - self.x0) * self.per_x - 0.5).clamp(-4.0, self.nx as f64 + 4.0)
+    }
+
+    /// The cells where |f| <= t may hold, widened by a cell each side (the cell coordinates
+    /// of the band's ends are exact to far less than a cell).
+    fn band(&self, f: Affine, t: f64) -> Band {
+        let whole = Band {
+            lo: 0,
+            hi: self.nx,
+            left: 0,
+            right: 0,
+        };
+        if f.b == 0.0 {
+            let s = if f.a > 0.0 { 1 } else { -1 };
+            let none = Band {
+                lo: 0,
+                hi: 0,
+                left: s,
+                right: s,
+            };
+            return if f.a.abs() > t { none } else { whole };
+        }
+        let (p, q) = ((-t - f.a) / f.b, (t - f.a) / f.b);
+        let lo = self.cell(p.min(q)).floor() - 1.0;
+        let hi = self.cell(p.max(q)).ceil() + 2.0;
+        if lo.is_nan() || hi.is_nan() {
+            return whole;
+        }
+        let r = if f.b > 0.0 { 1 } else { -1 };
+        Band {
+            lo: (lo.max(0.0) as usize).min(self.nx),
+            hi: (hi.max(0.0) as usize).min(self.nx),
+            left: -r,
+            right: r,
+        }
+    }
+
+    /// Rows of the map: 0/1 per cell of the row at `y` (cell centres `xs`) into `out`; the
+    /// number of free cells.
+    fn row(&self, y: f64, xs: &[f64], out: &mut [u8], sc: &mut Scratch) -> usize {
+        let (s, c) = self.sc;
+        sc.a0.clear();
+        sc.a0.extend(self.f.anchor.iter().map(|a| {
+            let dy = a[1] - y;
+            [c * a[0] + s * dy, c * dy - s * a[0]]
+        }));
+        sc.flags.clear();
+        sc.flags.resize(self.nx, 0);
+        let crossings = if self.f.hull.is_empty() {
+            0
+        } else {
+            self.f.plat.len()
+        };
+        let everywhere = self.pairs(sc) || (0..crossings).any(|g| self.crossing(g, sc));
+        if everywhere {
+            out.fill(0);
+            return 0;
+        }
+        let mut free = 0;
+        for ((o, &flag), &x) in out.iter_mut().zip(&sc.flags).zip(xs) {
+            let ok = match flag {
+                0 => true,
+                UNSURE => self.f.free_rotated(x, y, self.sc),
+                _ => false,
+            };
+            *o = ok as u8;
+            free += ok as usize;
+        }
+        free
+    }
+
+    /// Cable g's direction e = b_g - a' at x = 0 of the row (platform frame).
+    fn e0(&self, g: usize, a0: &[[f64; 2]]) -> [f64; 2] {
+        sub(self.f.plat[g], a0[g])
+    }
+
+    /// Flags the row's cells by the pairs of strands; true when one pair touches on all of
+    /// them. Along the row a' = a0 + x (-c, s) and e = e0 + x u, u = (c, -s), so w = a'_h - a'_g
+    /// is constant and every orientation (and e_g x e_h) is affine in x.
+    fn pairs(&self, sc: &mut Scratch) -> bool {
+        let Scratch {
+            flags,
+            a0,
+            cuts: cut,
+            ..
+        } = sc;
+        let (s, c) = self.sc;
+        let u = [c, -s];
+        let cross_of = |g: usize, h: usize| {
+            let (eg, eh) = (self.e0(g, a0), self.e0(h, a0));
+            Affine {
+                a: cross(eg, eh),
+                b: cross(sub(eg, eh), u),
+            }
+        };
+        for &[g, h] in &self.f.fans {
+            // e_g x e_h beyond the threshold: no overlap; otherwise the per-pose test decides
+            let b = self.band(cross_of(g, h), self.t_cross);
+            mark(flags, b.lo, b.hi.max(b.lo), UNSURE);
+        }
+        for &[g, h] in &self.f.apart {
+            let (eg, eh) = (self.e0(g, a0), self.e0(h, a0));
+            let w = sub(a0[h], a0[g]);
+            let eg_x_eh = cross_of(g, h);
+            let d3 = Affine {
+                a: cross(eg, w),
+                b: cross(u, w),
+            };
+            let d1 = Affine {
+                a: cross(w, eh),
+                b: cross(w, u),
+            };
+            let bands =
+                [d3, d3.plus(eg_x_eh), d1, d1.minus(eg_x_eh)].map(|d| self.band(d, self.t_cross));
+            cuts(&bands, 0, self.nx, cut);
+            for k in 1..cut.len() {
+                let (s0, s1) = (cut[k - 1], cut[k]);
+                let verdict = apart_verdict(bands.map(|b| b.sign(s0, s1)));
+                if verdict == CONTACT && s0 == 0 && s1 == self.nx {
+                    return true;
+                }
+                mark(flags, s0, s1, verdict);
+            }
+        }
+        false
+    }
+
+    /// Flags the row's cells where strand g crosses the platform; true when it does on all of
+    /// them. With fs_i = how far a' lies inside edge i moved `tol` inwards (affine in x) and
+    /// fe_i the same for b_g (constant), [`Interference::enters`] says no when some edge has
+    /// fs_i <= 0 and fe_i <= 0; otherwise yes exactly when every entry parameter
+    /// t_i = fs_i / (fs_i - fe_i) (fs_i <= 0) is below every exit parameter t_j (fe_j <= 0),
+    /// that is when every Q_ij = fs_j fe_i - fs_i fe_j (affine in x) is positive.
+    fn crossing(&self, g: usize, sc: &mut Scratch) -> bool {
+        let h = self.f.hull.len();
+        let (s, c) = self.sc;
+        let (a0, fe) = (sc.a0[g], &self.fe[g * h..(g + 1) * h]);
+        let fs = |i: usize| Affine {
+            a: self.f.inside(&self.f.hull[i], a0),
+            b: dot(self.f.hull[i].n, [-c, s]),
+        };
+        sc.bands.clear();
+        sc.bands
+            .extend((0..h).map(|i| self.band(fs(i), self.t_len)));
+        cuts(&sc.bands, 0, self.nx, &mut sc.cuts);
+        for k in 1..sc.cuts.len() {
+            let (s0, s1) = (sc.cuts[k - 1], sc.cuts[k]);
+            sc.signs.clear();
+            sc.signs.extend(sc.bands.iter().map(|b| b.sign(s0, s1)));
+            let signs = &sc.signs;
+            if (0..h).any(|i| signs[i] < 0 && fe[i] <= 0.0) {
+                continue;
+            }
+            if signs.contains(&0) || (0..h).any(|i| signs[i] < 0 && fe[i] <= self.t_len) {
+                mark(&mut sc.flags, s0, s1, UNSURE);
+                continue;
+            }
+            sc.clip_bands.clear();
+            for i in (0..h).filter(|&i| signs[i] < 0) {
+                for j in (0..h).filter(|&j| signs[j] > 0 && fe[j] <= 0.0) {
+                    let (fi, fj) = (fs(i), fs(j));
+                    let q = Affine {
+                        a: fj.a * fe[i] - fi.a * fe[j],
+                        b: fj.b * fe[i] - fi.b * fe[j],
+                    };
+                    sc.clip_bands.push(self.band(q, self.t_clip));
+                }
+            }
+            cuts(&sc.clip_bands, s0, s1, &mut sc.clip_cuts);
+            for m in 1..sc.clip_cuts.len() {
+                let (u0, u1) = (sc.clip_cuts[m - 1], sc.clip_cuts[m]);
+                let q = sc.clip_bands.iter().map(|b| b.sign(u0, u1));
+                let (mut out, mut unsure) = (false, false);
+                for sign in q {
+                    out |= sign < 0;
+                    unsure |= sign == 0;
+                }
+                if out {
+                    continue;
+                }
+                if !unsure && u0 == 0 && u1 == self.nx {
+                    return true;
+                }
+                mark(&mut sc.flags, u0, u1, if unsure { UNSURE } else { CONTACT });
+            }
+        }
+        false
     }
 }
 
@@ -570,8 +969,9 @@ impl FreeCount {
 
 /// The interference-free map on rows `rows` of `grid`, at the grid's `phi`: 1 where the pose
 /// has neither an interfering pair nor a cable crossing the platform
-/// ([`Interference::free_at`]), 0 elsewhere, into `out` (row-major, x fastest, indexed from
-/// the band's first row, at least `rows.len() * grid.nx` entries). Bands are independent.
+/// ([`Interference::free_at`], the same answer at every cell: see "Maps" in the module docs),
+/// 0 elsewhere, into `out` (row-major, x fastest, indexed from the band's first row, at
+/// least `rows.len() * grid.nx` entries). Bands are independent.
 pub fn interference_rows(
     f: &Interference,
     grid: &Grid,
@@ -579,18 +979,31 @@ pub fn interference_rows(
     out: &mut [u8],
 ) -> FreeCount {
     let xs: Vec<f64> = (0..grid.nx).map(|i| grid.x_at(i)).collect();
+    let sweep = Sweep::new(f, grid);
+    let sc = f.rotation(grid.phi);
+    let mut scratch = Scratch::default();
     let mut count = FreeCount::default();
     for (band_row, r) in rows.enumerate() {
         let y = grid.y_at(r);
         let row = &mut out[band_row * grid.nx..(band_row + 1) * grid.nx];
-        for (o, &x) in row.iter_mut().zip(&xs) {
-            let free = f.free_at(x, y, grid.phi);
-            *o = free as u8;
-            count.free += free as usize;
-        }
+        count.free += match &sweep {
+            Some(s) => s.row(y, &xs, row, &mut scratch),
+            None => row_per_pose(f, y, &xs, sc, row),
+        };
         count.poses += grid.nx;
     }
     count
+}
+
+/// One row of the map by the per-pose test alone; the number of free cells.
+fn row_per_pose(f: &Interference, y: f64, xs: &[f64], sc: (f64, f64), row: &mut [u8]) -> usize {
+    let mut free = 0;
+    for (o, &x) in row.iter_mut().zip(xs) {
+        let ok = f.free_rotated(x, y, sc);
+        *o = ok as u8;
+        free += ok as usize;
+    }
+    free
 }
 
 /// The interference-free map of the whole grid and its counts, single-threaded.

@@ -9,8 +9,9 @@
 
 mod common;
 
-use cdpr::design::Design;
-use cdpr::interference::{Interference, Report};
+use cdpr::Grid;
+use cdpr::design::{Design, Platform};
+use cdpr::interference::{self, FreeCount, Interference, Report};
 use cdpr::presets;
 use common::Rng;
 use serde_json::json;
@@ -706,6 +707,343 @@ fn translating_relabelling_and_mirroring_change_nothing() {
         assert_eq!(report_of(&relabelled, x, y, phi), (want, want_c));
     }
     assert!(contacts > 100, "{contacts}");
+}
+
+// ---------------------------------------------------------------------------------------
+// the map (a row filter, see the module docs' "Maps") against the per-pose test
+//
+// No tolerance here: the map must equal free_at at every cell centre bit for bit, including
+// the poses the filter cannot decide (contacts and crossings exactly on a cell centre, which
+// the lattice designs below produce by the hundred: coordinates and cell centres are
+// multiples of 1/16, exact in binary, so collinear cables and cables along a hull edge are
+// exactly so).
+
+/// The map by the per-pose test, cell centre by cell centre.
+fn per_pose_map(f: &Interference, g: &Grid) -> Vec<u8> {
+    let mut map = Vec::with_capacity(g.poses());
+    for r in 0..g.ny {
+        for i in 0..g.nx {
+            map.push(f.free_at(g.x_at(i), g.y_at(r), g.phi) as u8);
+        }
+    }
+    map
+}
+
+/// Asserts that interference_map is the per-pose map with its counts; the free poses.
+fn same_map(f: &Interference, g: &Grid, what: &str) -> usize {
+    let (map, count) = interference::interference_map(f, g);
+    let want = per_pose_map(f, g);
+    if let Some(p) = (0..want.len()).find(|&p| map[p] != want[p]) {
+        let (i, r) = (p % g.nx, p / g.nx);
+        panic!(
+            "{what}, {g:?}: cell ({i}, {r}) at ({}, {}): map {} per pose {}",
+            g.x_at(i),
+            g.y_at(r),
+            map[p],
+            want[p]
+        );
+    }
+    let free = want.iter().filter(|&&v| v == 1).count();
+    assert_eq!(
+        count,
+        FreeCount {
+            poses: g.poses(),
+            free
+        },
+        "{what}"
+    );
+    free
+}
+
+/// The grid of `d`'s workspace with nx x ny cells at phi.
+fn grid_of(d: &Design, nx: usize, ny: usize, phi: f64) -> Grid {
+    let w = &d.workspace;
+    Grid {
+        x: w.x,
+        y: w.y,
+        nx,
+        ny,
+        phi,
+    }
+}
+
+/// A grid whose cell centres are the multiples of `step` from `from` to `to` (both included),
+/// along x and y.
+fn lattice_grid(from: f64, to: f64, step: f64, phi: f64) -> Grid {
+    let n = ((to - from) / step).round() as usize + 1;
+    let ends = [from - step / 2.0, to + step / 2.0];
+    Grid {
+        x: ends,
+        y: ends,
+        nx: n,
+        ny: n,
+        phi,
+    }
+}
+
+#[test]
+fn map_is_the_per_pose_test_on_every_preset() {
+    let mut mixed = 0;
+    for p in presets::all() {
+        let d = &p.design;
+        let f = compile(d);
+        let rigid = d.platform == Platform::Rigid;
+        // the page's size at the preset's phi; then other orientations (a point platform
+        // ignores phi), and a grid reaching beyond the frame, over the anchors
+        let n = if rigid { 512 } else { 128 };
+        same_map(&f, &grid_of(d, n, n, d.workspace.phi), p.id);
+        for phi in [0.3, -0.7, std::f64::consts::FRAC_PI_2, 2.5] {
+            let free = same_map(&f, &grid_of(d, 96, 80, phi), p.id);
+            let wide = Grid {
+                x: [-0.6, 1.6],
+                y: [-0.5, 1.7],
+                ..grid_of(d, 91, 77, phi)
+            };
+            let free_wide = same_map(&f, &wide, p.id);
+            mixed += (free > 0 && free < 96 * 80) as usize;
+            mixed += (free_wide > 0 && free_wide < wide.poses()) as usize;
+        }
+        // every cell centre on the 1/16 lattice, the anchors' own coordinates included
+        same_map(&f, &lattice_grid(-0.25, 1.25, 1.0 / 16.0, 0.0), p.id);
+    }
+    // rigid8p and rigid4x touch everywhere or nowhere on their workspace, but the other
+    // orientations and the wide grids give maps of both kinds
+    assert!(mixed >= 10, "{mixed}");
+}
+
+#[test]
+fn map_is_the_per_pose_test_on_random_designs() {
+    let mut rng = Rng(0x00c0_ffee_2026_1216);
+    let (mut mixed, mut all_free, mut point) = (0, 0, 0);
+    for case in 0..300 {
+        let r = random_design(&mut rng);
+        let f = compile(&r.design);
+        let phi = match case % 3 {
+            0 => 0.0,
+            _ => rng.range(-3.2, 3.2),
+        };
+        // a grid over part of the frame, or beyond it, from 1 to 40 cells a side
+        let (x0, y0) = (rng.range(-0.5, 0.6), rng.range(-0.5, 0.6));
+        let (w, h) = (rng.range(0.3, 1.5), rng.range(0.3, 1.5));
+        let g = Grid {
+            x: [x0, x0 + w],
+            y: [y0, y0 + h],
+            nx: 1 + rng.below(40),
+            ny: 1 + rng.below(40),
+            phi,
+        };
+        let free = same_map(
+            &f,
+            &g,
+            &format!("case {case}: {r:?}, layers {:?}", r.layers),
+        );
+        mixed += (free > 0 && free < g.poses()) as usize;
+        all_free += (free == g.poses()) as usize;
+        point += !r.rigid as usize;
+    }
+    // the rest of the maps are contact everywhere (random cables cross often)
+    println!("{mixed} mixed maps, {all_free} free everywhere, {point} point platforms");
+    assert!(mixed > 40 && all_free > 20 && point > 50);
+}
+
+/// Up to 8 cables with anchors on the 1/8 lattice of [0, 1]^2 and platform points on the 1/16
+/// lattice of [-3/16, 3/16]^2, reused now and then (fans, collapsed pairs, coincident
+/// anchors); one cable in four on layer 1.
+fn lattice_design(rng: &mut Rng) -> Random {
+    let k = 2 + rng.below(7);
+    let rigid = rng.next() < 0.75;
+    let on = |rng: &mut Rng, n: usize, step: f64, lo: f64| lo + step * rng.below(n) as f64;
+    let (mut anchors, mut plats) = (Vec::<[f64; 2]>::new(), Vec::<[f64; 2]>::new());
+    for _ in 0..k {
+        let a = match anchors.len() {
+            n if n > 0 && rng.next() < 0.25 => anchors[rng.below(n)],
+            _ => [on(rng, 9, 0.125, 0.0), on(rng, 9, 0.125, 0.0)],
+        };
+        let b = match plats.len() {
+            _ if !rigid => [0.0, 0.0],
+            n if n > 0 && rng.next() < 0.25 => plats[rng.below(n)],
+            _ => [on(rng, 7, 0.0625, -0.1875), on(rng, 7, 0.0625, -0.1875)],
+        };
+        anchors.push(a);
+        plats.push(b);
+    }
+    let layers: Vec<u32> = (0..k).map(|_| (rng.next() < 0.25) as u32).collect();
+    let cables = (0..k)
+        .map(|j| cable_json(rigid, anchors[j], plats[j], layers[j]))
+        .collect();
+    let platform = if rigid { "rigid" } else { "point" };
+    let design = design_json(platform, cables, [0.0, 1.0], [0.0, 1.0]);
+    Random {
+        design,
+        anchors,
+        plats,
+        layers,
+        rigid,
+    }
+}
+
+#[test]
+fn map_is_the_per_pose_test_where_contacts_fall_on_cell_centres() {
+    // cell centres on the 1/16 lattice, like every coordinate: collinear cables, platform
+    // points on other cables, cables along hull edges and anchors on the outline occur at
+    // cell centres exactly, where the filter must leave the pose to the per-pose test
+    let mut rng = Rng(0x1a77_1ce0_0000_0016);
+    let mut mixed = 0;
+    for case in 0..200 {
+        let r = lattice_design(&mut rng);
+        let f = compile(&r.design);
+        // phi = 0 (exact), a half turn (sin pi is 1.2e-16, not 0) or a quarter turn
+        let phi = [0.0, 0.0, std::f64::consts::PI, std::f64::consts::FRAC_PI_2][case % 4];
+        let g = lattice_grid(-0.25, 1.25, 1.0 / 16.0, phi);
+        let free = same_map(
+            &f,
+            &g,
+            &format!("case {case}: {r:?}, layers {:?}", r.layers),
+        );
+        mixed += (free > 0 && free < g.poses()) as usize;
+    }
+    assert!(mixed > 100, "{mixed}");
+}
+
+#[test]
+fn symmetric_square_crossing_boundary_on_cell_centres() {
+    // the square platform b = (+-1/8, +-1/8) held from the frame's corners, each cable to the
+    // vertex nearest its anchor. Cable 1, from (0, 1) to the top-left vertex
+    // (x - 1/8, y + 1/8), crosses the platform exactly when its anchor lies strictly right of
+    // the left edge and below the top edge: x < 1/8 and y > 7/8. On x = 1/8 or y = 7/8 it
+    // runs along an edge (no crossing). By symmetry the other corners are the same.
+    let e = 0.125;
+    let d = rigid(&[
+        ([0.0, 1.0], [-e, e]),
+        ([1.0, 1.0], [e, e]),
+        ([1.0, 0.0], [e, -e]),
+        ([0.0, 0.0], [-e, -e]),
+    ]);
+    let f = compile(&d);
+    let g = lattice_grid(0.0, 1.0, 1.0 / 16.0, 0.0);
+    assert_eq!(g.nx, 17);
+    same_map(&f, &g, "square");
+    let (map, _) = interference::interference_map(&f, &g);
+    for r in 0..g.ny {
+        for i in 0..g.nx {
+            let (x, y) = (g.x_at(i), g.y_at(r));
+            assert_eq!((x, y), (i as f64 / 16.0, r as f64 / 16.0));
+            let corner = |v: f64| v < e || v > 1.0 - e;
+            // at the four anchors themselves the cables have length 1/8 sqrt(2) and cross
+            // the platform from its centre outwards: the same rule
+            let want = !(corner(x) && corner(y));
+            assert_eq!(map[r * g.nx + i] == 1, want, "({x}, {y})");
+        }
+    }
+    // contacts along a whole row: cable 1 from (0, 0) to the platform's centre (x, y), cable
+    // 2 from (1, 0) to (x + 1/4, y), always right of cable 1 off the row y = 0 (free there).
+    // On y = 0 both lie on the x axis, on [x, 0] (or [0, x]) and [x + 1/4, 1] (or [1, x + 1/4]):
+    // they meet for x <= -1/4 and x >= 1, the ends included (a platform point on the other
+    // cable's anchor). No outline: two platform points.
+    let d = rigid(&[([0.0, 0.0], [0.0, 0.0]), ([1.0, 0.0], [0.25, 0.0])]);
+    let f = compile(&d);
+    let g = lattice_grid(-0.5, 1.25, 1.0 / 16.0, 0.0);
+    same_map(&f, &g, "collinear row");
+    let (map, _) = interference::interference_map(&f, &g);
+    for r in 0..g.ny {
+        let y = g.y_at(r);
+        for i in 0..g.nx {
+            let x = g.x_at(i);
+            let want = y != 0.0 || (x > -0.25 && x < 1.0);
+            assert_eq!(map[r * g.nx + i] == 1, want, "({x}, {y})");
+        }
+    }
+}
+
+#[test]
+fn map_is_the_per_pose_test_for_cables_tangent_to_the_outline() {
+    // the square platform (+-0.1, +-0.1) at the origin; cable 4 (on layer 1, so that it meets
+    // no other cable) leaves the top-right vertex b = (0.1, 0.1) leftwards on the line through
+    // (-0.1 + tol, 0.1 - tol), the top-left corner of the outline moved tol inwards: tangent
+    // to the region a crossing cable must enter, so its entry and exit parameters t_i, t_j
+    // are equal and the answer is the rounding's (about a third enter). The row filter cannot
+    // tell t_i < t_j there and must leave the pose to the per-pose test. Cables 1-3 leave
+    // their vertices outwards, off the diagonals (no two of them collinear at the origin).
+    let tol = 1e-9;
+    let v = [-0.1 + tol, 0.1 - tol];
+    let slope = (v[1] - 0.1) / (v[0] - 0.1);
+    let g = Grid {
+        x: [-1e-3, 1e-3],
+        y: [-1e-3, 1e-3],
+        nx: 1,
+        ny: 1,
+        phi: 0.0,
+    };
+    assert_eq!((g.x_at(0), g.y_at(0)), (0.0, 0.0));
+    let (mut enter, mut free) = (0, 0);
+    for k in 0..200 {
+        let ax = -1.0 + 0.004 * k as f64;
+        let mut d = rigid(&[
+            ([-1.0, 0.9], SQUARE[1]),
+            ([-0.9, -1.0], SQUARE[2]),
+            ([1.0, -0.8], SQUARE[3]),
+            ([ax, 0.1 + slope * (ax - 0.1)], SQUARE[0]),
+        ]);
+        d.cables[3].layer = 1;
+        let f = compile(&d);
+        assert_eq!(f.pairs(0.0, 0.0, 0.0), NO_PAIRS);
+        match same_map(&f, &g, &format!("anchor x {ax}")) {
+            0 => enter += 1,
+            _ => free += 1,
+        }
+    }
+    assert!(enter > 20 && free > 20, "{enter} enter, {free} free");
+}
+
+#[test]
+fn map_with_cells_too_fine_for_the_filter_is_the_per_pose_test() {
+    // cells 1e-12 m wide: below the filter's 1e-6 of the frame, the per-pose test runs alone
+    // (rigid4x at phi = 0 is free over its workspace, on one layer nowhere)
+    let f = compile(&presets::get("rigid4x").unwrap());
+    let d = presets::get("rigid4x").unwrap();
+    let mut g = grid_of(&d, 16, 16, 0.0);
+    g.x = [0.5, 0.5 + 16e-12];
+    assert_eq!(same_map(&f, &g, "fine"), 256);
+    let flat = {
+        let mut d = d.clone();
+        d.cables.iter_mut().for_each(|c| c.layer = 0);
+        compile(&d)
+    };
+    assert_eq!(same_map(&flat, &g, "fine, one layer"), 0);
+}
+
+#[test]
+fn bench_prints_the_interference_map_of_rigid_presets() {
+    // rigid4x is free over its whole workspace (both layers used), rigid8p nowhere (its crossed
+    // pairs share a layer); a point preset gets no interference line
+    for (id, free) in [("rigid4x", 256), ("rigid8p", 0)] {
+        let (code, out, err) = common::cdpr(
+            &["bench", "--n", "16", "--preset", id, "--repeat", "2"],
+            b"",
+        );
+        assert_eq!(code, 0, "{err}");
+        let line = out
+            .lines()
+            .find(|l| l.contains("interference"))
+            .expect("an interference line");
+        assert!(
+            line.starts_with(id) && line.contains(" interference 16 x 16: "),
+            "{line}"
+        );
+        assert!(
+            line.contains(" ms per map") && line.ends_with(&format!("[{free} free poses]")),
+            "{line}"
+        );
+    }
+    let (code, out, _) = common::cdpr(
+        &["bench", "--n", "16", "--preset", "fig4a", "--repeat", "1"],
+        b"",
+    );
+    assert_eq!(code, 0);
+    assert!(
+        out.contains("M poses/s") && !out.contains("interference"),
+        "{out}"
+    );
 }
 
 // ---------------------------------------------------------------------------------------
