@@ -76,7 +76,7 @@
 //! clipping comparisons Q_ij = fs_j fe_i - fs_i fe_j (entry parameter t_i below exit
 //! parameter t_j exactly when Q_ij > 0; fe_i, the same depth of b_g, is a constant). For each
 //! such function the row filter finds the cells where it may lie within a threshold of 0 (one
-//! division, widened by a cell on each side); on the other cells its sign is known, and the
+//! division, widened by 1/16 of a cell); on the other cells its sign is known, and the
 //! test's answer follows from the signs. A cell where some pair touches or some cable crosses
 //! for certain is 0, one where every test is certainly free is 1, and every other cell goes
 //! through `free_at` itself. That leaves exact contacts (collinear cables, a cable along a
@@ -93,7 +93,7 @@
 //! 4 eps (7.5 X)^2. Every margin is four or more orders above the error it covers: a sign the
 //! filter takes as known is the one the per-pose test computes, beyond the test's own
 //! threshold. A grid with coordinates outside 1e-60..1e60 or cells narrower than 1e-6 X
-//! (where a band's end could land a cell off) goes pose by pose.
+//! (where a band's end could be placed 1/16 of a cell off) goes pose by pose.
 
 use crate::design::{Design, Platform, limits};
 use crate::error::Result;
@@ -662,8 +662,11 @@ fn cuts(bands: &[Band], from: usize, to: usize, out: &mut Vec<usize>) {
     out.dedup();
 }
 
-/// Sets `bit` in `flags[s0..s1]`.
-fn mark(flags: &mut [u8], s0: usize, s1: usize, bit: u8) {
+/// Sets `bit` in `flags[s0..s1]`; keeps the stretch in `unsure` when the bit is [`UNSURE`].
+fn mark(flags: &mut [u8], unsure: &mut Vec<[usize; 2]>, s0: usize, s1: usize, bit: u8) {
+    if bit == UNSURE && s0 < s1 {
+        unsure.push([s0, s1]);
+    }
     for f in &mut flags[s0..s1] {
         *f |= bit;
     }
@@ -688,6 +691,8 @@ fn apart_verdict([s3, s4, s1, s2]: [i8; 4]) -> u8 {
 #[derive(Default)]
 struct Scratch {
     flags: Vec<u8>,
+    /// The stretches of cells marked [`UNSURE`] (they may overlap).
+    unsure: Vec<[usize; 2]>,
     /// Per strand: the placed anchor at x = 0 of the row (platform frame).
     a0: Vec<[f64; 2]>,
     bands: Vec<Band>,
@@ -702,8 +707,10 @@ struct Sweep<'a> {
     f: &'a Interference,
     /// (sin phi, cos phi), as [`Interference::rotation`] gives it.
     sc: (f64, f64),
-    /// x of the grid's left edge, cells per metre along x, cells in a row.
+    /// x of the grid's left edge, of the first and last cell centres, cells per metre along
+    /// x, cells in a row.
     x0: f64,
+    ends: [f64; 2],
     per_x: f64,
     nx: usize,
     /// Thresholds of the filter: orientations and cross products (m^2), distances to hull
@@ -740,6 +747,7 @@ impl<'a> Sweep<'a> {
             f,
             sc: f.rotation(grid.phi),
             x0,
+            ends: [grid.x_at(0), grid.x_at(grid.nx - 1)],
             per_x: grid.nx as f64 / width,
             nx: grid.nx,
             t_cross: 8.0 * TOUCH * xe * xe,
@@ -749,13 +757,28 @@ impl<'a> Sweep<'a> {
         })
     }
 
+    /// The sign of f on the whole row when |f| > t at both end cells with one sign (f is
+    /// affine: so on every cell between), else 0.
+    #[inline]
+    fn row_sign(&self, f: Affine, t: f64) -> i8 {
+        let (u, v) = (f.a + f.b * self.ends[0], f.a + f.b * self.ends[1]);
+        if u > t && v > t {
+            1
+        } else if u < -t && v < -t {
+            -1
+        } else {
+            0
+        }
+    }
+
     /// The cell coordinate of x (cell i's centre at i), clamped to a little beyond the row.
     fn cell(&self, x: f64) -> f64 {
         ((x - self.x0) * self.per_x - 0.5).clamp(-4.0, self.nx as f64 + 4.0)
     }
 
-    /// The cells where |f| <= t may hold, widened by a cell each side (the cell coordinates
-    /// of the band's ends are exact to far less than a cell).
+    /// The cells where |f| <= t may hold: those whose coordinate lies within 1/16 of a cell
+    /// of the band (a band's ends and the cell centres are placed to 1e-8 of a cell: relative
+    /// errors of a few eps on coordinates up to 10 X, cells of 1e-6 X or more).
     fn band(&self, f: Affine, t: f64) -> Band {
         let whole = Band {
             lo: 0,
@@ -774,8 +797,8 @@ impl<'a> Sweep<'a> {
             return if f.a.abs() > t { none } else { whole };
         }
         let (p, q) = ((-t - f.a) / f.b, (t - f.a) / f.b);
-        let lo = self.cell(p.min(q)).floor() - 1.0;
-        let hi = self.cell(p.max(q)).ceil() + 2.0;
+        let lo = (self.cell(p.min(q)) - 0.0625).ceil();
+        let hi = (self.cell(p.max(q)) + 0.0625).floor() + 1.0;
         if lo.is_nan() || hi.is_nan() {
             return whole;
         }
@@ -799,6 +822,7 @@ impl<'a> Sweep<'a> {
         }));
         sc.flags.clear();
         sc.flags.resize(self.nx, 0);
+        sc.unsure.clear();
         let crossings = if self.f.hull.is_empty() {
             0
         } else {
@@ -809,17 +833,16 @@ impl<'a> Sweep<'a> {
             out.fill(0);
             return 0;
         }
-        let mut free = 0;
-        for ((o, &flag), &x) in out.iter_mut().zip(&sc.flags).zip(xs) {
-            let ok = match flag {
-                0 => true,
-                UNSURE => self.f.free_rotated(x, y, self.sc),
-                _ => false,
-            };
-            *o = ok as u8;
-            free += ok as usize;
+        // no branch per cell; then the per-pose test where the filter could not decide
+        for (o, &flag) in out.iter_mut().zip(&sc.flags) {
+            *o = (flag == 0) as u8;
         }
-        free
+        for &[s0, s1] in &sc.unsure {
+            for i in (s0..s1).filter(|&i| sc.flags[i] == UNSURE) {
+                out[i] = self.f.free_rotated(xs[i], y, self.sc) as u8;
+            }
+        }
+        out.iter().map(|&o| o as usize).sum()
     }
 
     /// Cable g's direction e = b_g - a' at x = 0 of the row (platform frame).
@@ -833,6 +856,7 @@ impl<'a> Sweep<'a> {
     fn pairs(&self, sc: &mut Scratch) -> bool {
         let Scratch {
             flags,
+            unsure,
             a0,
             cuts: cut,
             ..
@@ -848,8 +872,12 @@ impl<'a> Sweep<'a> {
         };
         for &[g, h] in &self.f.fans {
             // e_g x e_h beyond the threshold: no overlap; otherwise the per-pose test decides
-            let b = self.band(cross_of(g, h), self.t_cross);
-            mark(flags, b.lo, b.hi.max(b.lo), UNSURE);
+            let eg_x_eh = cross_of(g, h);
+            if self.row_sign(eg_x_eh, self.t_cross) != 0 {
+                continue;
+            }
+            let b = self.band(eg_x_eh, self.t_cross);
+            mark(flags, unsure, b.lo, b.hi.max(b.lo), UNSURE);
         }
         for &[g, h] in &self.f.apart {
             let (eg, eh) = (self.e0(g, a0), self.e0(h, a0));
@@ -863,8 +891,14 @@ impl<'a> Sweep<'a> {
                 a: cross(w, eh),
                 b: cross(w, u),
             };
-            let bands =
-                [d3, d3.plus(eg_x_eh), d1, d1.minus(eg_x_eh)].map(|d| self.band(d, self.t_cross));
+            let d = [d3, d3.plus(eg_x_eh), d1, d1.minus(eg_x_eh)];
+            // one cable on one side of the other's line all along the row: free (the common case)
+            let whole = |k: usize| self.row_sign(d[k], self.t_cross);
+            let same = |k: usize| whole(k) != 0 && whole(k) == whole(k + 1);
+            if same(0) || same(2) {
+                continue;
+            }
+            let bands = d.map(|d| self.band(d, self.t_cross));
             cuts(&bands, 0, self.nx, cut);
             for k in 1..cut.len() {
                 let (s0, s1) = (cut[k - 1], cut[k]);
@@ -872,7 +906,7 @@ impl<'a> Sweep<'a> {
                 if verdict == CONTACT && s0 == 0 && s1 == self.nx {
                     return true;
                 }
-                mark(flags, s0, s1, verdict);
+                mark(flags, unsure, s0, s1, verdict);
             }
         }
         false
@@ -892,6 +926,11 @@ impl<'a> Sweep<'a> {
             a: self.f.inside(&self.f.hull[i], a0),
             b: dot(self.f.hull[i].n, [-c, s]),
         };
+        // outside an edge that b_g is not inside all along the row: no crossing (the common
+        // case: a cable leaving its vertex outwards)
+        if (0..h).any(|i| fe[i] <= 0.0 && self.row_sign(fs(i), self.t_len) < 0) {
+            return false;
+        }
         sc.bands.clear();
         sc.bands
             .extend((0..h).map(|i| self.band(fs(i), self.t_len)));
@@ -905,7 +944,7 @@ impl<'a> Sweep<'a> {
                 continue;
             }
             if signs.contains(&0) || (0..h).any(|i| signs[i] < 0 && fe[i] <= self.t_len) {
-                mark(&mut sc.flags, s0, s1, UNSURE);
+                mark(&mut sc.flags, &mut sc.unsure, s0, s1, UNSURE);
                 continue;
             }
             sc.clip_bands.clear();
@@ -934,7 +973,8 @@ impl<'a> Sweep<'a> {
                 if !unsure && u0 == 0 && u1 == self.nx {
                     return true;
                 }
-                mark(&mut sc.flags, u0, u1, if unsure { UNSURE } else { CONTACT });
+                let bit = if unsure { UNSURE } else { CONTACT };
+                mark(&mut sc.flags, &mut sc.unsure, u0, u1, bit);
             }
         }
         false

@@ -1109,5 +1109,37 @@ fn print_ns_per_pose() {
             d.cables.len(),
             100.0 * free as f64 / (15 * n * n) as f64
         );
+        // the map (row filter) on 512 x 512: the workspace at phi 0 and 0.4, and a grid
+        // beyond the frame (over the anchors), against free_at pose by pose
+        for (what, g) in [
+            ("phi 0", grid_of(&d, 512, 512, phi)),
+            ("phi 0.4", grid_of(&d, 512, 512, 0.4)),
+            (
+                "wide",
+                Grid {
+                    x: [-0.5, 1.5],
+                    y: [-0.5, 1.5],
+                    ..grid_of(&d, 512, 512, phi)
+                },
+            ),
+        ] {
+            let best = |run: &mut dyn FnMut() -> usize| {
+                let mut free = 0;
+                let t = (0..5)
+                    .map(|_| {
+                        let t = std::time::Instant::now();
+                        free = run();
+                        t.elapsed().as_secs_f64() * 1e3
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                (t, free)
+            };
+            let (map_ms, free) = best(&mut || interference::interference_map(&f, &g).1.free);
+            let (pose_ms, _) = best(&mut || per_pose_map(&f, &g).iter().map(|&v| v as usize).sum());
+            println!(
+                "  map 512 x 512 {what}: {map_ms:.2} ms, pose by pose {pose_ms:.2} ms, {:.1} % free",
+                100.0 * free as f64 / g.poses() as f64
+            );
+        }
     }
 }
