@@ -811,7 +811,7 @@ impl<'a> Sweep<'a> {
         }
     }
 
-    /// Rows of the map: 0/1 per cell of the row at `y` (cell centres `xs`) into `out`; the
+    /// One row of the map: 0/1 per cell of the row at `y` (cell centres `xs`) into `out`; the
     /// number of free cells.
     fn row(&self, y: f64, xs: &[f64], out: &mut [u8], sc: &mut Scratch) -> usize {
         let (s, c) = self.sc;
