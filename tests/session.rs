@@ -4,11 +4,13 @@
 //! whole session, and the hover, inspector and CSV texts against `Robot::analyse` and
 //! `grid::evaluate`.
 
+mod common;
 use cdpr::error::Error;
 use cdpr::grid::{self, AverageOver, Grid, MapKind};
 use cdpr::link::Embed;
 use cdpr::session::{ExploreRun, Problem, Redraw, Sample, Session, panel};
 use cdpr::{Design, Robot, presets};
+use common::Rng;
 
 fn fig3a() -> Session {
     Session::new("fig3a").expect("the preset opens")
@@ -1047,18 +1049,20 @@ fn this_thread_computes_the_first_band_while_the_workers_compute_theirs() {
     s.run_band(1, 0, 10); // no job out: nothing kept
     s.set_field("cables[0].base[0]", "0.05").unwrap();
     let job = s.take_job().unwrap();
-    assert_eq!(job.bands, vec![[0, 34], [34, 68], [68, 101]]);
-    assert!(
-        s.summary(0.0, 0.0)
-            .status
-            .contains("(maps by this thread and 2 workers)")
-    );
+    assert_eq!(job.bands, vec![[0, 34], [34, 67], [67, 101]]);
+    // the maps shown are still this thread's
+    assert!(s.summary(0.0, 0.0).status.contains("(maps on one thread)"));
     let r = Robot::new(&Design::from_json(&job.design).unwrap()).unwrap();
     s.run_band(job.generation, 0, 34);
     for &[a, e] in &job.bands[1..] {
         s.put_band(job.generation, workers::evaluate_band(&r, a..e));
     }
     s.finish_bands(job.generation, 1.0).unwrap();
+    assert!(
+        s.summary(0.0, 0.0)
+            .status
+            .contains("(maps by this thread and 2 workers)")
+    );
     let mut t = Session::new("rigid8p").unwrap();
     t.set_field("cables[0].base[0]", "0.05").unwrap();
     assert_eq!(s.primary().maps, t.primary().maps);
@@ -1330,4 +1334,125 @@ fn the_globals_are_the_same_bits_with_any_number_of_workers() {
         d.workspace.ny = 3;
         assert_eq!(page(&d, 16), page(&d, 0), "{id}: 16 workers on 3 rows");
     }
+}
+
+/// The rows follow the threads' speeds: bands in proportion to the weights, contiguous,
+/// ordered and covering the grid (checked against the shares computed by hand), one row at
+/// least each, equal bands for missing or bad weights; and a session that has timed a slow
+/// worker gives it fewer rows next time, with the maps still those of one thread.
+#[test]
+fn bands_follow_the_threads_speeds() {
+    use workers::split_weighted;
+    assert_eq!(split_weighted(101, &[1.0, 1.0]), vec![0..51, 51..101]);
+    assert_eq!(split_weighted(100, &[3.0, 1.0]), vec![0..75, 75..100]);
+    assert_eq!(
+        split_weighted(10, &[1.0, 2.0, 2.0]),
+        vec![0..2, 2..6, 6..10]
+    );
+    assert_eq!(
+        split_weighted(512, &[2.0, f64::NAN]),
+        split_weighted(512, &[2.0, 2.0])
+    );
+    assert_eq!(
+        split_weighted(9, &[0.0, -1.0, f64::INFINITY]),
+        vec![0..3, 3..6, 6..9]
+    );
+    assert_eq!(
+        split_weighted(3, &[1000.0, 1.0, 1.0]),
+        vec![0..1, 1..2, 2..3]
+    );
+    assert_eq!(split_weighted(2, &[1.0, 1.0, 1.0]), vec![0..1, 1..2]);
+    let mut rng = Rng(7);
+    for _ in 0..500 {
+        let ny = 1 + rng.below(700);
+        let n = 1 + rng.below(16);
+        let w: Vec<f64> = (0..n).map(|_| rng.range(0.1, 10.0)).collect();
+        let b = split_weighted(ny, &w);
+        assert_eq!(b.first().unwrap().start, 0);
+        assert_eq!(b.last().unwrap().end, ny);
+        assert!(
+            b.windows(2)
+                .all(|p| p[0].end == p[1].start && !p[0].is_empty())
+        );
+        assert_eq!(b.len(), n.min(ny));
+        if ny >= 20 * n {
+            let total: f64 = w.iter().sum();
+            for (k, band) in b.iter().enumerate() {
+                let want = ny as f64 * w[k] / total;
+                assert!(
+                    (band.len() as f64 - want).abs() <= 1.0 + 1e-9,
+                    "{ny} {w:?} {b:?}"
+                );
+            }
+        }
+    }
+    // a worker twice as slow gets a third of the rows
+    let mut s = fig3a();
+    s.set_workers(1).unwrap();
+    s.band_time(0, 50, 10.0);
+    s.band_time(1, 50, 20.0);
+    s.band_time(5, 50, 1.0); // no such thread: ignored
+    s.set_field("cables[0].base[0]", "0.1").unwrap();
+    let job = s.take_job().unwrap();
+    assert_eq!(job.bands, vec![[0, 67], [67, 101]]);
+    let r = Robot::new(&Design::from_json(&job.design).unwrap()).unwrap();
+    s.run_band(job.generation, 0, 67);
+    s.put_band(job.generation, workers::evaluate_band(&r, 67..101));
+    s.finish_bands(job.generation, 1.0).unwrap();
+    let mut t = fig3a();
+    t.set_field("cables[0].base[0]", "0.1").unwrap();
+    assert_eq!(s.primary().maps, t.primary().maps);
+    assert_eq!(s.primary().global, t.primary().global);
+}
+
+/// By default a design goes to the workers only when this thread would take 20 ms or more
+/// (WORKERS_FROM_MS, from the last timings): a quick one is computed at once and the status
+/// says so; a slow one goes out; `set_always_workers` sends every design; a job overtaken by
+/// a design computed here is dropped without touching the newer maps.
+#[test]
+fn quick_designs_stay_on_this_thread_unless_the_workers_are_asked_for_always() {
+    let mut s = fig3a(); // 101 x 101 = 10,201 poses
+    s.set_workers(1).unwrap();
+    // not timed yet: to the workers
+    s.set_field("cables[0].base[0]", "0.1").unwrap();
+    let job = s.take_job().expect("unknown speed: the workers");
+    // this thread did 10,100 poses in 1 ms: the whole grid takes about 1 ms
+    s.band_time(0, 100, 1.0);
+    s.set_field("cables[0].base[0]", "0.12").unwrap();
+    assert!(
+        s.primary().pending.is_none(),
+        "a 1 ms design waits for no worker"
+    );
+    let mut t = fig3a();
+    t.set_field("cables[0].base[0]", "0.12").unwrap();
+    assert_eq!(s.primary().maps, t.primary().maps);
+    assert!(s.summary(0.0, 0.0).status.contains("(maps on one thread)"));
+    // the job sent before comes back late: dropped, the newer maps stay
+    let r = Robot::new(&Design::from_json(&job.design).unwrap()).unwrap();
+    let bands: Vec<_> = job
+        .bands
+        .iter()
+        .map(|&[a, e]| workers::evaluate_band(&r, a..e))
+        .collect();
+    s.finish_job(job.generation, bands, 1.0).unwrap();
+    assert_eq!(s.primary().maps, t.primary().maps);
+    assert!(!s.job_pending());
+    // this thread turns slow (the running mean halves towards ~0 poses/ms at each timing):
+    // the grid's estimate passes 20 ms, so the next design goes to the workers
+    for _ in 0..12 {
+        s.band_time(0, 1, 1.0e6);
+    }
+    s.set_field("cables[0].base[0]", "0.14").unwrap();
+    assert!(
+        s.primary().pending.is_some(),
+        "a slow design goes to the workers"
+    );
+    assert!(s.take_job().is_some());
+    // always: even a quick one
+    let mut q = fig3a();
+    q.set_workers(1).unwrap();
+    q.set_always_workers(true);
+    q.band_time(0, 100, 0.001);
+    q.set_field("cables[0].base[0]", "0.1").unwrap();
+    assert!(q.take_job().is_some(), "always: the workers");
 }

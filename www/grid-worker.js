@@ -4,8 +4,9 @@
 //
 // Messages in:  {type: "init", module}                       (the compiled cdpr_bg.wasm)
 //               {type: "band", generation, design, start, end}
-// Messages out: {type: "ready"} | {type: "band", generation, start, end, band} (transferred)
+// Messages out: {type: "ready"} | {type: "band", generation, start, end, band, ms} (transferred)
 //               {type: "error", generation, message}
+// (`ms`: how long the band took here, by which the App shares out the next job's rows)
 
 import init, { GridWorker } from "./cdpr.js";
 
@@ -27,9 +28,11 @@ self.onmessage = async (ev) => {
       cached.worker?.free();
       cached = { design: msg.design, worker: new GridWorker(msg.design) };
     }
+    const t0 = performance.now();
     const band = cached.worker.band(msg.start, msg.end);
+    const ms = performance.now() - t0;
     const buffers = Object.values(band).map((a) => a.buffer);
-    self.postMessage({ type: "band", generation: msg.generation, start: msg.start, end: msg.end, band }, buffers);
+    self.postMessage({ type: "band", generation: msg.generation, start: msg.start, end: msg.end, band, ms }, buffers);
   } catch (e) {
     self.postMessage({ type: "error", generation: msg.generation, message: (e && e.message) || String(e) });
   }

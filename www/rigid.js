@@ -1,16 +1,22 @@
 // The page's grid workers (www/workers.js) wired to the App: started once at boot, kicked after
-// every edit. One thread per core: this page's and navigator.hardwareConcurrency - 1 workers;
-// ?workers=N (0: this thread alone) overrides the count of workers.
+// every edit. One thread per core: this page's and navigator.hardwareConcurrency - 1 workers,
+// for the designs slow enough to gain from them; ?workers=N (0: this thread alone) sets the
+// count of workers and sends every design to them.
 
 import { GridPool } from "./workers.js";
 
 let pool = null;
 let theApp = null;
 
-function wanted() {
+// ?workers=N: that many workers, for every design; by default one per core but this one,
+// used for the designs that would take this thread 20 ms or more (WORKERS_FROM_MS)
+function asked() {
   const q = new URLSearchParams(location.search).get("workers");
-  if (q !== null && /^\d+$/.test(q)) return Math.min(15, Number(q));
-  return Math.min(15, (navigator.hardwareConcurrency || 1) - 1);
+  return q !== null && /^\d+$/.test(q) ? Math.min(15, Number(q)) : null;
+}
+
+function wanted() {
+  return asked() ?? Math.min(15, (navigator.hardwareConcurrency || 1) - 1);
 }
 
 /** Starts a worker for each core but one for `app`; on failure the App keeps computing on this thread. */
@@ -18,6 +24,7 @@ export async function startGridPool(app, module, { refresh, notice }) {
   theApp = app;
   pool = await GridPool.create(wanted(), module);
   if (!pool) return;
+  app.setAlwaysWorkers(asked() !== null);
   app.setWorkers(pool.size);
   pool.onDone = (err) => {
     if (err) notice(err.message || String(err));

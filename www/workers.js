@@ -45,17 +45,22 @@ export class GridPool {
     if (!job) return;
     this.app = app;
     const t0 = performance.now();
-    this.job = { generation: job.generation, left: job.bands.length - 1, t0 };
+    this.job = { generation: job.generation, left: job.bands.length - 1, t0, starts: job.bands.map((b) => b[0]) };
     job.bands.slice(1).forEach(([start, end], k) =>
       this.workers[k].postMessage({ type: "band", generation: job.generation, design: job.design, start, end }));
-    // this thread's band, while the workers compute theirs
+    // this thread's band, while the workers compute theirs; each thread's time shares out
+    // the next job's rows
     const [start, end] = job.bands[0];
     try {
+      const t1 = performance.now();
       app.runBand(job.generation, start, end);
+      app.bandTime(0, end - start, performance.now() - t1);
     } catch (e) {
       this.job = null;
       this.onError(e);
+      return;
     }
+    if (this.job.left === 0) this.finish(); // a grid too small for the workers
   }
 
   receive(msg) {
@@ -67,7 +72,13 @@ export class GridPool {
       return;
     }
     this.app.putBand(job.generation, msg.start, msg.end, msg.band);
-    if (--job.left > 0) return;
+    this.app.bandTime(job.starts.indexOf(msg.start), msg.end - msg.start, msg.ms);
+    if (--job.left === 0) this.finish();
+  }
+
+  /** Shows the job's maps once every band is back, then sends out the next job. */
+  finish() {
+    const job = this.job;
     this.job = null;
     let err = null;
     try {

@@ -406,7 +406,9 @@ impl Session {
     fn set_primary(&mut self, d: Design) -> Result<()> {
         let old = self.primary.design.workspace.clone();
         let generation = self.generation();
+        self.route(d.workspace.nx * d.workspace.ny);
         self.primary.set_design(d, generation, self.clock)?;
+        self.routed();
         let ws = &self.primary.design.workspace;
         let (x, y) = self.pose;
         // keep the pose inside the new workspace

@@ -17,6 +17,14 @@ use std::ops::Range;
 /// The most threads the page spreads a grid over.
 pub const MAX_WORKERS: usize = 16;
 
+/// Below this many milliseconds of computing on this thread (as estimated from the last
+/// computations), a design's maps are computed here rather than spread over the workers,
+/// unless the workers are asked for always ([`Session::set_always_workers`]). Spreading has a
+/// fixed cost: a worker's band reaches this thread only after the browser has drawn the frame
+/// of the edit, and its arrays are copied in; on the 2-core machine of the README's figures
+/// that is 5 to 10 ms, so the workers were slower than one thread below about 20 ms.
+pub const WORKERS_FROM_MS: f64 = 20.0;
+
 /// Numbers a row takes in [`Band::sums`]: poses, three sums, three counts, for the grid then
 /// the WCW; then the force maps' poses, wrench-feasible poses and sum of margins.
 pub const SUMS_LEN: usize = 17;
@@ -32,6 +40,55 @@ pub fn split(ny: usize, n: usize) -> Vec<Range<usize>> {
             let len = q + usize::from(k < r);
             let band = start..start + len;
             start += len;
+            band
+        })
+        .filter(|b| !b.is_empty())
+        .collect()
+}
+
+/// Contiguous bands of rows covering `0..ny` in order, one per weight (a thread's speed, rows
+/// per ms), each as near its share of `ny` as whole rows allow and at least one row when
+/// there are enough; weights that are not positive and finite count as the mean of the
+/// others (all equal when none is). Empty bands are left out.
+pub fn split_weighted(ny: usize, weights: &[f64]) -> Vec<Range<usize>> {
+    let n = weights.len().clamp(1, MAX_WORKERS).min(ny.max(1));
+    let ok = |w: f64| w.is_finite() && w > 0.0;
+    let good: Vec<f64> = weights[..n.min(weights.len())]
+        .iter()
+        .copied()
+        .filter(|&w| ok(w))
+        .collect();
+    let mean = if good.is_empty() {
+        1.0
+    } else {
+        good.iter().sum::<f64>() / good.len() as f64
+    };
+    let w: Vec<f64> = (0..n)
+        .map(|k| weights.get(k).copied().filter(|&w| ok(w)).unwrap_or(mean))
+        .collect();
+    let total: f64 = w.iter().sum();
+    // cumulative shares rounded: contiguous, ordered, covering 0..ny exactly
+    let mut acc = 0.0;
+    let mut ends: Vec<usize> = w
+        .iter()
+        .map(|&x| {
+            acc += x;
+            ((acc / total) * ny as f64).round() as usize
+        })
+        .collect();
+    if let Some(last) = ends.last_mut() {
+        *last = ny;
+    }
+    // at least one row each, when there are enough rows
+    for k in 0..n {
+        let lo = if k == 0 { 0 } else { ends[k - 1] };
+        ends[k] = ends[k].max(lo + 1).min(ny - (n - 1 - k));
+    }
+    let mut start = 0;
+    ends.into_iter()
+        .map(|end| {
+            let band = start..end.max(start);
+            start = band.end;
             band
         })
         .filter(|b| !b.is_empty())
@@ -238,7 +295,7 @@ pub fn assemble(grid: Grid, mut bands: Vec<Band>) -> Result<(Maps, Accumulator)>
 }
 
 /// The page's workers as a [`Session`] sees them: how many, and the job they are on.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct Pool {
     /// Workers computing the maps besides this thread (0: this thread alone, at once).
     workers: usize,
@@ -246,12 +303,57 @@ pub struct Pool {
     in_flight: Option<(u64, Grid)>,
     /// The bands of that job back so far.
     back: Vec<Band>,
+    /// Each thread's speed, rows per ms (this thread first; [`Session::band_time`]), by
+    /// which the next job's rows are shared out; empty: equal bands.
+    rates: Vec<f64>,
+    /// Spread every design over the workers, however quick it is to compute here.
+    always: bool,
+    /// Poses per ms when this thread computes a whole design (NaN until measured).
+    local_rate: f64,
+    /// Workers that computed the maps shown (0: this thread alone).
+    by: usize,
+}
+
+impl Default for Pool {
+    fn default() -> Pool {
+        Pool {
+            workers: 0,
+            in_flight: None,
+            back: Vec::new(),
+            rates: Vec::new(),
+            always: false,
+            local_rate: f64::NAN,
+            by: 0,
+        }
+    }
+}
+
+impl Pool {
+    /// Whether a design of `poses` poses goes to the workers: there are some, and it would
+    /// take this thread [`WORKERS_FROM_MS`] or more (or that is not known yet, or always).
+    fn wants(&self, poses: usize) -> bool {
+        let ms = poses as f64 / self.local_rate;
+        self.workers > 0 && (self.always || ms.is_nan() || ms >= WORKERS_FROM_MS)
+    }
+
+    /// Records a whole design of `poses` computed here in `ms`.
+    fn timed_here(&mut self, poses: usize, ms: f64) {
+        if poses > 0 && ms.is_finite() && ms > 0.0 {
+            let rate = poses as f64 / ms;
+            let old = self.local_rate;
+            self.local_rate = if old.is_finite() {
+                0.5 * (old + rate)
+            } else {
+                rate
+            };
+        }
+    }
 }
 
 impl Pool {
     /// The status line's words for who computed the maps.
     pub fn label(&self) -> String {
-        match self.workers {
+        match self.by {
             0 => "maps on one thread".into(),
             1 => "maps by this thread and 1 worker".into(),
             n => format!("maps by this thread and {n} workers"),
@@ -278,9 +380,14 @@ impl Session {
     pub fn set_workers(&mut self, n: usize) -> Result<()> {
         let n = n.min(MAX_WORKERS - 1);
         self.pool.workers = n;
+        self.pool.rates.clear();
+        self.pool.local_rate = f64::NAN;
         self.primary.deferred = n > 0;
         self.pool.in_flight = None;
         self.pool.back.clear();
+        if n == 0 {
+            self.pool.by = 0;
+        }
         if n == 0 && self.primary.pending.is_some() {
             let (d, g) = (self.primary.design.clone(), self.generation());
             self.primary.deferred = false;
@@ -304,7 +411,9 @@ impl Session {
         }
         let g = Grid::of(&self.primary.robot);
         self.pool.in_flight = Some((generation, g));
-        let bands = split(g.ny, self.pool.workers + 1).into_iter();
+        let mut rates = self.pool.rates.clone();
+        rates.resize(self.pool.workers + 1, f64::NAN);
+        let bands = split_weighted(g.ny, &rates).into_iter();
         Some(Job {
             generation,
             design: self.primary.design.to_json(),
@@ -337,6 +446,51 @@ impl Session {
         }
     }
 
+    /// Records that thread `k` (0: this one, then the workers in job order) computed `rows`
+    /// rows in `ms` ms, so that the next jobs give each thread rows in proportion to its
+    /// speed (a worker may run slower than this thread, and the job waits for the last band).
+    /// The speed is a running mean (half the last band, half the past); nonsense is ignored.
+    pub fn band_time(&mut self, k: usize, rows: usize, ms: f64) {
+        if k > self.pool.workers || rows == 0 || !(ms.is_finite() && ms > 0.0) {
+            return;
+        }
+        let r = &mut self.pool.rates;
+        if r.len() <= k {
+            r.resize(k + 1, f64::NAN);
+        }
+        let rate = rows as f64 / ms;
+        r[k] = if r[k].is_finite() {
+            0.5 * (r[k] + rate)
+        } else {
+            rate
+        };
+        if k == 0 {
+            let nx = self.primary.design.workspace.nx;
+            self.pool.timed_here(rows * nx, ms);
+        }
+    }
+
+    /// Spreads every design over the workers from now on (`always`), or only those that
+    /// would take this thread [`WORKERS_FROM_MS`] or more (the default).
+    pub fn set_always_workers(&mut self, always: bool) {
+        self.pool.always = always;
+    }
+
+    /// Decides, for a design of `poses` poses about to be set, whether the workers compute
+    /// its maps (the slot then defers them); called before each new design.
+    pub(super) fn route(&mut self, poses: usize) {
+        self.primary.deferred = self.pool.wants(poses);
+    }
+
+    /// After a design was set: a computation on this thread is timed and shown as such.
+    pub(super) fn routed(&mut self) {
+        if !self.primary.deferred {
+            let (poses, ms) = (self.primary.maps.grid.poses(), self.primary.compute_ms);
+            self.pool.timed_here(poses, ms);
+            self.pool.by = 0;
+        }
+    }
+
     /// [`Session::finish_job`] with the bands put so far.
     pub fn finish_bands(&mut self, generation: u64, ms: f64) -> Result<()> {
         let bands = std::mem::take(&mut self.pool.back);
@@ -353,10 +507,15 @@ impl Session {
         if g != generation {
             return Err(internal("bands came back for another job"));
         }
+        if self.primary.generation > generation {
+            // a newer design was computed on this thread meanwhile: these maps are older
+            return Ok(());
+        }
         let t0 = (self.clock)();
         let (maps, acc) = assemble(grid, bands)?;
         let ms = ms + ((self.clock)() - t0);
         self.primary.install(generation, maps, acc, ms);
+        self.pool.by = self.pool.workers;
         self.mark(Redraw::All);
         Ok(())
     }

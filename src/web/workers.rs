@@ -55,6 +55,16 @@ impl App {
         self.0.session.put_band(u64::from(generation), b);
         Ok(())
     }
+    /// Spreads every design over the workers, or (false, the default) only the slow ones.
+    #[wasm_bindgen(js_name = setAlwaysWorkers)]
+    pub fn set_always_workers(&mut self, always: bool) {
+        self.0.session.set_always_workers(always);
+    }
+    /// Thread `k` (0: this one) computed `rows` rows in `ms` ms (see `Session::band_time`).
+    #[wasm_bindgen(js_name = bandTime)]
+    pub fn band_time(&mut self, k: usize, rows: usize, ms: f64) {
+        self.0.session.band_time(k, rows, ms);
+    }
     /// Computes rows `start..end` of job `generation` on this thread (its first band).
     #[wasm_bindgen(js_name = runBand)]
     pub fn run_band(&mut self, generation: u32, start: usize, end: usize) {

@@ -103,22 +103,31 @@ async function drag(page, dx, steps) {
 
 const STATUS = /in ([\d.]+) ms, drawn in ([\d.]+) ms \((maps by this thread and (\d+) workers?|maps on one thread)\)/;
 
-test('the status line says how many workers computed the maps (one thread per core: the page\'s and a worker per other core)', async () => {
+test('the status line says how many threads computed the maps: this one and a worker per other core for slow designs, this one alone for quick ones', async () => {
   const cores = await (async () => {
-    const { page, close } = await open();
+    const { page, errors, close } = await open();
     const n = await page.evaluate(() => navigator.hardwareConcurrency);
-    const s = await status(page);
-    log(`hardwareConcurrency ${n}; status: ${s}`);
-    const m = STATUS.exec(s);
-    assert.ok(m, `the status line lacks "in X ms, drawn in Y ms (...)": ${s}`);
+    await preset(page, 'rigid8p', 512);
+    await drag(page, 6, 3);
+    const slow = await status(page);
+    await preset(page, 'fig3a');
+    await drag(page, 6, 3);
+    const quick = await status(page);
+    log(`hardwareConcurrency ${n}; rigid8p 512 x 512: ${slow}; fig3a 101 x 101: ${quick}`);
+    const m = STATUS.exec(slow);
+    assert.ok(m, `the status line lacks "in X ms, drawn in Y ms (...)": ${slow}`);
     if (n >= 2) assert.equal(Number(m[4]), n - 1, 'not one thread per core (the page\'s and n - 1 workers)');
     else assert.equal(m[3], 'maps on one thread');
+    // fig3a's 10,201 poses take this thread a few ms: no worker is worth its fixed cost
+    assert.match(quick, /\(maps on one thread\)/);
+    assert.deepEqual(errors, []);
     await close();
     return n;
   })();
   const one = await open('?workers=1');
   await preset(one.page, 'fig3b');
-  assert.match(await status(one.page), /\(maps by this thread and 1 worker\)/);
+  await drag(one.page, 6, 3);
+  assert.match(await status(one.page), /\(maps by this thread and 1 worker\)/, '?workers=1 sends every design to the worker');
   assert.deepEqual(one.errors, []);
   await one.close();
   const { page, errors, close } = await open('?workers=0');
@@ -164,14 +173,14 @@ test('maps computed by workers are the bits of one thread: the CSV export and th
 });
 
 test('performance (printed, not asserted): drag frames at 256 and 512, point and rigid, workers and one thread', async () => {
-  for (const q of ['', '?workers=0']) {
+  for (const q of ['', '?workers=1', '?workers=0']) {
     const { page, close } = await open(q);
     for (const id of ['fig3a', 'rigid8p']) {
       for (const n of [256, 512]) {
         await preset(page, id, n);
         const frames = await drag(page, 30, 30);
         const m = STATUS.exec(await status(page));
-        log(`PERF ${id} ${n}x${n} drag ${q || '(one thread per core)'}: recompute+redraw over ${frames.length} moves: ` +
+        log(`PERF ${id} ${n}x${n} drag ${q || '(default: workers for slow designs)'}: recompute+redraw over ${frames.length} moves: ` +
           `median ${median(frames).toFixed(1)} ms, p90 ${p90(frames).toFixed(1)} ms; last: compute ${m?.[1]} ms, draw ${m?.[2]} ms, ${m?.[3]}`);
       }
     }
