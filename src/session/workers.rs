@@ -169,21 +169,54 @@ impl Band {
     /// Band `rows` back from [`Band::pack`]'s arrays (with forces when there are two u8 maps:
     /// 4 n f32 and 2 n u8, else 3 n and n); an error if their lengths disagree.
     pub fn unpack(rows: Range<usize>, f: &[f32], u: &[u8], sums: &[f64]) -> Result<Band> {
-        let forces = f.len() != 3 * u.len();
-        let n = if forces { u.len() / 2 } else { u.len() };
-        let nf = if forces { n } else { 0 };
-        if f.len() != 3 * n + nf || u.len() != n + nf {
+        let (nf, nu) = Band::map_counts(f.len(), u.len())?;
+        let n = u.len() / nu;
+        let fs = (0..nf).map(|k| f[k * n..(k + 1) * n].to_vec()).collect();
+        let us = (0..nu).map(|k| u[k * n..(k + 1) * n].to_vec()).collect();
+        Band::from_maps(rows, fs, us, sums)
+    }
+
+    /// How many f32 and u8 maps arrays of `f` f32 and `u` u8 values hold (3 and 1, or 4 and
+    /// 2 with forces); an error when no count fits.
+    pub fn map_counts(f: usize, u: usize) -> Result<(usize, usize)> {
+        match (f, u) {
+            _ if f == 3 * u => Ok((3, 1)),
+            _ if u.is_multiple_of(2) && f == 2 * u => Ok((4, 2)),
+            _ => Err(internal("a band's maps have the wrong length")),
+        }
+    }
+
+    /// Band `rows` from its maps in [`Band::pack`]'s order, one vector each (so a front end
+    /// copies each map once, straight from the message), and [`Band::sums`].
+    pub fn from_maps(
+        rows: Range<usize>,
+        f: Vec<Vec<f32>>,
+        u: Vec<Vec<u8>>,
+        sums: &[f64],
+    ) -> Result<Band> {
+        let n = u.first().map_or(0, Vec::len);
+        let forces = match (f.len(), u.len()) {
+            (3, 1) => false,
+            (4, 2) => true,
+            _ => return Err(internal("a band has the wrong number of maps")),
+        };
+        if f.iter().any(|m| m.len() != n) || u.iter().any(|m| m.len() != n) {
             return Err(internal("a band's maps have the wrong length"));
         }
-        let part = |k: usize| f[k * n..(k + 1) * n].to_vec();
+        let mut f = f.into_iter();
+        let mut u = u.into_iter();
+        let mut next = || f.next().unwrap_or_default();
+        let (dexterity, stiffness_index, stiffness_magnitude) = (next(), next(), next());
+        let capacity_margin = if forces { next() } else { Vec::new() };
+        let wrench_closure = u.next().unwrap_or_default();
         Ok(Band {
             rows,
-            dexterity: part(0),
-            stiffness_index: part(1),
-            stiffness_magnitude: part(2),
-            capacity_margin: f[3 * n..].to_vec(),
-            wrench_closure: u[..n].to_vec(),
-            wrench_feasible: u[n..].to_vec(),
+            dexterity,
+            stiffness_index,
+            stiffness_magnitude,
+            capacity_margin,
+            wrench_closure,
+            wrench_feasible: u.next().unwrap_or_default(),
             acc: Band::sums_from(sums)?,
         })
     }
@@ -246,20 +279,8 @@ fn internal(what: &str) -> Error {
 pub fn assemble(grid: Grid, mut bands: Vec<Band>) -> Result<(Maps, Accumulator)> {
     bands.sort_by_key(|b| b.rows.start);
     let n = grid.poses();
-    let mut maps = Maps {
-        grid,
-        dexterity: vec![f32::NAN; n],
-        stiffness_index: vec![f32::NAN; n],
-        stiffness_magnitude: vec![f32::NAN; n],
-        wrench_closure: vec![0; n],
-        wrench_feasible: Vec::new(),
-        capacity_margin: Vec::new(),
-    };
     let forces = bands.first().is_some_and(|b| !b.wrench_feasible.is_empty());
-    if forces {
-        (maps.wrench_feasible, maps.capacity_margin) = (vec![0; n], vec![f32::NAN; n]);
-    }
-    let mut rows = Vec::with_capacity(grid.ny);
+    let nf = if forces { n } else { 0 };
     let mut next = 0;
     for b in &bands {
         let n = b.rows.len() * grid.nx;
@@ -276,21 +297,32 @@ pub fn assemble(grid: Grid, mut bands: Vec<Band>) -> Result<(Maps, Accumulator)>
         if !tiles || sizes.iter().any(|&s| s != n) {
             return Err(internal("the workers' bands do not tile the grid"));
         }
-        let at = b.rows.start * grid.nx..b.rows.end * grid.nx;
-        maps.dexterity[at.clone()].copy_from_slice(&b.dexterity);
-        maps.stiffness_index[at.clone()].copy_from_slice(&b.stiffness_index);
-        maps.stiffness_magnitude[at.clone()].copy_from_slice(&b.stiffness_magnitude);
-        maps.wrench_closure[at.clone()].copy_from_slice(&b.wrench_closure);
-        if forces {
-            maps.wrench_feasible[at.clone()].copy_from_slice(&b.wrench_feasible);
-            maps.capacity_margin[at].copy_from_slice(&b.capacity_margin);
-        }
-        rows.extend_from_slice(&b.acc);
         next = b.rows.end;
     }
     if next != grid.ny {
         return Err(internal("the workers' bands do not cover the grid"));
     }
+    // the bands tile the rows in order: each map is their maps one after another
+    let f32s = |m: fn(&Band) -> &Vec<f32>, len: usize| {
+        let mut v = Vec::with_capacity(len);
+        bands.iter().for_each(|b| v.extend_from_slice(m(b)));
+        v
+    };
+    let u8s = |m: fn(&Band) -> &Vec<u8>, len: usize| {
+        let mut v = Vec::with_capacity(len);
+        bands.iter().for_each(|b| v.extend_from_slice(m(b)));
+        v
+    };
+    let maps = Maps {
+        grid,
+        dexterity: f32s(|b| &b.dexterity, n),
+        stiffness_index: f32s(|b| &b.stiffness_index, n),
+        stiffness_magnitude: f32s(|b| &b.stiffness_magnitude, n),
+        wrench_closure: u8s(|b| &b.wrench_closure, n),
+        wrench_feasible: u8s(|b| &b.wrench_feasible, nf),
+        capacity_margin: f32s(|b| &b.capacity_margin, nf),
+    };
+    let rows: Vec<Accumulator> = bands.iter().flat_map(|b| b.acc.iter().copied()).collect();
     Ok((maps, grid::merged(&rows)))
 }
 

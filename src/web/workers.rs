@@ -48,10 +48,16 @@ impl App {
         end: usize,
         band: JsValue,
     ) -> Result<(), JsValue> {
-        let f = Float32Array::new(&array(&band, "f32")?).to_vec();
-        let u = Uint8Array::new(&array(&band, "u8")?).to_vec();
+        let (f, u) = (
+            Float32Array::new(&array(&band, "f32")?),
+            Uint8Array::new(&array(&band, "u8")?),
+        );
+        let (nf, nu) = Band::map_counts(f.length() as usize, u.length() as usize)?;
+        let n = u.length() / nu as u32;
+        let fs = (0..nf as u32).map(|k| f.subarray(k * n, (k + 1) * n).to_vec());
+        let us = (0..nu as u32).map(|k| u.subarray(k * n, (k + 1) * n).to_vec());
         let sums = Float64Array::new(&array(&band, "sums")?).to_vec();
-        let b = Band::unpack(start..end, &f, &u, &sums)?;
+        let b = Band::from_maps(start..end, fs.collect(), us.collect(), &sums)?;
         self.0.session.put_band(u64::from(generation), b);
         Ok(())
     }
