@@ -402,3 +402,60 @@ fn a_designs_map_is_drawn_whole_on_its_canvas() {
     assert_eq!(l.device, panel::device_size(w, h, 1.0));
     assert!(l.pixels > 0);
 }
+
+/// A grid finer than the plot is coloured on sampled cells, one a device pixel: each sampled
+/// cell holds the grid cell under its centre (found here geometrically, from the centre's
+/// coordinates, not from the code's integer formula), so every panel's pixels are those of
+/// the full maps coloured and then picked at those cells (colouring is per cell); a grid no
+/// finer than the plot is not sampled.
+#[test]
+fn a_grid_finer_than_the_plot_is_coloured_on_the_cells_under_the_pixels() {
+    let mut s = Session::new("rigid4x").unwrap(); // rigid: interference and orientation maps
+    s.set_field("workspace.nx", "300").unwrap();
+    s.set_field("workspace.ny", "211").unwrap();
+    let slot = s.primary();
+    let src = slot.source();
+    let g = slot.maps.grid;
+    assert!(canvas::sampled(src, (300, 211)).is_none());
+    assert!(canvas::sampled(src, (400, 300)).is_none());
+    let (w, h) = (97, 64);
+    let (maps, rigid) = canvas::sampled(src, (w, h)).unwrap();
+    assert_eq!(
+        (maps.grid.nx, maps.grid.ny, maps.grid.x, maps.grid.y),
+        (w, h, g.x, g.y)
+    );
+    let under = |i: usize, n: usize, m: usize, lo: f64, hi: f64| {
+        let c = lo + (i as f64 + 0.5) * (hi - lo) / m as f64;
+        (((c - lo) / ((hi - lo) / n as f64)).floor() as usize).min(n - 1)
+    };
+    let small = cdpr::session::panel::Source {
+        maps: &maps,
+        rigid: Some(&rigid),
+        ..src
+    };
+    let norm = slot.m_max;
+    let mut shown = 0;
+    for p in Panel::ALL {
+        if !p.shown(src) {
+            continue;
+        }
+        assert!(p.shown(small), "{p:?} lost by the sampling");
+        shown += 1;
+        let (mut full, mut few) = (Vec::new(), Vec::new());
+        p.rgba(src, norm, &mut full);
+        p.rgba(small, norm, &mut few);
+        for j in 0..h {
+            // image rows run from the top: image row r is map row ny - 1 - r
+            let fj = g.ny - 1 - under(h - 1 - j, g.ny, h, g.y[0], g.y[1]);
+            for i in 0..w {
+                let fi = under(i, g.nx, w, g.x[0], g.x[1]);
+                let (a, b) = (4 * (fj * g.nx + fi), 4 * (j * w + i));
+                assert_eq!(few[b..b + 4], full[a..a + 4], "{p:?} at ({i}, {j})");
+            }
+        }
+    }
+    assert!(
+        shown >= 6,
+        "rigid4x shows the four maps, the orientation and the interference"
+    );
+}

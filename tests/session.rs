@@ -16,6 +16,12 @@ fn fig3a() -> Session {
     Session::new("fig3a").expect("the preset opens")
 }
 
+/// Preset `id` in a session whose clock stands still: nothing it computes is timed, so with
+/// workers every design goes to them until `band_time` says this thread is quick.
+fn untimed(id: &str) -> Session {
+    Session::with_clock(id, || 0.0).expect("the preset opens")
+}
+
 /// The numbers in a text, in order (e.g. "x = 0.500 m, 1/κ(J) = 0.707" -> [0.5, 1.0, 0.707]).
 fn numbers(text: &str) -> Vec<f64> {
     let mut out = Vec::new();
@@ -983,7 +989,7 @@ fn a_band_s_sums_travel_as_numbers_and_back() {
 /// that come back are the one-thread maps.
 #[test]
 fn with_workers_edits_wait_for_the_job_out_and_the_latest_wins() {
-    let mut s = fig3a();
+    let mut s = untimed("fig3a");
     s.set_workers(1).unwrap();
     assert_eq!(s.workers(), 1);
     assert!(s.take_job().is_none(), "nothing pending");
@@ -1044,7 +1050,7 @@ fn with_workers_edits_wait_for_the_job_out_and_the_latest_wins() {
 /// maps; a band run for a job that is not out, or after the design changed, is dropped.
 #[test]
 fn this_thread_computes_the_first_band_while_the_workers_compute_theirs() {
-    let mut s = Session::new("rigid8p").unwrap();
+    let mut s = untimed("rigid8p");
     s.set_workers(2).unwrap();
     s.run_band(1, 0, 10); // no job out: nothing kept
     s.set_field("cables[0].base[0]", "0.05").unwrap();
@@ -1387,7 +1393,7 @@ fn bands_follow_the_threads_speeds() {
         }
     }
     // a worker twice as slow gets a third of the rows
-    let mut s = fig3a();
+    let mut s = untimed("fig3a");
     s.set_workers(1).unwrap();
     s.band_time(0, 50, 10.0);
     s.band_time(1, 50, 20.0);
@@ -1411,7 +1417,7 @@ fn bands_follow_the_threads_speeds() {
 /// a design computed here is dropped without touching the newer maps.
 #[test]
 fn quick_designs_stay_on_this_thread_unless_the_workers_are_asked_for_always() {
-    let mut s = fig3a(); // 101 x 101 = 10,201 poses
+    let mut s = untimed("fig3a"); // 101 x 101 = 10,201 poses
     s.set_workers(1).unwrap();
     // not timed yet: to the workers
     s.set_field("cables[0].base[0]", "0.1").unwrap();
@@ -1449,7 +1455,7 @@ fn quick_designs_stay_on_this_thread_unless_the_workers_are_asked_for_always() {
     );
     assert!(s.take_job().is_some());
     // always: even a quick one
-    let mut q = fig3a();
+    let mut q = untimed("fig3a");
     q.set_workers(1).unwrap();
     q.set_always_workers(true);
     q.band_time(0, 100, 0.001);

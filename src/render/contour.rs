@@ -38,11 +38,23 @@ fn march(wc: &[u8], nx: usize, ny: usize, mut emit: impl FnMut(Edge, Edge)) {
     padded_row(wc, nx, ny, -1, &mut below);
     for j in -1..ny as i64 {
         padded_row(wc, nx, ny, j + 1, &mut above);
-        for (k, (lo, hi)) in below.windows(2).zip(above.windows(2)).enumerate() {
+        let mut k = 0;
+        while k + 1 < below.len() {
+            // eight squares at once where both rows hold nine equal cells (inside or out)
+            if let (Some(lo), Some(hi)) = (below.get(k..k + 9), above.get(k..k + 9))
+                && lo == hi
+                && lo.iter().all(|&c| c == lo[0])
+            {
+                k += 8;
+                continue;
+            }
+            let (lo, hi) = (&below[k..k + 2], &above[k..k + 2]);
+            k += 1;
             let code = lo[0] | lo[1] << 1 | hi[1] << 2 | hi[0] << 3;
             if code == 0 || code == 15 {
                 continue;
             }
+            let k = k - 1;
             let i = k as i64 - 1;
             let b = (0, i, j);
             let r = (1, i + 1, j);
@@ -211,7 +223,7 @@ mod tests {
             seed
         };
         for case in 0..200 {
-            let (nx, ny) = (1 + (next() % 9) as usize, 1 + (next() % 7) as usize);
+            let (nx, ny) = (1 + (next() % 40) as usize, 1 + (next() % 7) as usize);
             let density = next() % 4;
             let wc: Vec<u8> = (0..nx * ny)
                 .map(|_| (next() % 4 < density) as u8 * (1 + (case % 3) as u8))

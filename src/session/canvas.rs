@@ -12,9 +12,10 @@
 //! The page itself, a [`super::Session`] and its panes: [`super::page::Page`].
 
 use super::panel::{self, Panel, Source};
+use super::{OrientationView, RigidMaps};
 use crate::design::Design;
 use crate::error::{Error, Result};
-use crate::grid::{self, Grid, MapKind};
+use crate::grid::{self, Grid, MapKind, Maps};
 use crate::render::DrawResult;
 use crate::render::chart::{MapLayout, Rect, draw_map_frame, draw_overlays};
 use crate::render::contour::wcw_boundary;
@@ -141,6 +142,13 @@ impl<S: Surface> MapPane<S> {
         self.layout(grid).to_pose(px, py, grid)
     }
 
+    /// The most cells a row or a column of the plot shows: its device pixels (a finer grid
+    /// is coloured on [`sampled`] cells, one a pixel).
+    pub fn plot_cells(&self, grid: &Grid) -> (usize, usize) {
+        let p = self.layout(grid).plot;
+        (p.w.max(1) as usize, p.h.max(1) as usize)
+    }
+
     /// Draws `panel` of `src` with its overlays and the pose marked: the frame when its key
     /// changed or `force_frame`, the cells' pixels refilled when `generation` or `norm`
     /// changed.
@@ -153,6 +161,20 @@ impl<S: Surface> MapPane<S> {
         force_frame: bool,
         generation: u64,
     ) -> Result<()> {
+        self.draw_cells_of(panel, src, src, norm, pose, (force_frame, generation))
+    }
+
+    /// As [`MapPane::draw`], the cells coloured from `cells` (the same maps, or them
+    /// [`sampled`] to the plot's pixels).
+    pub fn draw_cells_of(
+        &mut self,
+        panel: Panel,
+        src: Source<'_>,
+        cells_src: Source<'_>,
+        norm: f64,
+        pose: Option<(f64, f64)>,
+        (force_frame, generation): (bool, u64),
+    ) -> Result<()> {
         let g = &src.maps.grid;
         let layout = self.layout(g);
         let title = panel.title();
@@ -162,11 +184,12 @@ impl<S: Surface> MapPane<S> {
             draw_on(&self.surface, |root| draw_map_frame(root, &layout, &spec))?;
             self.cache.frame = Some(key);
         }
-        let cells = (g.nx as u32, g.ny as u32);
+        let cg = &cells_src.maps.grid;
+        let cells = (cg.nx as u32, cg.ny as u32);
         let pixels = (generation, panel.norm_key(norm));
         let c = &mut self.cache;
         if c.pixels != Some(pixels) || c.cells != Some(cells) {
-            panel.rgba(src, norm, &mut c.rgba);
+            panel.rgba(cells_src, norm, &mut c.rgba);
             self.surface.put_cells(&c.rgba, cells)?;
             (c.pixels, c.cells) = (Some(pixels), Some(cells));
         }
@@ -306,4 +329,62 @@ pub fn draw_design_map<S: Surface>(s: S, robot: &Robot, kind: MapKind) -> Result
     let norm = maps.max(MapKind::StiffnessMagnitude);
     let src = Source::of_maps(&maps, &wcw);
     pane.draw(Panel::Index(kind), src, norm, None, true, 0)
+}
+
+/// The maps of `src` on a grid of at most `w` x `h` cells over the same workspace, each cell
+/// the value of the grid cell under its centre (nearest), for colouring a grid finer than the
+/// screen at the screen's resolution: a 512 x 512 map on a plot of 190 device pixels colours
+/// 190^2 cells, not 512^2, and looks as the browser's own downscaling did. `None` when the
+/// grid is no finer than that. The interference and orientation maps come along; the
+/// boundaries (drawn from the full maps) do not.
+pub fn sampled(src: Source<'_>, (w, h): (usize, usize)) -> Option<(Maps, RigidMaps)> {
+    let g = src.maps.grid;
+    let (w, h) = (w.min(g.nx), h.min(g.ny));
+    if (w, h) == (g.nx, g.ny) || w == 0 || h == 0 {
+        return None;
+    }
+    let xs: Vec<usize> = (0..w).map(|i| ((2 * i + 1) * g.nx) / (2 * w)).collect();
+    let ys: Vec<usize> = (0..h).map(|j| ((2 * j + 1) * g.ny) / (2 * h)).collect();
+    fn pick<T: Copy>(v: &[T], nx: usize, xs: &[usize], ys: &[usize]) -> Vec<T> {
+        if v.len() < nx * ys.last().map_or(0, |y| y + 1) {
+            return Vec::new();
+        }
+        let mut out = Vec::with_capacity(xs.len() * ys.len());
+        for &y in ys {
+            let row = &v[y * nx..(y + 1) * nx];
+            out.extend(xs.iter().map(|&x| row[x]));
+        }
+        out
+    }
+    let m = src.maps;
+    let f = |v: &[f32]| pick(v, g.nx, &xs, &ys);
+    let u = |v: &[u8]| pick(v, g.nx, &xs, &ys);
+    let maps = Maps {
+        grid: Grid { nx: w, ny: h, ..g },
+        dexterity: f(&m.dexterity),
+        stiffness_index: f(&m.stiffness_index),
+        stiffness_magnitude: f(&m.stiffness_magnitude),
+        wrench_closure: u(&m.wrench_closure),
+        wrench_feasible: u(&m.wrench_feasible),
+        capacity_margin: f(&m.capacity_margin),
+    };
+    let mut rigid = RigidMaps::default();
+    if let Some(r) = src.rigid {
+        let view = |o: Option<&OrientationView>| {
+            o.map(|o| OrientationView {
+                fraction: f(&o.fraction),
+                total: o.total,
+                maximal: o.maximal,
+                total_segments: Vec::new(),
+                maximal_segments: Vec::new(),
+            })
+        };
+        if r.has_interference(&g) {
+            rigid.interference_free = u(&r.interference_free);
+            rigid.free = r.free;
+        }
+        rigid.orientation = view(r.orientation_on(&g));
+        rigid.orientation_feasible = view(r.orientation_feasible_on(&g));
+    }
+    Some((maps, rigid))
 }

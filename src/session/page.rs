@@ -3,8 +3,8 @@
 //! ([`Page::done`], [`Redraw`]); pointer input on the robot view and the maps arrives in the
 //! canvases' device pixels.
 
-use super::canvas::{MapPane, RobotPane, Surface, draw_forces_on};
-use super::panel::Panel;
+use super::canvas::{MapPane, RobotPane, Surface, draw_forces_on, sampled};
+use super::panel::{Panel, Source};
 use super::{Clock, Redraw, Session};
 use crate::error::Result;
 use crate::report::Summary;
@@ -113,9 +113,19 @@ impl<S: Surface> Page<S> {
             let Some(s) = self.session.slot(row) else {
                 continue;
             };
+            let g = &s.maps.grid;
+            let small = panes
+                .first()
+                .and_then(|c| sampled(s.source(), c.plot_cells(g)));
+            let cells = small.as_ref().map_or(s.source(), |(m, r)| Source {
+                maps: m,
+                rigid: Some(r),
+                ..s.source()
+            });
             for (p, c) in Panel::ALL.into_iter().zip(panes) {
                 if p.shown(s.source()) {
-                    c.draw(p, s.source(), norm, Some(pose), frames, s.generation)?;
+                    let at = (frames, s.generation);
+                    c.draw_cells_of(p, s.source(), cells, norm, Some(pose), at)?;
                 }
             }
         }

@@ -413,7 +413,10 @@ impl Session {
         let n = n.min(MAX_WORKERS - 1);
         self.pool.workers = n;
         self.pool.rates.clear();
+        // this thread's speed so far: the last design it computed
         self.pool.local_rate = f64::NAN;
+        let (poses, ms) = (self.primary.maps.grid.poses(), self.primary.compute_ms);
+        self.pool.timed_here(poses, ms);
         self.primary.deferred = n > 0;
         self.pool.in_flight = None;
         self.pool.back.clear();
