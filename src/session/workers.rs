@@ -30,20 +30,13 @@ pub const WORKERS_FROM_MS: f64 = 20.0;
 pub const SUMS_LEN: usize = 17;
 
 /// `n` contiguous bands of rows covering `0..ny`, in order, their sizes differing by at most
-/// one (fewer when there are fewer rows than bands; none for `ny` = 0).
+/// one (fewer when there are fewer rows than bands; none for `ny` = 0): [`split_weighted`]
+/// with equal weights.
 pub fn split(ny: usize, n: usize) -> Vec<Range<usize>> {
-    let n = n.clamp(1, MAX_WORKERS).min(ny.max(1));
-    let (q, r) = (ny / n, ny % n);
-    let mut start = 0;
-    (0..n)
-        .map(|k| {
-            let len = q + usize::from(k < r);
-            let band = start..start + len;
-            start += len;
-            band
-        })
-        .filter(|b| !b.is_empty())
-        .collect()
+    if ny == 0 {
+        return Vec::new();
+    }
+    split_weighted(ny, &vec![1.0; n.clamp(1, MAX_WORKERS)])
 }
 
 /// Contiguous bands of rows covering `0..ny` in order, one per weight (a thread's speed, rows
