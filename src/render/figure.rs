@@ -419,7 +419,9 @@ pub fn compare_svg(rows: &[CompareRow<'_>; 2]) -> String {
     assemble(&frames, &images, &overlay)
 }
 
-fn image_tag(r: Rect, rgb: &[u8], nx: usize, ny: usize) -> String {
+/// The SVG `<image>` of a map's cells (`rgb`, `nx` x `ny`) stretched over the plot `r`, its
+/// cells kept sharp.
+pub(crate) fn image_tag(r: Rect, rgb: &[u8], nx: usize, ny: usize) -> String {
     format!(
         "<image x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" preserveAspectRatio=\"none\" \
          style=\"image-rendering:pixelated;image-rendering:crisp-edges\" href=\"{}\"/>\n",

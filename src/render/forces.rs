@@ -14,9 +14,9 @@
 use super::chart::{MapFrame, MapLayout, draw_map_frame, draw_overlay};
 use super::colormap::Colormap;
 use super::contour::wcw_boundary;
+use super::figure::image_tag;
 use super::heatmap::{ColourScale, fill_pixels};
 use super::palette::actuator_rgb;
-use super::png::data_url_rgb;
 use super::robot::{RobotView, actuator_of, platform_point_at};
 use super::{
     DrawResult, GREY, INK, Shift, bold_style, format_tick, nice_ticks, stroke, text_style,
@@ -605,16 +605,7 @@ pub fn force_maps_svg(maps: &Maps) -> Option<String> {
             let _ = root.present();
         }
         map.pixels::<3>(maps, &mut rgb);
-        let p = layout.plot;
-        let image = format!(
-            "<image x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" preserveAspectRatio=\"none\" \
-             style=\"image-rendering:pixelated\" href=\"{}\"/>\n",
-            p.x,
-            p.y,
-            p.w,
-            p.h,
-            data_url_rgb(&rgb, nx as u32, ny as u32)
-        );
+        let image = image_tag(layout.plot, &rgb, nx, ny);
         out.push_str(&format!(
             "<g transform=\"translate({} 0)\">\n",
             q as u32 * pw
