@@ -13,7 +13,7 @@ import zlib from 'node:zlib';
 import { chromium } from 'playwright-core';
 import { serveDir, serveHtml } from './server.mjs';
 
-import { ROOT, DIST, CDPR_BIN, SHOTS, CHROMIUM, CHROMIUM_ARGS } from './common.mjs';
+import { ROOT, DIST, CDPR_BIN, SHOTS, CHROMIUM, CHROMIUM_ARGS, canvasStats } from './common.mjs';
 const PRESETS = ['fig3a', 'fig3b', 'fig4a', 'fig4b', 'rigid8p', 'rigid4x'];
 const MAPS = ['dexterity', 'stiffness_index', 'stiffness_magnitude', 'wrench_closure'];
 const READY_TIMEOUT = 30_000;
@@ -70,30 +70,6 @@ async function settle(page) {
       new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(() => setTimeout(resolve, 0)))),
   );
   await page.waitForFunction(() => window.cdprReady === true && !window.cdprBusy, null, { timeout: READY_TIMEOUT });
-}
-
-/**
- * Statistics of a canvas's pixels: how many distinct colours, and the share of pixels that
- * differ from the most common one (the background). A drawn heatmap has many colours.
- */
-async function canvasStats(page, selector) {
-  return page.evaluate((sel) => {
-    const c = document.querySelector(sel);
-    if (!c) return { missing: true };
-    const g = c.getContext('2d');
-    const { width, height } = c;
-    if (!width || !height) return { width, height, colours: 0, nonBackground: 0 };
-    const d = g.getImageData(0, 0, width, height).data;
-    const counts = new Map();
-    for (let i = 0; i < d.length; i += 4) {
-      const k = (d[i] << 24) | (d[i + 1] << 16) | (d[i + 2] << 8) | d[i + 3];
-      counts.set(k, (counts.get(k) || 0) + 1);
-    }
-    let top = 0;
-    for (const v of counts.values()) top = Math.max(top, v);
-    const n = width * height;
-    return { width, height, colours: counts.size, nonBackground: (n - top) / n };
-  }, selector);
 }
 
 async function assertMapsDrawn(page, label) {
