@@ -449,6 +449,32 @@ fn cable_json(r_rigid: bool, a: [f64; 2], b: [f64; 2], layer: u32) -> serde_json
     c
 }
 
+/// The random design of cables from `anchors` to `plats`, each on layer 1 with probability
+/// `share` (drawn from `rng`, in cable order), else on layer 0.
+fn with_layers(
+    rng: &mut Rng,
+    rigid: bool,
+    anchors: Vec<[f64; 2]>,
+    plats: Vec<[f64; 2]>,
+    share: f64,
+) -> Random {
+    let layers: Vec<u32> = (0..anchors.len())
+        .map(|_| (rng.next() < share) as u32)
+        .collect();
+    let cables = (0..anchors.len())
+        .map(|j| cable_json(rigid, anchors[j], plats[j], layers[j]))
+        .collect();
+    let platform = if rigid { "rigid" } else { "point" };
+    let design = design_json(platform, cables, [0.0, 1.0], [0.0, 1.0]);
+    Random {
+        design,
+        anchors,
+        plats,
+        layers,
+        rigid,
+    }
+}
+
 /// Up to 8 cables; anchors and platform points are now and then reused, to make fans and
 /// parallelogram pairs; one cable in five on layer 1.
 fn random_design(rng: &mut Rng) -> Random {
@@ -468,19 +494,7 @@ fn random_design(rng: &mut Rng) -> Random {
         anchors.push(a);
         plats.push(b);
     }
-    let layers: Vec<u32> = (0..k).map(|_| (rng.next() < 0.2) as u32).collect();
-    let cables = (0..k)
-        .map(|j| cable_json(rigid, anchors[j], plats[j], layers[j]))
-        .collect();
-    let platform = if rigid { "rigid" } else { "point" };
-    let design = design_json(platform, cables, [0.0, 1.0], [0.0, 1.0]);
-    Random {
-        design,
-        anchors,
-        plats,
-        layers,
-        rigid,
-    }
+    with_layers(rng, rigid, anchors, plats, 0.2)
 }
 
 /// What the independent method says for cables i, j at the segments `seg`: Some(answer), or
@@ -867,19 +881,7 @@ fn lattice_design(rng: &mut Rng) -> Random {
         anchors.push(a);
         plats.push(b);
     }
-    let layers: Vec<u32> = (0..k).map(|_| (rng.next() < 0.25) as u32).collect();
-    let cables = (0..k)
-        .map(|j| cable_json(rigid, anchors[j], plats[j], layers[j]))
-        .collect();
-    let platform = if rigid { "rigid" } else { "point" };
-    let design = design_json(platform, cables, [0.0, 1.0], [0.0, 1.0]);
-    Random {
-        design,
-        anchors,
-        plats,
-        layers,
-        rigid,
-    }
+    with_layers(rng, rigid, anchors, plats, 0.25)
 }
 
 #[test]
