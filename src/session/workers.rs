@@ -39,8 +39,8 @@ pub fn split(ny: usize, n: usize) -> Vec<Range<usize>> {
     split_weighted(ny, &vec![1.0; n.clamp(1, MAX_WORKERS)])
 }
 
-/// Contiguous bands of rows covering `0..ny` in order, one per weight (a thread's speed, rows
-/// per ms), each as near its share of `ny` as whole rows allow and at least one row when
+/// Contiguous bands of rows covering `0..ny` in order, one per weight (a thread's speed),
+/// each as near its share of `ny` as whole rows allow and at least one row when
 /// there are enough; weights that are not positive and finite count as the mean of the
 /// others (all equal when none is). Empty bands are left out.
 pub fn split_weighted(ny: usize, weights: &[f64]) -> Vec<Range<usize>> {
@@ -320,7 +320,7 @@ pub fn assemble(grid: Grid, mut bands: Vec<Band>) -> Result<(Maps, Accumulator)>
 }
 
 /// The page's workers as a [`Session`] sees them: how many, and the job they are on.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct Pool {
     /// Workers computing the maps besides this thread (0: this thread alone, at once).
     workers: usize,
@@ -328,50 +328,38 @@ pub struct Pool {
     in_flight: Option<(u64, Grid)>,
     /// The bands of that job back so far.
     back: Vec<Band>,
-    /// Each thread's speed, rows per ms (this thread first; [`Session::band_time`]), by
-    /// which the next job's rows are shared out; empty: equal bands.
+    /// Each thread's speed, poses per ms, this thread first (NaN until timed): by it a
+    /// design is kept here or sent out ([`Pool::wants`]) and the rows are shared out.
     rates: Vec<f64>,
     /// Spread every design over the workers, however quick it is to compute here.
     always: bool,
-    /// Poses per ms when this thread computes a whole design (NaN until measured).
-    local_rate: f64,
     /// Workers that computed the maps shown (0: this thread alone).
     by: usize,
-}
-
-impl Default for Pool {
-    fn default() -> Pool {
-        Pool {
-            workers: 0,
-            in_flight: None,
-            back: Vec::new(),
-            rates: Vec::new(),
-            always: false,
-            local_rate: f64::NAN,
-            by: 0,
-        }
-    }
 }
 
 impl Pool {
     /// Whether a design of `poses` poses goes to the workers: there are some, and it would
     /// take this thread [`WORKERS_FROM_MS`] or more (or that is not known yet, or always).
     fn wants(&self, poses: usize) -> bool {
-        let ms = poses as f64 / self.local_rate;
+        let ms = poses as f64 / self.rates.first().copied().unwrap_or(f64::NAN);
         self.workers > 0 && (self.always || ms.is_nan() || ms >= WORKERS_FROM_MS)
     }
 
-    /// Records a whole design of `poses` computed here in `ms`.
-    fn timed_here(&mut self, poses: usize, ms: f64) {
-        if poses > 0 && ms.is_finite() && ms > 0.0 {
-            let rate = poses as f64 / ms;
-            let old = self.local_rate;
-            self.local_rate = if old.is_finite() {
-                0.5 * (old + rate)
-            } else {
-                rate
-            };
+    /// Records that thread `k` (0: this one) computed `poses` poses in `ms` ms: its speed
+    /// is a running mean (half the last timing, half the past); nonsense is ignored.
+    fn timed(&mut self, k: usize, poses: usize, ms: f64) {
+        if k > self.workers || poses == 0 || !(ms.is_finite() && ms > 0.0) {
+            return;
         }
+        if self.rates.len() <= k {
+            self.rates.resize(k + 1, f64::NAN);
+        }
+        let (old, rate) = (self.rates[k], poses as f64 / ms);
+        self.rates[k] = if old.is_finite() {
+            0.5 * (old + rate)
+        } else {
+            rate
+        };
     }
 }
 
@@ -407,9 +395,8 @@ impl Session {
         self.pool.workers = n;
         self.pool.rates.clear();
         // this thread's speed so far: the last design it computed
-        self.pool.local_rate = f64::NAN;
         let (poses, ms) = (self.primary.maps.grid.poses(), self.primary.compute_ms);
-        self.pool.timed_here(poses, ms);
+        self.pool.timed(0, poses, ms);
         self.primary.deferred = n > 0;
         self.pool.in_flight = None;
         self.pool.back.clear();
@@ -479,23 +466,8 @@ impl Session {
     /// speed (a worker may run slower than this thread, and the job waits for the last band).
     /// The speed is a running mean (half the last band, half the past); nonsense is ignored.
     pub fn band_time(&mut self, k: usize, rows: usize, ms: f64) {
-        if k > self.pool.workers || rows == 0 || !(ms.is_finite() && ms > 0.0) {
-            return;
-        }
-        let r = &mut self.pool.rates;
-        if r.len() <= k {
-            r.resize(k + 1, f64::NAN);
-        }
-        let rate = rows as f64 / ms;
-        r[k] = if r[k].is_finite() {
-            0.5 * (r[k] + rate)
-        } else {
-            rate
-        };
-        if k == 0 {
-            let nx = self.primary.design.workspace.nx;
-            self.pool.timed_here(rows * nx, ms);
-        }
+        let nx = self.primary.design.workspace.nx;
+        self.pool.timed(k, rows * nx, ms);
     }
 
     /// Spreads every design over the workers from now on (`always`), or only those that
@@ -514,7 +486,7 @@ impl Session {
     pub(super) fn routed(&mut self) {
         if !self.primary.deferred {
             let (poses, ms) = (self.primary.maps.grid.poses(), self.primary.compute_ms);
-            self.pool.timed_here(poses, ms);
+            self.pool.timed(0, poses, ms);
             self.pool.by = 0;
         }
     }
