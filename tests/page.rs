@@ -459,3 +459,52 @@ fn a_grid_finer_than_the_plot_is_coloured_on_the_cells_under_the_pixels() {
         "rigid4x shows the four maps, the orientation and the interference"
     );
 }
+
+/// On the page, a grid finer than the plot puts the sampled cells (one a device pixel of the
+/// plot, coloured as `canvas::sampled` gives them); a new pose puts nothing, a new design
+/// puts newly sampled cells.
+#[test]
+fn a_fine_grid_is_put_as_the_plots_cells_and_kept_while_only_the_pose_moves() {
+    let (mut p, logs) = page("fig3a");
+    for f in ["workspace.nx", "workspace.ny"] {
+        let r = p.session.set_field(f, "700");
+        p.done(r).unwrap();
+    }
+    p.layout(None).unwrap();
+    let row = &logs.rows[0];
+    let check = |p: &Page<Fake>| {
+        let s = p.session.primary();
+        let l = row[0].borrow();
+        let layout = MapLayout::with_scale(l.device.0, l.device.1, 2.0).fit_to(&s.maps.grid);
+        let plot = (layout.plot.w as usize, layout.plot.h as usize);
+        assert!(
+            plot.0 < 700 && plot.1 < 700,
+            "the plot {plot:?} is finer than the grid"
+        );
+        let (maps, rigid) = canvas::sampled(s.source(), plot).unwrap();
+        let small = panel::Source {
+            maps: &maps,
+            rigid: Some(&rigid),
+            ..s.source()
+        };
+        let mut want = Vec::new();
+        Panel::ALL[0].rgba(small, p.session.norm(), &mut want);
+        assert_eq!(l.cells, Some((want, (plot.0 as u32, plot.1 as u32))));
+        // shown crisp: a cell a pixel
+        assert_eq!(l.shown, Some((layout.plot, false)));
+    };
+    check(&p);
+    let before = counts(row);
+    let g = p.session.primary().maps.grid;
+    let r = p.session.set_pose(g.x_at(10), g.y_at(20));
+    p.done(r).unwrap();
+    assert_eq!(
+        delta(&counts(row), &before)[0],
+        (1, 0),
+        "a pose: overlays only"
+    );
+    let x = p.session.design().cables[0].base[0] + 0.05;
+    let r = p.session.set_field("cables[0].base[0]", &format!("{x}"));
+    p.done(r).unwrap();
+    check(&p);
+}

@@ -5,8 +5,9 @@
 
 use super::canvas::{MapPane, RobotPane, Surface, draw_forces_on, sampled};
 use super::panel::{Panel, Source};
-use super::{Clock, Redraw, Session};
+use super::{Clock, Redraw, RigidMaps, Session};
 use crate::error::Result;
+use crate::grid::Maps;
 use crate::report::Summary;
 
 /// The canvases of a page: the robot view, one row of [`Panel::ALL`] per design (the
@@ -20,12 +21,18 @@ pub struct Canvases<S> {
     pub forces: Option<S>,
 }
 
+/// A row's sampled maps and the (generation, plot cells) they were sampled for.
+type Small = ((u64, (usize, usize)), Option<(Maps, RigidMaps)>);
+
 /// A session drawn on its canvases.
 pub struct Page<S> {
     /// The session; a change made to it directly is drawn by the next [`Page::done`].
     pub session: Session,
     robot: RobotPane<S>,
     rows: [Vec<MapPane<S>>; 2],
+    /// Each row's maps [`sampled`] to its plot, with the (generation, plot cells) they are
+    /// of, so that a redraw without new maps (a pose, a layout) does not sample again.
+    small: [Option<Small>; 2],
     forces: Option<S>,
     /// Whether row 1 was sized for the partner.
     partner_fitted: bool,
@@ -51,6 +58,7 @@ impl<S: Surface> Page<S> {
             session,
             robot: RobotPane::new(robot),
             rows: rows.map(|r| r.into_iter().map(MapPane::new).collect()),
+            small: [None, None],
             forces,
             partner_fitted: false,
             map_max_h: None,
@@ -113,11 +121,16 @@ impl<S: Surface> Page<S> {
             let Some(s) = self.session.slot(row) else {
                 continue;
             };
-            let g = &s.maps.grid;
-            let small = panes
-                .first()
-                .and_then(|c| sampled(s.source(), c.plot_cells(g)));
-            let cells = small.as_ref().map_or(s.source(), |(m, r)| Source {
+            let Some(first) = panes.first() else {
+                continue;
+            };
+            let key = (s.generation, first.plot_cells(&s.maps.grid));
+            let small = &mut self.small[row];
+            if small.as_ref().map(|k| k.0) != Some(key) {
+                *small = Some((key, sampled(s.source(), key.1)));
+            }
+            let sample = small.as_ref().and_then(|k| k.1.as_ref());
+            let cells = sample.map_or(s.source(), |(m, r)| Source {
                 maps: m,
                 rigid: Some(r),
                 ..s.source()
