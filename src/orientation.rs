@@ -237,10 +237,22 @@ pub struct OrientationMaps {
     pub feasible: Vec<u32>,
 }
 
-/// count / nphi as f32 (0 for no samples).
-fn fraction_of(counts: &[u32], nphi: usize) -> Vec<f32> {
+/// count / nphi as f32 per pose (0 for no samples): the orientation fraction.
+pub fn fraction_of(counts: &[u32], nphi: usize) -> Vec<f32> {
     let n = nphi.max(1) as f64;
     counts.iter().map(|&c| (c as f64 / n) as f32).collect()
+}
+
+/// 1 where the condition holds at every one of the `nphi` samples (the total-orientation
+/// workspace), 0 elsewhere (for the contour code).
+pub fn total_of(counts: &[u32], nphi: usize) -> Vec<u8> {
+    let n = nphi as u32;
+    counts.iter().map(|&c| (n > 0 && c == n) as u8).collect()
+}
+
+/// 1 where the condition holds at some sample (the maximal workspace), 0 elsewhere.
+pub fn maximal_of(counts: &[u32]) -> Vec<u8> {
+    counts.iter().map(|&c| (c > 0) as u8).collect()
 }
 
 impl OrientationMaps {
@@ -256,16 +268,12 @@ impl OrientationMaps {
 
     /// The total-orientation workspace of wrench closure, 0/1 (for the contour code).
     pub fn total(&self) -> Vec<u8> {
-        let n = self.phis.len() as u32;
-        self.closure
-            .iter()
-            .map(|&c| (n > 0 && c == n) as u8)
-            .collect()
+        total_of(&self.closure, self.phis.len())
     }
 
     /// The maximal workspace of wrench closure, 0/1.
     pub fn maximal(&self) -> Vec<u8> {
-        self.closure.iter().map(|&c| (c > 0) as u8).collect()
+        maximal_of(&self.closure)
     }
 }
 

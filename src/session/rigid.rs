@@ -39,7 +39,7 @@ pub type Segments = Vec<[[f64; 2]; 2]>;
 /// pose of the x-y grid, and the boundaries of the total-orientation and maximal workspaces.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OrientationView {
-    /// count / nphi per pose, as [`crate::orientation::OrientationMaps::fraction`].
+    /// count / nphi per pose ([`crate::orientation::fraction_of`]).
     pub fraction: Vec<f32>,
     /// `cdpr eval`'s `global.orientation.total` (or, for the wrench-feasible view,
     /// `global.orientation.wrench_feasible.total`).
@@ -76,16 +76,13 @@ impl OrientationView {
     /// The view of one condition's counts per pose (`counts` of `nphi` samples on `g`) and
     /// its global ratios.
     fn of(counts: &[u32], nphi: usize, g: &Grid, ratios: crate::orientation::Ratios) -> Self {
-        let n = nphi as u32;
-        let total: Vec<u8> = counts.iter().map(|&c| (n > 0 && c == n) as u8).collect();
-        let maximal: Vec<u8> = counts.iter().map(|&c| (c > 0) as u8).collect();
-        let nf = nphi.max(1) as f64;
+        use crate::orientation::{fraction_of, maximal_of, total_of};
         OrientationView {
-            fraction: counts.iter().map(|&c| (c as f64 / nf) as f32).collect(),
+            fraction: fraction_of(counts, nphi),
             total: ratios.total,
             maximal: ratios.maximal,
-            total_segments: wcw_boundary(&total, g),
-            maximal_segments: wcw_boundary(&maximal, g),
+            total_segments: wcw_boundary(&total_of(counts, nphi), g),
+            maximal_segments: wcw_boundary(&maximal_of(counts), g),
         }
     }
 }
