@@ -33,9 +33,6 @@ pub const SUMS_LEN: usize = 17;
 /// one (fewer when there are fewer rows than bands; none for `ny` = 0): [`split_weighted`]
 /// with equal weights.
 pub fn split(ny: usize, n: usize) -> Vec<Range<usize>> {
-    if ny == 0 {
-        return Vec::new();
-    }
     split_weighted(ny, &vec![1.0; n.clamp(1, MAX_WORKERS)])
 }
 
