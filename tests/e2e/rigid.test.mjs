@@ -342,6 +342,20 @@ test('rigid8p-load with a range: the wrench-feasible orientation panel and its r
   await close();
 });
 
+test('on a phone a rigid design with forces shows one map a row, as any design does', async () => {
+  const ctx = await browser.newContext({ viewport: { width: 390, height: 844 } });
+  const page = await ctx.newPage();
+  await page.goto(server.url);
+  await page.waitForFunction(() => window.cdprReady === true, null, { timeout: 30_000 });
+  await preset(page, 'rigid8p-load');
+  const widths = await page.$$eval('#maps .map-row:first-of-type figure.map', (fs) =>
+    fs.filter((f) => f.offsetParent !== null).map((f) => [f.getBoundingClientRect().width, f.parentElement.getBoundingClientRect().width]));
+  log(`phone, rigid8p-load: ${widths.length} panels, widths ${widths.map((w) => w[0].toFixed(0)).join(' ')} of ${widths[0]?.[1].toFixed(0)} px`);
+  assert.ok(widths.length >= 7, 'the force and interference panels are shown');
+  for (const [w, row] of widths) assert.ok(w > 0.8 * row, `a panel ${w} px wide in a row of ${row} px`);
+  await ctx.close();
+});
+
 test('screenshot of a rigid design with an orientation range (www/assets/screenshot-rigid.png)', async () => {
   const { page, close } = await open();
   await preset(page, 'rigid4x');
