@@ -25,7 +25,48 @@ pub struct Real(pub [f64; LANES]);
 
 /// [`LANES`] booleans, one per pose: the result of a comparison of two [`Real`]s.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Mask(pub [bool; LANES]);
+pub struct Mask([Bit; LANES]);
+
+/// One lane of a [`Mask`]. On x86-64 a `bool`: LLVM keeps a comparison's lanes in AVX-512
+/// mask registers or packed bytes. On wasm32 an all-ones (true) or all-zeros (false) `u64`,
+/// the form a `f64x2` comparison gives: logic and selection are then whole-register bitwise
+/// operations, where bytes cost V8 a narrowing after every comparison and a widening before
+/// every selection (`cdpr bench` natively, u64 lanes: fig3a 5.5 -> 8.2 ms; the page's
+/// kernel in Chromium, bool lanes: about 5 % slower than u64).
+#[cfg(not(target_arch = "wasm32"))]
+type Bit = bool;
+#[cfg(target_arch = "wasm32")]
+type Bit = u64;
+
+/// A lane of a [`Mask`] from a truth value.
+#[cfg(not(target_arch = "wasm32"))]
+#[inline(always)]
+fn bit(b: bool) -> Bit {
+    b
+}
+#[cfg(target_arch = "wasm32")]
+#[inline(always)]
+fn bit(b: bool) -> Bit {
+    u64::from(b).wrapping_neg()
+}
+
+/// The truth value of a lane of a [`Mask`].
+#[inline(always)]
+fn truth(b: Bit) -> bool {
+    b != bit(false)
+}
+
+/// `yes` where lane `m` is true, else `no`.
+#[cfg(not(target_arch = "wasm32"))]
+#[inline(always)]
+fn pick(m: Bit, yes: f64, no: f64) -> f64 {
+    if m { yes } else { no }
+}
+#[cfg(target_arch = "wasm32")]
+#[inline(always)]
+fn pick(m: Bit, yes: f64, no: f64) -> f64 {
+    f64::from_bits((yes.to_bits() & m) | (no.to_bits() & !m))
+}
 
 // Plain indexed loops over fixed-size arrays: the shape LLVM's loop vectoriser turns into
 // whole-register instructions (`std::array::from_fn` measured slower).
@@ -52,17 +93,17 @@ fn zip(a: Real, b: Real, f: impl Fn(f64, f64) -> f64) -> Real {
 #[allow(clippy::needless_range_loop)]
 #[inline(always)]
 fn test(a: Real, b: Real, f: impl Fn(f64, f64) -> bool) -> Mask {
-    let mut r = [false; LANES];
+    let mut r = [bit(false); LANES];
     for p in 0..LANES {
-        r[p] = f(a.0[p], b.0[p]);
+        r[p] = bit(f(a.0[p], b.0[p]));
     }
     Mask(r)
 }
 
 #[allow(clippy::needless_range_loop)]
 #[inline(always)]
-fn logic(a: Mask, b: Mask, f: impl Fn(bool, bool) -> bool) -> Mask {
-    let mut r = [false; LANES];
+fn logic(a: Mask, b: Mask, f: impl Fn(Bit, Bit) -> Bit) -> Mask {
+    let mut r = [bit(false); LANES];
     for p in 0..LANES {
         r[p] = f(a.0[p], b.0[p]);
     }
@@ -182,45 +223,43 @@ impl Mask {
     /// Every lane `v`.
     #[inline(always)]
     pub fn splat(v: bool) -> Mask {
-        Mask([v; LANES])
+        Mask([bit(v); LANES])
     }
 
     /// Lane p is `f(p)`.
     #[inline(always)]
-    pub fn from_fn(f: impl FnMut(usize) -> bool) -> Mask {
-        Mask(std::array::from_fn(f))
+    pub fn from_fn(mut f: impl FnMut(usize) -> bool) -> Mask {
+        Mask(std::array::from_fn(|p| bit(f(p))))
     }
 
     /// The first `n` lanes true, the others false.
     #[inline(always)]
     pub fn first(n: usize) -> Mask {
-        Mask(std::array::from_fn(|p| p < n))
+        Mask(std::array::from_fn(|p| bit(p < n)))
     }
 
     /// Whether some lane is true.
     #[inline(always)]
     pub fn any(self) -> bool {
-        self.0.iter().any(|&b| b)
+        truth(self.0.iter().fold(bit(false), |a, &b| a | b))
     }
 
     /// Whether every lane is true.
     #[inline(always)]
     pub fn all(self) -> bool {
-        self.0.iter().all(|&b| b)
+        truth(self.0.iter().fold(bit(true), |a, &b| a & b))
     }
 
     /// Lane by lane, `yes` where true and `no` where false.
     #[inline(always)]
     pub fn select(self, yes: Real, no: Real) -> Real {
-        Real(std::array::from_fn(|p| {
-            if self.0[p] { yes.0[p] } else { no.0[p] }
-        }))
+        Real(std::array::from_fn(|p| pick(self.0[p], yes.0[p], no.0[p])))
     }
 
     /// Lane `p`.
     #[inline(always)]
     pub fn lane(self, p: usize) -> bool {
-        self.0[p]
+        truth(self.0[p])
     }
 
     /// Calls `f(p)` for each lane p that is true, in order (for the rare lanes that need a
@@ -229,7 +268,7 @@ impl Mask {
     pub fn for_each_set(self, mut f: impl FnMut(usize)) {
         if self.any() {
             for (p, &b) in self.0.iter().enumerate() {
-                if b {
+                if truth(b) {
                     f(p);
                 }
             }
@@ -239,7 +278,7 @@ impl Mask {
     /// The lanes as an array.
     #[inline(always)]
     pub fn to_array(self) -> [bool; LANES] {
-        self.0
+        std::array::from_fn(|p| truth(self.0[p]))
     }
 }
 

@@ -283,3 +283,61 @@ fn a_wrench_closure_map_shows_both_colours_where_the_core_says() {
     assert!(close(px.rgb(mid, b.y + 1), WCW_IN));
     assert!(close(px.rgb(mid, b.bottom() - 2), WCW_OUT));
 }
+
+/// In the browser's WebAssembly too, every build of the lane kernel here (SIMD and portable,
+/// whose masks are all-ones u64 lanes on wasm32, bytes natively) gives each preset the bits
+/// of the per-pose path (`Robot::indices_at`) at every cell, on a grid reaching outside the
+/// anchors (poses without wrench closure) and on one whose cell centres fall on the corners
+/// of the unit square (the anchors of the paper's designs: cables of zero length, indices
+/// undefined).
+#[wasm_bindgen_test]
+fn the_lane_kernels_give_the_per_pose_bits_in_webassembly() {
+    use cdpr::grid;
+    use cdpr::lanes::Kernel;
+    let (mut wc, mut nan, mut cells) = (0, 0, 0);
+    // the second grid's cell centres are 0, 0.125, ..., 1 exactly
+    let grids = [([-0.3, 1.3], 29, 23), ([-0.0625, 1.0625], 9, 9)];
+    for (p, (span, nx, ny)) in presets::all()
+        .into_iter()
+        .flat_map(|p| grids.map(|g| (p.clone(), g)))
+    {
+        let mut d = p.design;
+        let w = &mut d.workspace;
+        (w.x, w.y, w.nx, w.ny) = (span, span, nx, ny);
+        let r = Robot::new(&d).unwrap();
+        let g = Grid::of(&r);
+        let kernels: Vec<Kernel> = Kernel::ALL.into_iter().filter(|k| k.available()).collect();
+        assert!(kernels.contains(&Kernel::Simd128), "{kernels:?}");
+        for kernel in kernels {
+            let (maps, _) = grid::evaluate_with_kernel(&r, &g, kernel).unwrap();
+            for row in 0..g.ny {
+                for col in 0..g.nx {
+                    let li = r.indices_at(g.x_at(col), g.y_at(row), g.phi);
+                    let q = row * g.nx + col;
+                    let f = |v: Option<f64>| v.map_or(f32::NAN, |v| v as f32).to_bits();
+                    let at = format!("{} {kernel} cell {q}", p.id);
+                    assert_eq!(maps.dexterity[q].to_bits(), f(li.dexterity), "{at}");
+                    assert_eq!(
+                        maps.stiffness_index[q].to_bits(),
+                        f(li.stiffness_index),
+                        "{at}"
+                    );
+                    assert_eq!(
+                        maps.stiffness_magnitude[q].to_bits(),
+                        f(li.stiffness_magnitude),
+                        "{at}"
+                    );
+                    assert_eq!(maps.wrench_closure[q], li.wrench_closure as u8, "{at}");
+                    wc += li.wrench_closure as usize;
+                    nan += li.stiffness_magnitude.is_none() as usize;
+                    cells += 1;
+                }
+            }
+        }
+    }
+    // both outcomes, and undefined cells, are exercised
+    assert!(
+        wc > 1000 && wc + 1000 < cells && nan > 20,
+        "{wc} {nan} of {cells}"
+    );
+}
