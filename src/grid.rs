@@ -356,9 +356,16 @@ impl Maps {
 
     /// Largest defined value of a map (0 if none).
     pub fn max(&self, kind: MapKind) -> f64 {
-        (0..self.grid.poses())
-            .filter_map(|p| self.get(kind, p))
-            .fold(0.0, f64::max)
+        // over the map's own slice (not `get` per cell): a comparison skips NaN
+        let top = |m: &[f32]| f64::from(m.iter().fold(0.0f32, |a, &v| if v > a { v } else { a }));
+        match kind {
+            MapKind::Dexterity => top(&self.dexterity),
+            MapKind::StiffnessIndex => top(&self.stiffness_index),
+            MapKind::StiffnessMagnitude => top(&self.stiffness_magnitude),
+            MapKind::WrenchClosure => {
+                f64::from(self.wrench_closure.iter().copied().max().unwrap_or(0))
+            }
+        }
     }
 }
 

@@ -1050,3 +1050,27 @@ fn rigid_lane_kernel_equals_per_pose_path_on_random_designs() {
     // both outcomes are exercised
     assert!(wc > 100 && wc < cells - 1000, "{wc} of {cells}");
 }
+
+/// A map's largest value (the colour scale's top for M) is the largest defined cell, NaN
+/// cells left out, 0 for a map with none: checked cell by cell on every preset.
+#[test]
+fn a_maps_largest_value_is_its_largest_defined_cell() {
+    use cdpr::grid::MapKind;
+    for p in presets::all() {
+        let mut d = p.design;
+        (d.workspace.nx, d.workspace.ny) = (41, 37);
+        let r = Robot::new(&d).unwrap();
+        let (mut maps, _) = grid::evaluate(&r, &Grid::of(&r));
+        for kind in MapKind::ALL {
+            let want = (0..maps.grid.poses())
+                .filter_map(|c| maps.get(kind, c))
+                .fold(0.0, f64::max);
+            assert_eq!(maps.max(kind), want, "{} {kind}", p.id);
+        }
+        maps.stiffness_magnitude[..100].fill(f32::NAN);
+        maps.stiffness_magnitude[100..].fill(-1.0);
+        assert_eq!(maps.max(MapKind::StiffnessMagnitude), 0.0, "none above 0");
+        maps.stiffness_magnitude[7] = 2.5;
+        assert_eq!(maps.max(MapKind::StiffnessMagnitude), 2.5);
+    }
+}
