@@ -145,15 +145,22 @@ impl Band {
     /// stiffness index, stiffness magnitude, then the capacity margin with forces), its u8
     /// maps (wrench closure, then wrench feasible) and [`Band::sums`].
     pub fn pack(&self) -> (Vec<f32>, Vec<u8>, Vec<f64>) {
-        let f = [
-            &self.dexterity,
-            &self.stiffness_index,
-            &self.stiffness_magnitude,
-            &self.capacity_margin,
-        ];
-        let u = [&self.wrench_closure, &self.wrench_feasible];
-        let f = f.into_iter().flatten().copied().collect();
-        (f, u.into_iter().flatten().copied().collect(), self.sums())
+        let (f, u) = self.maps();
+        (f.concat(), u.concat(), self.sums())
+    }
+
+    /// The f32 maps and the u8 maps in [`Band::pack`]'s order (the maps of forces empty
+    /// without them), for a front end to copy into a message's arrays.
+    pub fn maps(&self) -> ([&[f32]; 4], [&[u8]; 2]) {
+        (
+            [
+                &self.dexterity,
+                &self.stiffness_index,
+                &self.stiffness_magnitude,
+                &self.capacity_margin,
+            ],
+            [&self.wrench_closure, &self.wrench_feasible],
+        )
     }
 
     /// Band `rows` back from [`Band::pack`]'s arrays (with forces when there are two u8 maps:

@@ -21,20 +21,41 @@ impl GridWorker {
     }
     /// Rows `start..end`: `{f32, u8, sums}`, the typed arrays of [`Band::pack`].
     pub fn band(&self, start: usize, end: usize) -> Object {
-        let (f, u, sums) = workers::evaluate_band(&self.0, start..end).pack();
+        let band = workers::evaluate_band(&self.0, start..end);
+        let (f, u) = band.maps();
+        // each map copied once, straight into the message's array
+        let (fa, ua) = (
+            Float32Array::new_with_length(len(&f)),
+            Uint8Array::new_with_length(len(&u)),
+        );
+        let mut at = 0;
+        for m in f {
+            fa.subarray(at, at + m.len() as u32).copy_from(m);
+            at += m.len() as u32;
+        }
+        at = 0;
+        for m in u {
+            ua.subarray(at, at + m.len() as u32).copy_from(m);
+            at += m.len() as u32;
+        }
         let o = Object::new();
-        set(&o, "f32", &Float32Array::from(&f[..]).into());
-        set(&o, "u8", &Uint8Array::from(&u[..]).into());
-        set(&o, "sums", &Float64Array::from(&sums[..]).into());
+        set(&o, "f32", &fa.into());
+        set(&o, "u8", &ua.into());
+        set(&o, "sums", &Float64Array::from(&band.sums()[..]).into());
         o
     }
 }
 
-fn array(o: &JsValue, key: &str) -> Result<JsValue, JsValue> {
+/// The values in `maps`, as a typed array's length.
+fn len<T>(maps: &[&[T]]) -> u32 {
+    maps.iter().map(|m| m.len() as u32).sum()
+}
+
+/// The typed array `o[key]` (of the kind `T` a band holds there).
+fn array<T: JsCast>(o: &JsValue, key: &str) -> Result<T, JsValue> {
     let v = Reflect::get(o, &key.into())?;
-    (!v.is_undefined())
-        .then_some(v)
-        .ok_or_else(|| js_error(&format!("internal: a band lacks {key}")))
+    v.dyn_into::<T>()
+        .map_err(|_| js_error(&format!("internal: a band lacks its {key} array")))
 }
 
 #[wasm_bindgen]
@@ -48,15 +69,16 @@ impl App {
         end: usize,
         band: JsValue,
     ) -> Result<(), JsValue> {
+        // the message's own arrays (`Float32Array::new` of one would copy it first)
         let (f, u) = (
-            Float32Array::new(&array(&band, "f32")?),
-            Uint8Array::new(&array(&band, "u8")?),
+            array::<Float32Array>(&band, "f32")?,
+            array::<Uint8Array>(&band, "u8")?,
         );
         let (nf, nu) = Band::map_counts(f.length() as usize, u.length() as usize)?;
         let n = u.length() / nu as u32;
         let fs = (0..nf as u32).map(|k| f.subarray(k * n, (k + 1) * n).to_vec());
         let us = (0..nu as u32).map(|k| u.subarray(k * n, (k + 1) * n).to_vec());
-        let sums = Float64Array::new(&array(&band, "sums")?).to_vec();
+        let sums = array::<Float64Array>(&band, "sums")?.to_vec();
         let b = Band::from_maps(start..end, fs.collect(), us.collect(), &sums)?;
         self.0.session.put_band(u64::from(generation), b);
         Ok(())
