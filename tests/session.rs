@@ -1411,6 +1411,53 @@ fn bands_follow_the_threads_speeds() {
     assert_eq!(s.primary().global, t.primary().global);
 }
 
+/// This thread renders a frame after its band before it can take the workers' bands back
+/// (`band_lag`): the split gives it that much less, so that every band is in at once.
+#[test]
+fn this_threads_lag_after_its_band_moves_rows_to_the_workers() {
+    // by hand: two threads of 10 poses/ms, 1000 poses, this one busy 10 ms after its band:
+    // all done at T = (1000 + 10 * 10) / 20 = 55 ms, 450 poses here (45 ms + 10), 550 there
+    assert_eq!(
+        workers::lagged_shares(&[10.0, 10.0], 10.0, 1000.0),
+        vec![450.0, 550.0]
+    );
+    // every thread finishes at once, and the shares are the poses, whatever the rates
+    for (rates, lag) in [(vec![5.0, 20.0, 7.5], 3.0), (vec![1.0, 3.0], 0.5)] {
+        let shares = workers::lagged_shares(&rates, lag, 600.0);
+        let done: Vec<f64> = (0..rates.len())
+            .map(|k| shares[k] / rates[k] + if k == 0 { lag } else { 0.0 })
+            .collect();
+        assert!(done.iter().all(|t| (t - done[0]).abs() < 1e-9), "{done:?}");
+        assert!((shares.iter().sum::<f64>() - 600.0).abs() < 1e-9);
+    }
+    // a lag longer than the whole job leaves this thread a sliver (then one row)
+    let s = workers::lagged_shares(&[10.0, 10.0], 1000.0, 1000.0);
+    assert!(s[0] > 0.0 && s[0] < 0.01 && s[1] > 1000.0, "{s:?}");
+    // no lag, or a speed not known yet: the speeds as they are
+    assert_eq!(
+        workers::lagged_shares(&[3.0, 4.0], 0.0, 10.0),
+        vec![3.0, 4.0]
+    );
+    assert!(workers::lagged_shares(&[3.0, f64::NAN], 2.0, 10.0)[1].is_nan());
+    // through a session: fig3a's 101 rows, both threads 505 poses/ms, this one busy 5 ms
+    // after its band: T = (10,201 + 2,525) / 1,010 = 12.6 ms, 505 * 7.6 = 3,838 poses here,
+    // 38 rows of 101 (51 without the lag)
+    let mut s = untimed("fig3a");
+    s.set_workers(1).unwrap();
+    s.band_time(0, 50, 10.0);
+    s.band_time(1, 50, 10.0);
+    s.set_field("cables[0].base[0]", "0.1").unwrap();
+    assert_eq!(s.take_job().unwrap().bands, vec![[0, 51], [51, 101]]);
+    let mut s = untimed("fig3a");
+    s.set_workers(1).unwrap();
+    s.band_time(0, 50, 10.0);
+    s.band_time(1, 50, 10.0);
+    s.band_lag(f64::NAN); // ignored
+    s.band_lag(5.0);
+    s.set_field("cables[0].base[0]", "0.1").unwrap();
+    assert_eq!(s.take_job().unwrap().bands, vec![[0, 38], [38, 101]]);
+}
+
 /// By default a design goes to the workers only when this thread would take 20 ms or more
 /// (WORKERS_FROM_MS, from the last timings): a quick one is computed at once and the status
 /// says so; a slow one goes out; `set_always_workers` sends every design; a job overtaken by

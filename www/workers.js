@@ -31,6 +31,7 @@ export class GridPool {
     this.job = null;
     this.onDone = () => {};
     this.onError = () => {};
+    ({ port1: this.ping, port2: this.pong } = new MessageChannel());
     for (const w of workers) w.onmessage = (ev) => this.receive(ev.data);
   }
 
@@ -49,12 +50,18 @@ export class GridPool {
     job.bands.slice(1).forEach(([start, end], k) =>
       this.workers[k].postMessage({ type: "band", generation: job.generation, design: job.design, start, end }));
     // this thread's band, while the workers compute theirs; each thread's time shares out
-    // the next job's rows
+    // the next job's rows. After its band this thread has the frame to render (and whatever
+    // else is queued), and a worker's band that came back meanwhile would wait: a message to
+    // itself tells when it is free again (bandLag), and the next split gives it that much
+    // less to compute.
     const [start, end] = job.bands[0];
     try {
       const t1 = performance.now();
       app.runBand(job.generation, start, end);
-      app.bandTime(0, end - start, performance.now() - t1);
+      const t2 = performance.now();
+      app.bandTime(0, end - start, t2 - t1);
+      this.ping.onmessage = () => app.bandLag(performance.now() - t2);
+      this.pong.postMessage(null);
     } catch (e) {
       this.job = null;
       this.onError(e);

@@ -29,6 +29,22 @@ pub const WORKERS_FROM_MS: f64 = 20.0;
 /// the WCW; then the force maps' poses, wrench-feasible poses and sum of margins.
 pub const SUMS_LEN: usize = 17;
 
+/// Each thread's share of `poses` poses (weights for [`split_weighted`]) when thread k
+/// computes `rates[k]` poses per ms and this thread (k = 0) can take the others' bands only
+/// `lag` ms after its own: all finish together at T, this thread's band taking T - lag, so
+/// share k is rates[k] T, less rates[0] lag for this thread (at least a sliver). The
+/// rates themselves when a rate or the lag is not known.
+pub fn lagged_shares(rates: &[f64], lag: f64, poses: f64) -> Vec<f64> {
+    let known = |v: f64| v.is_finite() && v > 0.0;
+    if !(known(lag) && rates.len() > 1 && rates.iter().all(|&r| known(r))) {
+        return rates.to_vec();
+    }
+    let t = (poses + rates[0] * lag) / rates.iter().sum::<f64>();
+    let mut shares: Vec<f64> = rates.iter().map(|&r| r * t).collect();
+    shares[0] = (rates[0] * (t - lag)).max(1e-6 * poses);
+    shares
+}
+
 /// `n` contiguous bands of rows covering `0..ny`, in order, their sizes differing by at most
 /// one (fewer when there are fewer rows than bands; none for `ny` = 0): [`split_weighted`]
 /// with equal weights.
@@ -335,6 +351,10 @@ pub struct Pool {
     /// Each thread's speed, poses per ms, this thread first (NaN until timed): by it a
     /// design is kept here or sent out ([`Pool::wants`]) and the rows are shared out.
     rates: Vec<f64>,
+    /// This thread's time from the end of its band until it is free to take the workers'
+    /// bands (ms, a running mean; 0 until timed): the frame it renders meanwhile, during
+    /// which a band that came back would wait. The split gives this thread that much less.
+    lag: f64,
     /// Spread every design over the workers, however quick it is to compute here.
     always: bool,
     /// Workers that computed the maps shown (0: this thread alone).
@@ -398,6 +418,7 @@ impl Session {
         let n = n.min(MAX_WORKERS - 1);
         self.pool.workers = n;
         self.pool.rates.clear();
+        self.pool.lag = 0.0;
         // this thread's speed so far: the last design it computed
         let (poses, ms) = (self.primary.maps.grid.poses(), self.primary.compute_ms);
         self.pool.timed(0, poses, ms);
@@ -432,7 +453,8 @@ impl Session {
         self.pool.in_flight = Some((generation, g));
         let mut rates = self.pool.rates.clone();
         rates.resize(self.pool.workers + 1, f64::NAN);
-        let bands = split_weighted(g.ny, &rates).into_iter();
+        let shares = lagged_shares(&rates, self.pool.lag, g.poses() as f64);
+        let bands = split_weighted(g.ny, &shares).into_iter();
         Some(Job {
             generation,
             design: self.primary.design.to_json(),
@@ -472,6 +494,15 @@ impl Session {
     pub fn band_time(&mut self, k: usize, rows: usize, ms: f64) {
         let nx = self.primary.design.workspace.nx;
         self.pool.timed(k, rows * nx, ms);
+    }
+
+    /// Records that this thread was free to take the workers' bands `ms` after the end of
+    /// its own band (see `Pool::lag`); a running mean like [`Session::band_time`]'s.
+    pub fn band_lag(&mut self, ms: f64) {
+        if ms.is_finite() && ms >= 0.0 {
+            let old = self.pool.lag;
+            self.pool.lag = if old > 0.0 { 0.5 * (old + ms) } else { ms };
+        }
     }
 
     /// Spreads every design over the workers from now on (`always`), or only those that

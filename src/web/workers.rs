@@ -93,6 +93,12 @@ impl App {
     pub fn band_time(&mut self, k: usize, rows: usize, ms: f64) {
         self.0.session.band_time(k, rows, ms);
     }
+    /// This thread was free to take the workers' bands `ms` after its own band's end
+    /// (see `Session::band_lag`).
+    #[wasm_bindgen(js_name = bandLag)]
+    pub fn band_lag(&mut self, ms: f64) {
+        self.0.session.band_lag(ms);
+    }
     /// Computes rows `start..end` of job `generation` on this thread (its first band).
     #[wasm_bindgen(js_name = runBand)]
     pub fn run_band(&mut self, generation: u32, start: usize, end: usize) {
