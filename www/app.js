@@ -263,6 +263,14 @@ function act(fn, { rebuild = false, layout = false } = {}) {
   return !err;
 }
 
+// Text written only when it changes: the same text written again still makes the browser lay
+// the page out and paint it anew, which during a drag takes this thread's time between
+// computing its band of the maps and taking back the workers' (see www/workers.js).
+function setText(e, v) {
+  const t = v == null ? "" : String(v);
+  if (e.textContent !== t) e.textContent = t;
+}
+
 function refresh() {
   const s = app.summary();
   const comparing = app.comparing;
@@ -271,20 +279,20 @@ function refresh() {
   const keys = ["gdi", "gsi", "gsm", "wcw", "wfw", "capacity"];
   const more = ["orientation_total", "orientation_maximal", "orientation_wfw_total", "orientation_wfw_maximal", "interference_free"];
   for (const k of [...keys, ...more]) {
-    $("g-" + k).textContent = s.global[k];
-    $("g2-" + k).textContent = s.partner ? s.partner[k] : "";
-    $("gr-" + k).textContent = s.ratio ? s.ratio[k] : "";
+    setText($("g-" + k), s.global[k]);
+    setText($("g2-" + k), s.partner ? s.partner[k] : "");
+    setText($("gr-" + k), s.ratio ? s.ratio[k] : "");
   }
   showPanels("orient", s.global.orientation_total !== "—");
   showPanels("orientwf", s.global.orientation_wfw_total !== "—");
   showPanels("interf", s.global.interference_free !== "—");
-  $("g-name").textContent = s.name || "(unnamed design)";
-  $("g2-name").textContent = s.partner_name || "";
-  $("row1-label").textContent = comparing ? "Top: " + (s.name || "(unnamed design)") : "";
-  $("row2-label").textContent = comparing ? "Bottom: " + (s.partner_name || "") : "";
-  for (const e of document.querySelectorAll(".m-max")) e.textContent = s.m_max;
-  for (const e of document.querySelectorAll(".norm-scope")) e.textContent = comparing ? "both rows" : "this map";
-  $("status").textContent = s.status;
+  setText($("g-name"), s.name || "(unnamed design)");
+  setText($("g2-name"), s.partner_name || "");
+  setText($("row1-label"), comparing ? "Top: " + (s.name || "(unnamed design)") : "");
+  setText($("row2-label"), comparing ? "Bottom: " + (s.partner_name || "") : "");
+  for (const e of document.querySelectorAll(".m-max")) setText(e, s.m_max);
+  for (const e of document.querySelectorAll(".norm-scope")) setText(e, comparing ? "both rows" : "this map");
+  setText($("status"), s.status);
   $("undo").disabled = !s.can_undo;
   $("redo").disabled = !s.can_redo;
   const src = app.partnerSource;
@@ -292,7 +300,7 @@ function refresh() {
   $("swap").disabled = !comparing;
   window.cdprLastFrameMs = s.total_ms;
   window.cdprBusy = app.jobPending;
-  if ($("inspector").open) $("inspect").textContent = app.inspect();
+  if ($("inspector").open) setText($("inspect"), app.inspect());
   if (embed.enabled) $("open-full").href = linkUrl(app.shareLink(false, false, false));
   window.dispatchEvent(new Event("cdpr-change"));
 }
