@@ -15,9 +15,17 @@
 use std::ops::{Add, AddAssign, BitAnd, BitAndAssign, BitOr, BitOrAssign, Div, Mul, Neg, Not, Sub};
 
 /// Poses per lane vector: two AVX-512 or four AVX2 registers per [`Real`]. 16 measured best
-/// for the point-platform grid (8 lets LLVM unroll the lane loops fully before vectorising,
-/// 32 and more spill).
+/// for the point-platform grid natively (8 lets LLVM unroll the lane loops fully before
+/// vectorising, 32 and more spill).
+#[cfg(not(target_arch = "wasm32"))]
 pub const LANES: usize = 16;
+/// Poses per lane vector on wasm32: four 128-bit registers per [`Real`]. V8 keeps fewer of a
+/// chunk's values in registers than LLVM does natively, and 8 measured best in Chromium: the
+/// 512 x 512 grid, the builds' calls interleaved in one page, fastest of 20: fig3a 12.6-13.0 ms
+/// with 16 lanes, 11.1-11.3 with 8, 11.7-12.0 with 4, 17.3 with 2; rigid8p 30.9-31.6, 29.8-31.0,
+/// 29.3-30.0 and 35.0.
+#[cfg(target_arch = "wasm32")]
+pub const LANES: usize = 8;
 
 /// [`LANES`] f64 values, one per pose, with the arithmetic of f64 lane by lane.
 #[derive(Debug, Clone, Copy, PartialEq)]

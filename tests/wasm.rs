@@ -285,8 +285,8 @@ fn a_wrench_closure_map_shows_both_colours_where_the_core_says() {
 }
 
 /// In the browser's WebAssembly too, every build of the lane kernel here (SIMD and portable,
-/// whose masks are all-ones u64 lanes on wasm32, bytes natively) gives each preset the bits
-/// of the per-pose path (`Robot::indices_at`) at every cell, on a grid reaching outside the
+/// 8 lanes whose masks are all-ones u64s on wasm32, 16 bytes natively) gives each preset the
+/// bits of the per-pose path (`Robot::indices_at`, `forces::pose_margin`) at every cell, on a grid reaching outside the
 /// anchors (poses without wrench closure) and on one whose cell centres fall on the corners
 /// of the unit square (the anchors of the paper's designs: cables of zero length, indices
 /// undefined).
@@ -294,7 +294,7 @@ fn a_wrench_closure_map_shows_both_colours_where_the_core_says() {
 fn the_lane_kernels_give_the_per_pose_bits_in_webassembly() {
     use cdpr::grid;
     use cdpr::lanes::Kernel;
-    let (mut wc, mut nan, mut cells) = (0, 0, 0);
+    let (mut wc, mut nan, mut cells, mut forced) = (0, 0, 0, 0);
     // the second grid's cell centres are 0, 0.125, ..., 1 exactly
     let grids = [([-0.3, 1.3], 29, 23), ([-0.0625, 1.0625], 9, 9)];
     for (p, (span, nx, ny)) in presets::all()
@@ -328,6 +328,15 @@ fn the_lane_kernels_give_the_per_pose_bits_in_webassembly() {
                         "{at}"
                     );
                     assert_eq!(maps.wrench_closure[q], li.wrench_closure as u8, "{at}");
+                    if r.forces().is_some() {
+                        let (x, y) = (g.x_at(col), g.y_at(row));
+                        let margin = cdpr::forces::pose_margin(&r, x, y, g.phi);
+                        let m = margin.map_or(f32::NAN, |v| v as f32).to_bits();
+                        assert_eq!(maps.capacity_margin[q].to_bits(), m, "{at}");
+                        let ok = cdpr::forces::wrench_feasible(margin) as u8;
+                        assert_eq!(maps.wrench_feasible[q], ok, "{at}");
+                        forced += 1;
+                    }
                     wc += li.wrench_closure as usize;
                     nan += li.stiffness_magnitude.is_none() as usize;
                     cells += 1;
@@ -337,7 +346,7 @@ fn the_lane_kernels_give_the_per_pose_bits_in_webassembly() {
     }
     // both outcomes, and undefined cells, are exercised
     assert!(
-        wc > 1000 && wc + 1000 < cells && nan > 20,
-        "{wc} {nan} of {cells}"
+        wc > 1000 && wc + 1000 < cells && nan > 20 && forced > 1000,
+        "{wc} {nan} {forced} of {cells}"
     );
 }
