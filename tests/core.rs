@@ -10,6 +10,8 @@
 // builds every file in tests/ for the browser
 #![cfg(not(target_arch = "wasm32"))]
 
+#[path = "common/cells.rs"]
+mod cells;
 use cdpr::design::{AxialStiffness, Cable, Design, Platform, Workspace};
 use cdpr::grid::{self, AverageOver, Grid};
 use cdpr::presets;
@@ -1026,20 +1028,8 @@ fn rigid_lane_kernel_equals_per_pose_path_on_random_designs() {
                     for col in 0..g.nx {
                         let li = r.indices_at(g.x_at(col), g.y_at(row), phi);
                         let q = row * g.nx + col;
-                        let f = |v: Option<f64>| v.map_or(f32::NAN, |v| v as f32).to_bits();
                         let at = format!("case {case} phi {phi} {kernel} cell {q}");
-                        assert_eq!(maps.dexterity[q].to_bits(), f(li.dexterity), "{at}");
-                        assert_eq!(
-                            maps.stiffness_index[q].to_bits(),
-                            f(li.stiffness_index),
-                            "{at}"
-                        );
-                        assert_eq!(
-                            maps.stiffness_magnitude[q].to_bits(),
-                            f(li.stiffness_magnitude),
-                            "{at}"
-                        );
-                        assert_eq!(maps.wrench_closure[q], li.wrench_closure as u8, "{at}");
+                        cells::assert_cell_bits(&maps, q, &li, &at);
                         wc += li.wrench_closure as usize;
                         cells += 1;
                     }

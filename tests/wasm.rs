@@ -3,6 +3,8 @@
 //! core's message and field, and maps drawn onto a canvas whose pixels are read back.
 #![cfg(target_arch = "wasm32")]
 
+#[path = "common/cells.rs"]
+mod cells;
 use cdpr::presets;
 use cdpr::render::chart::MapLayout;
 use cdpr::render::colormap::{Colormap, NAN_GREY, WCW_IN, WCW_OUT};
@@ -314,20 +316,8 @@ fn the_lane_kernels_give_the_per_pose_bits_in_webassembly() {
                 for col in 0..g.nx {
                     let li = r.indices_at(g.x_at(col), g.y_at(row), g.phi);
                     let q = row * g.nx + col;
-                    let f = |v: Option<f64>| v.map_or(f32::NAN, |v| v as f32).to_bits();
                     let at = format!("{} {kernel} cell {q}", p.id);
-                    assert_eq!(maps.dexterity[q].to_bits(), f(li.dexterity), "{at}");
-                    assert_eq!(
-                        maps.stiffness_index[q].to_bits(),
-                        f(li.stiffness_index),
-                        "{at}"
-                    );
-                    assert_eq!(
-                        maps.stiffness_magnitude[q].to_bits(),
-                        f(li.stiffness_magnitude),
-                        "{at}"
-                    );
-                    assert_eq!(maps.wrench_closure[q], li.wrench_closure as u8, "{at}");
+                    cells::assert_cell_bits(&maps, q, &li, &at);
                     if r.forces().is_some() {
                         let (x, y) = (g.x_at(col), g.y_at(row));
                         let margin = cdpr::forces::pose_margin(&r, x, y, g.phi);
