@@ -11,6 +11,7 @@
 
 use crate::grid::Grid;
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 /// An edge between two neighbouring (padded) centres: `(kind, i, j)` with kind 0 for the edge
 /// from centre (i, j) to (i + 1, j) and 1 for (i, j) to (i, j + 1); indices start at -1.
@@ -40,13 +41,17 @@ fn march(wc: &[u8], nx: usize, ny: usize, mut emit: impl FnMut(Edge, Edge)) {
         padded_row(wc, nx, ny, j + 1, &mut above);
         let mut k = 0;
         while k + 1 < below.len() {
-            // eight squares at once where both rows hold nine equal cells (inside or out)
-            if let (Some(lo), Some(hi)) = (below.get(k..k + 9), above.get(k..k + 9))
-                && lo == hi
-                && lo.iter().all(|&c| c == lo[0])
-            {
-                k += 8;
-                continue;
+            // eight squares at once where both rows hold nine equal cells (inside or out):
+            // cells k + 1 .. k + 9 of each row read as one word (a byte-slice comparison is a
+            // memcmp call in WebAssembly)
+            if let (Some(lo), Some(hi)) = (below.get(k..k + 9), above.get(k..k + 9)) {
+                let word =
+                    |r: &[u8]| u64::from_le_bytes([r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8]]);
+                let same = u64::from(lo[0]) * 0x0101_0101_0101_0101;
+                if hi[0] == lo[0] && word(lo) == same && word(hi) == same {
+                    k += 8;
+                    continue;
+                }
             }
             let (lo, hi) = (&below[k..k + 2], &above[k..k + 2]);
             k += 1;
@@ -110,11 +115,32 @@ pub fn wcw_polylines(wrench_closure: &[u8], grid: &Grid) -> Vec<Vec<[f64; 2]>> {
     chain_segments(&wcw_boundary(wrench_closure, grid))
 }
 
+/// Hashes an end point's two bit patterns with a multiply and a rotation a word: the standard
+/// map's SipHash cost more than the chaining itself (the boundaries are redrawn with every
+/// new map), and the keys are no one's input to collide on purpose.
+#[derive(Default)]
+struct PointHasher(u64);
+
+impl Hasher for PointHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(26) ^ v).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    }
+}
+
 /// Chains segments that share end points into polylines (end points compared exactly, as
 /// [`wcw_boundary`] computes a shared point the same way for both segments).
 pub fn chain_segments(segments: &[[[f64; 2]; 2]]) -> Vec<Vec<[f64; 2]>> {
     let key = |p: [f64; 2]| (p[0].to_bits(), p[1].to_bits());
-    let mut at: HashMap<(u64, u64), Vec<usize>> = HashMap::with_capacity(segments.len() * 2);
+    let mut at: HashMap<(u64, u64), Vec<usize>, BuildHasherDefault<PointHasher>> =
+        HashMap::with_capacity_and_hasher(segments.len() * 2, BuildHasherDefault::default());
     for (i, s) in segments.iter().enumerate() {
         at.entry(key(s[0])).or_default().push(i);
         at.entry(key(s[1])).or_default().push(i);
