@@ -378,13 +378,14 @@ impl Pool {
         if self.rates.len() <= k {
             self.rates.resize(k + 1, f64::NAN);
         }
-        let (old, rate) = (self.rates[k], poses as f64 / ms);
-        self.rates[k] = if old.is_finite() {
-            0.5 * (old + rate)
-        } else {
-            rate
-        };
+        self.rates[k] = running_mean(self.rates[k], poses as f64 / ms);
     }
+}
+
+/// The running mean of the pool's timings: half the last value `new`, half the past `old`
+/// (`new` alone while `old` is not yet a timing: NaN, or 0 for the lag).
+fn running_mean(old: f64, new: f64) -> f64 {
+    if old > 0.0 { 0.5 * (old + new) } else { new }
 }
 
 impl Pool {
@@ -500,8 +501,7 @@ impl Session {
     /// its own band (see `Pool::lag`); a running mean like [`Session::band_time`]'s.
     pub fn band_lag(&mut self, ms: f64) {
         if ms.is_finite() && ms >= 0.0 {
-            let old = self.pool.lag;
-            self.pool.lag = if old > 0.0 { 0.5 * (old + ms) } else { ms };
+            self.pool.lag = running_mean(self.pool.lag, ms);
         }
     }
 
