@@ -23,21 +23,14 @@ impl GridWorker {
     pub fn band(&self, start: usize, end: usize) -> Object {
         let band = workers::evaluate_band(&self.0, start..end);
         let (f, u) = band.maps();
-        // each map copied once, straight into the message's array
-        let (fa, ua) = (
-            Float32Array::new_with_length(len(&f)),
-            Uint8Array::new_with_length(len(&u)),
-        );
-        let mut at = 0;
-        for m in f {
-            fa.subarray(at, at + m.len() as u32).copy_from(m);
-            at += m.len() as u32;
-        }
-        at = 0;
-        for m in u {
-            ua.subarray(at, at + m.len() as u32).copy_from(m);
-            at += m.len() as u32;
-        }
+        // each map copied once, straight into its span of the message's array
+        let (fs, us) = (spans(&f), spans(&u));
+        let fa = Float32Array::new_with_length(fs.last().map_or(0, |s| s.1[1]));
+        let ua = Uint8Array::new_with_length(us.last().map_or(0, |s| s.1[1]));
+        fs.into_iter()
+            .for_each(|(m, [a, e])| fa.subarray(a, e).copy_from(m));
+        us.into_iter()
+            .for_each(|(m, [a, e])| ua.subarray(a, e).copy_from(m));
         let o = Object::new();
         set(&o, "f32", &fa.into());
         set(&o, "u8", &ua.into());
@@ -46,9 +39,15 @@ impl GridWorker {
     }
 }
 
-/// The values in `maps`, as a typed array's length.
-fn len<T>(maps: &[&[T]]) -> u32 {
-    maps.iter().map(|m| m.len() as u32).sum()
+/// Each of `maps` with its span `[start, end)` in one array holding them one after another.
+fn spans<'a, T>(maps: &[&'a [T]]) -> Vec<(&'a [T], [u32; 2])> {
+    let mut at = 0;
+    let span = |m: &&'a [T]| {
+        let s = [at, at + m.len() as u32];
+        at = s[1];
+        (*m, s)
+    };
+    maps.iter().map(span).collect()
 }
 
 /// The typed array `o[key]` (of the kind `T` a band holds there).
