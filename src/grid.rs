@@ -81,6 +81,19 @@ pub struct Grid {
     pub ny: usize,
     /// Orientation of a rigid platform, radians.
     pub phi: f64,
+    /// `Some((NX, NY))` when these cells are a sample of a finer grid of NX x NY cells over
+    /// the same rectangle ([`Grid::sampled`]): cell (i, r) is then that grid's cell
+    /// ([`sample_index`]`(i, nx, NX)`, [`sample_index`]`(r, ny, NY)`), at that cell's own centre,
+    /// so that every value computed here has the bits of the finer grid's at that cell.
+    /// `None` for a grid of equal cells.
+    pub sample_of: Option<(usize, usize)>,
+}
+
+/// The cell of a row of `fine` cells under the centre of cell `i` of a row of `coarse` equal
+/// cells over the same interval (`coarse` <= `fine`): the one nearest, ((2 i + 1) fine) /
+/// (2 coarse), exact in integers.
+pub fn sample_index(i: usize, coarse: usize, fine: usize) -> usize {
+    ((2 * i + 1) * fine) / (2 * coarse.max(1))
 }
 
 impl Grid {
@@ -93,6 +106,41 @@ impl Grid {
             nx: w.nx,
             ny: w.ny,
             phi: w.phi,
+            sample_of: None,
+        }
+    }
+
+    /// The cells of this grid under the centres of a grid of at most `w` x `h` equal cells
+    /// over the same rectangle (see [`Grid::sample_of`]): what a plot of `w` x `h` pixels
+    /// shows of this grid, one cell a pixel. Itself when it has no more cells than that (or
+    /// `w` or `h` is 0). A sample of a sample samples the original grid.
+    pub fn sampled(&self, w: usize, h: usize) -> Grid {
+        let (nx, ny) = self.sample_of.unwrap_or((self.nx, self.ny));
+        let (w, h) = (w.min(nx), h.min(ny));
+        if w == 0 || h == 0 || (w, h) == (nx, ny) {
+            return Grid {
+                nx,
+                ny,
+                sample_of: None,
+                ..*self
+            };
+        }
+        Grid {
+            nx: w,
+            ny: h,
+            sample_of: Some((nx, ny)),
+            ..*self
+        }
+    }
+
+    /// The grid this one samples ([`Grid::sampled`]), or itself.
+    pub fn full(&self) -> Grid {
+        let (nx, ny) = self.sample_of.unwrap_or((self.nx, self.ny));
+        Grid {
+            nx,
+            ny,
+            sample_of: None,
+            ..*self
         }
     }
 
@@ -101,14 +149,22 @@ impl Grid {
         self.nx * self.ny
     }
 
-    /// x of column `i` (cell centre).
+    /// x of column `i` (cell centre; for a sample, the centre of the finer grid's cell).
     pub fn x_at(&self, i: usize) -> f64 {
-        self.x[0] + (i as f64 + 0.5) * (self.x[1] - self.x[0]) / self.nx as f64
+        let (i, n) = match self.sample_of {
+            Some((fx, _)) => (sample_index(i, self.nx, fx), fx),
+            None => (i, self.nx),
+        };
+        self.x[0] + (i as f64 + 0.5) * (self.x[1] - self.x[0]) / n as f64
     }
 
-    /// y of row `r` (cell centre).
+    /// y of row `r` (cell centre; for a sample, the centre of the finer grid's cell).
     pub fn y_at(&self, r: usize) -> f64 {
-        self.y[0] + (r as f64 + 0.5) * (self.y[1] - self.y[0]) / self.ny as f64
+        let (r, n) = match self.sample_of {
+            Some((_, fy)) => (sample_index(r, self.ny, fy), fy),
+            None => (r, self.ny),
+        };
+        self.y[0] + (r as f64 + 0.5) * (self.y[1] - self.y[0]) / n as f64
     }
 
     /// The cell holding (x, y), if inside.
@@ -752,6 +808,7 @@ mod tests {
                     nx: 45,
                     ny: 41,
                     phi: 0.0,
+                    sample_of: None,
                 },
                 Grid {
                     x: [0.0, 1.0],
@@ -759,6 +816,7 @@ mod tests {
                     nx: 37,
                     ny: 1,
                     phi: 0.0,
+                    sample_of: None,
                 },
             ];
             for g in grids {

@@ -731,7 +731,9 @@ impl<'a> Sweep<'a> {
         let ends = [x0, x1, grid.y[0], grid.y[1]];
         let xe = ends.iter().fold(f.extent, |m, v| m.max(v.abs()));
         let width = x1 - x0;
+        // a sampled grid's cells are not equally spaced: the per-pose test alone
         let usable = grid.nx > 0
+            && grid.sample_of.is_none()
             && (1e-60..1e60).contains(&xe)
             && width >= 1e-6 * xe * grid.nx as f64
             && ends.iter().all(|v| v.is_finite());

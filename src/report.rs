@@ -133,6 +133,9 @@ pub struct Summary {
     pub can_redo: bool,
     /// Whether the edit is a valid design.
     pub valid: bool,
+    /// Whether the global indices shown are those of an earlier design: during a drag or a
+    /// key-move (the maps are a preview) or while the workers compute the maps.
+    pub updating: bool,
 }
 
 /// The readout of the map cell holding pose (x, y): the pose and the four local values, M also

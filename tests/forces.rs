@@ -1331,6 +1331,7 @@ fn force_grids(r: &Robot) -> [Grid; 3] {
             nx: 45,
             ny: 41,
             phi: r.design().workspace.phi,
+            sample_of: None,
         },
         Grid {
             x: [-0.5, 0.5],
@@ -1338,6 +1339,7 @@ fn force_grids(r: &Robot) -> [Grid; 3] {
             nx: 33,
             ny: 1,
             phi: r.design().workspace.phi,
+            sample_of: None,
         },
     ]
 }

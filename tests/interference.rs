@@ -778,6 +778,7 @@ fn grid_of(d: &Design, nx: usize, ny: usize, phi: f64) -> Grid {
         nx,
         ny,
         phi,
+        sample_of: None,
     }
 }
 
@@ -792,6 +793,7 @@ fn lattice_grid(from: f64, to: f64, step: f64, phi: f64) -> Grid {
         nx: n,
         ny: n,
         phi,
+        sample_of: None,
     }
 }
 
@@ -845,6 +847,7 @@ fn map_is_the_per_pose_test_on_random_designs() {
             nx: 1 + rng.below(40),
             ny: 1 + rng.below(40),
             phi,
+            sample_of: None,
         };
         let free = same_map(
             &f,
@@ -975,6 +978,7 @@ fn map_is_the_per_pose_test_for_cables_tangent_to_the_outline() {
         nx: 1,
         ny: 1,
         phi: 0.0,
+        sample_of: None,
     };
     assert_eq!((g.x_at(0), g.y_at(0)), (0.0, 0.0));
     let (mut enter, mut free) = (0, 0);

@@ -64,6 +64,7 @@ fn counts_are_the_single_phi_maps_summed_over_the_samples() {
             nx: 17,
             ny: 15,
             phi: 0.3,
+            sample_of: None,
         };
         for (g, phis) in [
             (own, linspace(-0.5, 0.5, 21)),

@@ -80,6 +80,7 @@ fn interference_map_is_the_report_at_every_pose() {
                     nx: 33,
                     ny: 31,
                     phi,
+                    sample_of: None,
                 },
             ] {
                 let (map, count) = interference::interference_map(&f, &g);

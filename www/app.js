@@ -300,6 +300,11 @@ function refresh() {
   $("swap").disabled = !comparing;
   window.cdprLastFrameMs = s.total_ms;
   window.cdprBusy = app.jobPending;
+  window.cdprPreview = app.previewing;
+  // during a drag or key-move the globals are the last full grid's: shown greyed, "updating"
+  const globals = $("global");
+  globals.classList.toggle("updating", s.updating);
+  if (globals.getAttribute("aria-busy") !== String(s.updating)) globals.setAttribute("aria-busy", String(s.updating));
   if ($("inspector").open) setText($("inspect"), app.inspect());
   if (embed.enabled) $("open-full").href = linkUrl(app.shareLink(false, false, false));
   window.dispatchEvent(new Event("cdpr-change"));
@@ -523,6 +528,14 @@ function wire() {
   const robot = $("robot");
   let dragging = false;
   let pending = null;
+  // While an anchor moves (pointer or keys) the App computes the cells the plots show; when
+  // the moves pause for PAUSE_MS (or the pointer is released) it computes the whole grid.
+  const PAUSE_MS = 150;
+  let pauseTimer = 0;
+  const settleLater = () => {
+    clearTimeout(pauseTimer);
+    pauseTimer = setTimeout(() => act(() => app.settle()), PAUSE_MS);
+  };
   robot.addEventListener("pointerdown", (ev) => {
     if (readOnly) return;
     const [x, y] = canvasPoint(robot, ev);
@@ -549,18 +562,24 @@ function wire() {
     const first = pending === null;
     pending = p;
     if (first) {
+      const at = ev.timeStamp;
       requestAnimationFrame(() => {
         const [x, y] = pending;
         pending = null;
         let moved = [];
         act(() => (moved = app.robotMove(x, y)));
         updateAnchorInputs(moved);
+        if (dragging) settleLater();
+        // from the pointer's event to this frame's maps drawn (the end-to-end tests print it)
+        window.cdprInputMs = performance.now() - at;
       });
     }
   });
-  const end = () => {
+  const end = (ev) => {
     if (!dragging) return;
     dragging = false;
+    window.cdprStopAt = ev.timeStamp; // the interaction's end (the tests time what follows)
+    clearTimeout(pauseTimer);
     robot.classList.remove("dragging");
     act(() => app.robotUp());
   };
@@ -584,6 +603,9 @@ function wire() {
       let moved = [];
       act(() => (moved = app.nudge(...moves[ev.key])));
       updateAnchorInputs(moved);
+      settleLater();
+      window.cdprInputMs = performance.now() - ev.timeStamp;
+      window.cdprStopAt = ev.timeStamp;
     }
   });
 

@@ -191,6 +191,7 @@ mod tests {
             nx,
             ny,
             phi: 0.0,
+            sample_of: None,
         }
     }
 

@@ -343,8 +343,10 @@ pub fn sampled(src: Source<'_>, (w, h): (usize, usize)) -> Option<(Maps, RigidMa
     if (w, h) == (g.nx, g.ny) || w == 0 || h == 0 {
         return None;
     }
-    let xs: Vec<usize> = (0..w).map(|i| ((2 * i + 1) * g.nx) / (2 * w)).collect();
-    let ys: Vec<usize> = (0..h).map(|j| ((2 * j + 1) * g.ny) / (2 * h)).collect();
+    // the cells a grid sampled to w x h evaluates (Grid::sampled): a preview computed on
+    // those cells alone gives these pixels
+    let xs: Vec<usize> = (0..w).map(|i| grid::sample_index(i, w, g.nx)).collect();
+    let ys: Vec<usize> = (0..h).map(|j| grid::sample_index(j, h, g.ny)).collect();
     fn pick<T: Copy>(v: &[T], nx: usize, xs: &[usize], ys: &[usize]) -> Vec<T> {
         if v.len() < nx * ys.last().map_or(0, |y| y + 1) {
             return Vec::new();
@@ -360,7 +362,7 @@ pub fn sampled(src: Source<'_>, (w, h): (usize, usize)) -> Option<(Maps, RigidMa
     let f = |v: &[f32]| pick(v, g.nx, &xs, &ys);
     let u = |v: &[u8]| pick(v, g.nx, &xs, &ys);
     let maps = Maps {
-        grid: Grid { nx: w, ny: h, ..g },
+        grid: g.sampled(w, h),
         dexterity: f(&m.dexterity),
         stiffness_index: f(&m.stiffness_index),
         stiffness_magnitude: f(&m.stiffness_magnitude),

@@ -20,6 +20,7 @@ pub mod forces;
 mod history;
 pub mod page;
 pub mod panel;
+mod preview;
 pub mod rigid;
 mod saved;
 mod slot;
@@ -32,7 +33,8 @@ pub use explore::{
 };
 pub use forces::ForcesEdit;
 pub use history::History;
-pub use rigid::{OrientationView, RigidMaps};
+pub use preview::{PREVIEW_MS, Preview};
+pub use rigid::{OrientationView, RigidGlobal, RigidMaps};
 pub use saved::Opened;
 pub use slot::{Clock, Slot};
 
@@ -175,6 +177,8 @@ pub struct Session {
     redraw: Redraw,
     /// The page's workers, when they compute the maps.
     pool: workers::Pool,
+    /// A drag or key-move in progress: the maps computed on the cells the plots show.
+    preview: Preview,
 }
 
 impl Session {
@@ -205,6 +209,7 @@ impl Session {
             clock,
             redraw: Redraw::All,
             pool: workers::Pool::default(),
+            preview: Preview::default(),
         })
     }
 
@@ -365,6 +370,7 @@ impl Session {
 
     fn load_design(&mut self, d: Design) -> Result<()> {
         self.edit = Edit::of(&d);
+        self.preview = Preview::default();
         self.selected = None;
         self.set_primary(d)?;
         self.pose = self.primary.centre();
@@ -406,9 +412,20 @@ impl Session {
     fn set_primary(&mut self, d: Design) -> Result<()> {
         let old = self.primary.design.workspace.clone();
         let generation = self.generation();
-        self.route(d.workspace.nx * d.workspace.ny);
-        self.primary.set_design(d, generation, self.clock)?;
-        self.routed();
+        // during an interaction, the cells the plots show, on this thread; else the whole
+        // grid, here or on the workers
+        let cells = self.preview.cells();
+        match cells {
+            Some(_) => self.primary.deferred = false,
+            None => self.route(d.workspace.nx * d.workspace.ny),
+        }
+        self.primary
+            .set_design_on(d, generation, self.clock, cells)?;
+        if self.primary.preview {
+            self.preview.tune(self.primary.compute_ms);
+        } else {
+            self.routed();
+        }
         let ws = &self.primary.design.workspace;
         let (x, y) = self.pose;
         // keep the pose inside the new workspace
@@ -661,15 +678,38 @@ impl Session {
         let p = &self.primary;
         let partner = self.slot(1);
         let g = &p.global;
-        let mut status = format!(
-            "{} poses ({} × {}) in {:.1} ms, drawn in {:.1} ms",
-            report::group_thousands(g.poses),
-            p.maps.grid.nx,
-            p.maps.grid.ny,
-            p.compute_ms,
-            draw_ms
-        );
-        status.push_str(&format!(" ({})", self.pool.label()));
+        let mut status = if p.preview {
+            let full = p.maps.grid.full();
+            let plot_w = self.preview.plot.map_or(p.maps.grid.nx, |c| c.0);
+            let coarse = plot_w as f64 / p.maps.grid.nx as f64;
+            let cells = report::group_thousands(p.maps.grid.poses());
+            let mut s = format!(
+                "preview: {cells} poses ({} × {} of the {} × {} grid: ",
+                p.maps.grid.nx, p.maps.grid.ny, full.nx, full.ny
+            );
+            s.push_str(&if coarse > 1.0 {
+                format!("coarser, a cell per {coarse:.1} × {coarse:.1} pixels, to keep up)")
+            } else {
+                "a cell a pixel)".to_string()
+            });
+            s.push_str(&format!(
+                " in {:.1} ms, drawn in {:.1} ms; the whole grid and the global indices follow \
+                 when you pause",
+                p.compute_ms, draw_ms
+            ));
+            s
+        } else {
+            let mut s = format!(
+                "{} poses ({} × {}) in {:.1} ms, drawn in {:.1} ms",
+                report::group_thousands(g.poses),
+                p.maps.grid.nx,
+                p.maps.grid.ny,
+                p.compute_ms,
+                draw_ms
+            );
+            s.push_str(&format!(" ({})", self.pool.label()));
+            s
+        };
         if let Some(q) = partner {
             let n = report::group_thousands(q.global.poses);
             status.push_str(&format!("; compared with {n} poses"));
@@ -680,7 +720,7 @@ impl Session {
         let [can_undo, can_redo] = self.history_state();
         let view = |s: &Slot| {
             let mut v = GlobalView::of(&s.global);
-            rigid::table_cells(&mut v, &s.rigid, &s.maps.grid);
+            rigid::table_cells(&mut v, &s.rigid_global);
             v
         };
         Summary {
@@ -690,7 +730,7 @@ impl Session {
             partner: partner.map(view),
             ratio: partner.map(|q| {
                 let mut v = GlobalView::ratio(g, &q.global);
-                rigid::table_ratios(&mut v, p, q);
+                rigid::table_ratios(&mut v, &p.rigid_global, &q.rigid_global);
                 v
             }),
             m_max: format!("{:.3}", self.norm()),
@@ -701,6 +741,7 @@ impl Session {
             can_undo,
             can_redo,
             valid: self.problems.is_empty(),
+            updating: p.preview || p.pending.is_some(),
         }
     }
 

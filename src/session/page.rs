@@ -144,6 +144,7 @@ impl<S: Surface> Page<S> {
         }
         self.draw_ms = (self.clock)() - t0;
         self.total_ms = self.draw_ms + self.session.primary().compute_ms;
+        self.session.frame_time(self.total_ms);
         (self.on_frame)(self.total_ms);
         Ok(())
     }
@@ -192,22 +193,57 @@ impl<S: Surface> Page<S> {
         };
         self.session.grab(j);
         self.robot.frozen = true;
+        self.begin_preview();
         self.done(Ok(Some(j)))
     }
 
     /// Moves the grabbed anchor to the pixel (to the millimetre); returns the cables moved.
+    /// The maps are a preview until the drag pauses or ends ([`Page::settle`]).
     pub fn robot_move(&mut self, px: f64, py: f64) -> Result<Vec<usize>> {
         let to = self.robot.to_m(px, py).filter(|_| self.session.dragging());
+        if to.is_some() {
+            self.begin_preview();
+        }
         let r = to.map_or(Ok(Vec::new()), |(x, y)| self.session.drag_to(x, y));
         self.done(r)
     }
 
-    /// Ends a drag and records it for undo.
+    /// Ends a drag, records it for undo and computes the whole grid ([`Page::settle`]).
     pub fn robot_up(&mut self) -> Result<()> {
         if self.session.release() {
             self.robot.frozen = false;
         }
-        self.done(Ok(()))
+        let r = self.session.settle().map(|_| ());
+        self.done(r)
+    }
+
+    /// Moves the picked anchor by (dx, dy) metres ([`Session::nudge`]); the maps are a
+    /// preview until the key-moves pause ([`Page::settle`]).
+    pub fn nudge(&mut self, dx: f64, dy: f64) -> Result<Vec<usize>> {
+        self.begin_preview();
+        let r = self.session.nudge(dx, dy);
+        self.done(r)
+    }
+
+    /// Ends the interaction in progress (a drag paused, the keys let go: the front end times
+    /// the pause): the maps of the whole grid and the global indices replace the preview.
+    pub fn settle(&mut self) -> Result<bool> {
+        let r = self.session.settle();
+        self.done(r)
+    }
+
+    /// The plot cells (device pixels) of the edited design's maps.
+    pub fn plot_cells(&self) -> Option<(usize, usize)> {
+        let grid = &self.session.primary().maps.grid;
+        self.rows[0].first().map(|c| c.plot_cells(grid))
+    }
+
+    /// Starts (or goes on with) a preview on the cells the plots show (none before the
+    /// first layout).
+    fn begin_preview(&mut self) {
+        if let Some(cells) = self.plot_cells() {
+            self.session.begin_preview(cells);
+        }
     }
 
     /// Picks the next (1) or previous (-1) anchor; returns its cable.

@@ -136,42 +136,55 @@ impl RigidMaps {
     }
 }
 
-/// The table's issue-10 cells ("—" where a design has none).
-pub(super) fn table_cells(v: &mut GlobalView, r: &RigidMaps, grid: &Grid) {
-    let o = r.orientation_on(grid);
-    v.orientation_total = fmt4(o.map(|o| o.total));
-    v.orientation_maximal = fmt4(o.map(|o| o.maximal));
-    let f = r.orientation_feasible_on(grid);
-    v.orientation_wfw_total = fmt4(f.map(|o| o.total));
-    v.orientation_wfw_maximal = fmt4(f.map(|o| o.maximal));
-    v.interference_free = fmt4(r.has_interference(grid).then(|| r.free.ratio()));
+/// The global figures of a slot's issue-10 maps, for the table: the orientation workspaces'
+/// ratios (total, maximal) and the interference-free ratio, `None` where the design has no
+/// such map. Kept apart from the maps so that a preview's maps leave the last full grid's.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RigidGlobal {
+    /// With a `phi_range`: wrench closure's [total, maximal].
+    pub orientation: Option<[f64; 2]>,
+    /// With a `phi_range` and forces: wrench feasibility's [total, maximal].
+    pub orientation_feasible: Option<[f64; 2]>,
+    /// A rigid design's interference-free ratio.
+    pub interference_free: Option<f64>,
+}
+
+impl RigidGlobal {
+    /// The figures of `r`, the maps of `grid`.
+    pub fn of(r: &RigidMaps, grid: &Grid) -> RigidGlobal {
+        let pair = |o: Option<&OrientationView>| o.map(|o| [o.total, o.maximal]);
+        RigidGlobal {
+            orientation: pair(r.orientation_on(grid)),
+            orientation_feasible: pair(r.orientation_feasible_on(grid)),
+            interference_free: r.has_interference(grid).then(|| r.free.ratio()),
+        }
+    }
+}
+
+/// The issue-10 cells of the global table.
+pub(super) fn table_cells(v: &mut GlobalView, r: &RigidGlobal) {
+    let part = |o: Option<[f64; 2]>, k: usize| fmt4(o.map(|o| o[k]));
+    v.orientation_total = part(r.orientation, 0);
+    v.orientation_maximal = part(r.orientation, 1);
+    v.orientation_wfw_total = part(r.orientation_feasible, 0);
+    v.orientation_wfw_maximal = part(r.orientation_feasible, 1);
+    v.interference_free = fmt4(r.interference_free);
 }
 
 /// The ratios a / b of the issue-10 cells.
-pub(super) fn table_ratios(v: &mut GlobalView, a: &super::Slot, b: &super::Slot) {
+pub(super) fn table_ratios(v: &mut GlobalView, a: &RigidGlobal, b: &RigidGlobal) {
     let ratio = |x: Option<f64>, y: Option<f64>| match (x, y) {
         (Some(x), Some(y)) if y != 0.0 => Some(x / y),
         _ => None,
     };
-    let (ra, rb) = (&a.rigid, &b.rigid);
-    let (oa, ob) = (
-        ra.orientation_on(&a.maps.grid),
-        rb.orientation_on(&b.maps.grid),
-    );
-    v.orientation_total = fmt4(ratio(oa.map(|o| o.total), ob.map(|o| o.total)));
-    v.orientation_maximal = fmt4(ratio(oa.map(|o| o.maximal), ob.map(|o| o.maximal)));
-    let (fa, fb) = (
-        ra.orientation_feasible_on(&a.maps.grid),
-        rb.orientation_feasible_on(&b.maps.grid),
-    );
-    v.orientation_wfw_total = fmt4(ratio(fa.map(|o| o.total), fb.map(|o| o.total)));
-    v.orientation_wfw_maximal = fmt4(ratio(fa.map(|o| o.maximal), fb.map(|o| o.maximal)));
-    let free = |s: &super::Slot| {
-        s.rigid
-            .has_interference(&s.maps.grid)
-            .then(|| s.rigid.free.ratio())
-    };
-    v.interference_free = fmt4(ratio(free(a), free(b)));
+    let part = |o: Option<[f64; 2]>, k: usize| o.map(|o| o[k]);
+    let (oa, ob) = (a.orientation, b.orientation);
+    v.orientation_total = fmt4(ratio(part(oa, 0), part(ob, 0)));
+    v.orientation_maximal = fmt4(ratio(part(oa, 1), part(ob, 1)));
+    let (fa, fb) = (a.orientation_feasible, b.orientation_feasible);
+    v.orientation_wfw_total = fmt4(ratio(part(fa, 0), part(fb, 0)));
+    v.orientation_wfw_maximal = fmt4(ratio(part(fa, 1), part(fb, 1)));
+    v.interference_free = fmt4(ratio(a.interference_free, b.interference_free));
 }
 
 /// Appends the issue-10 values at (x, y) of `slot`'s grid to a hover readout.

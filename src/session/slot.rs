@@ -32,6 +32,8 @@ pub struct Slot {
     /// The interference-free map, the usable workspace and the orientation workspaces, on
     /// the maps' grid (computed here, on this thread, also when the maps come from workers).
     pub rigid: super::RigidMaps,
+    /// The global figures of `rigid` on the last full grid (a preview leaves them).
+    pub rigid_global: super::RigidGlobal,
     /// The largest M over the map.
     pub m_max: f64,
     /// Identifies the maps' values (unique within a session), so that a panel refills its
@@ -44,6 +46,10 @@ pub struct Slot {
     pub pending: Option<u64>,
     /// Whether [`Slot::set_design`] leaves the maps to the page's workers ([`super::workers`]).
     pub deferred: bool,
+    /// Whether `maps` are a preview: the design's grid sampled to what the plots show
+    /// ([`Grid::sampled`], during a drag or a key-move), while `global` stays that of the
+    /// last full grid until [`Slot::set_design`] computes it again.
+    pub preview: bool,
 }
 
 impl Slot {
@@ -62,12 +68,14 @@ impl Slot {
             segments: Vec::new(),
             wfw_segments: Vec::new(),
             rigid: super::RigidMaps::default(),
+            rigid_global: super::RigidGlobal::default(),
             m_max: 0.0,
             maps,
             generation,
             compute_ms: 0.0,
             pending: None,
             deferred: false,
+            preview: false,
         };
         s.finish();
         s.compute_ms = clock() - t0;
@@ -83,6 +91,9 @@ impl Slot {
     fn finish(&mut self) {
         self.finish_index_maps();
         self.rigid = super::RigidMaps::of(&self.robot, &self.maps);
+        if !self.preview {
+            self.rigid_global = super::RigidGlobal::of(&self.rigid, &self.maps.grid);
+        }
     }
 
     fn finish_index_maps(&mut self) {
@@ -94,13 +105,30 @@ impl Slot {
 
     /// Recomputes for a new design; reuses the map buffers when the grid size is unchanged.
     pub fn set_design(&mut self, design: Design, generation: u64, clock: Clock) -> Result<()> {
+        self.set_design_on(design, generation, clock, None)
+    }
+
+    /// As [`Slot::set_design`], on the design's grid sampled to at most `cells` (w, h)
+    /// ([`Grid::sampled`]) when given: every cell computed has the full grid's bits at that
+    /// cell, but only the maps are new (`preview`; the global indices stay those of the last
+    /// full grid). Never deferred to the workers. A grid no finer than `cells` is computed
+    /// whole, as [`Slot::set_design`] does.
+    pub fn set_design_on(
+        &mut self,
+        design: Design,
+        generation: u64,
+        clock: Clock,
+        cells: Option<(usize, usize)>,
+    ) -> Result<()> {
         let t0 = clock();
         let robot = Robot::new(&design)?;
-        if self.deferred {
+        let full = grid::Grid::of(&robot);
+        let g = cells.map_or(full, |(w, h)| full.sampled(w, h));
+        let preview = g.sample_of.is_some();
+        if self.deferred && !preview {
             (self.design, self.robot, self.pending) = (design, robot, Some(generation));
             return Ok(());
         }
-        let g = grid::Grid::of(&robot);
         let acc = if g.nx == self.maps.grid.nx && g.ny == self.maps.grid.ny {
             self.maps.grid = g;
             let m = &mut self.maps;
@@ -118,8 +146,11 @@ impl Slot {
             self.maps = maps;
             acc
         };
-        self.acc = acc;
-        self.global = acc.global(self.over);
+        if !preview {
+            self.acc = acc;
+            self.global = acc.global(self.over);
+        }
+        self.preview = preview;
         self.design = design;
         self.robot = robot;
         self.finish();
@@ -133,6 +164,7 @@ impl Slot {
     /// `design` stays pending if it has changed since.
     pub(super) fn install(&mut self, generation: u64, maps: Maps, acc: grid::Accumulator, ms: f64) {
         (self.maps, self.acc, self.global) = (maps, acc, acc.global(self.over));
+        self.preview = false;
         if self.pending == Some(generation) {
             self.pending = None;
         }

@@ -17,13 +17,66 @@ use std::ops::Range;
 /// The most threads the page spreads a grid over.
 pub const MAX_WORKERS: usize = 16;
 
-/// Below this many milliseconds of computing on this thread (as estimated from the last
-/// computations), a design's maps are computed here rather than spread over the workers,
-/// unless the workers are asked for always ([`Session::set_always_workers`]). Spreading has a
-/// fixed cost: a worker's band reaches this thread only after the browser has drawn the frame
-/// of the edit, and its arrays are copied in; on the 2-core machine of the README's figures
-/// that is 5 to 10 ms, so the workers were slower than one thread below about 20 ms.
+/// Before either path has been timed for a design's size, a design goes to the workers when
+/// this thread's speed (from its last computations) says it would take it this many
+/// milliseconds or more: spreading has a fixed cost (a worker's band reaches this thread only
+/// after the browser has drawn the frame of the edit, and its arrays are copied in: 5 to 10 ms
+/// on the README's 2-core machine). Once both paths have real frame times for that size
+/// ([`Session::frame_time`]), the faster one is chosen ([`Pool::wants`]).
 pub const WORKERS_FROM_MS: f64 = 20.0;
+
+/// A 60 Hz frame, ms: a path measured slower than this for a size, with the other not yet
+/// measured, has the other tried.
+pub const FRAME_MS: f64 = 1000.0 / 60.0;
+
+/// Every this many choices for one size, the path measured slower is tried again, so that a
+/// measurement taken while the machine was busy does not decide for ever.
+pub const RETRY_EVERY: u32 = 8;
+
+/// The measured frame times (ms from the edit to its maps drawn, a running mean) of the two
+/// paths for the designs of one size, and how often a path was chosen for it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outcomes {
+    /// Computed on this thread alone.
+    pub here: f64,
+    /// Spread over this thread and the workers.
+    pub workers: f64,
+    /// Choices made for this size.
+    pub choices: u32,
+}
+
+impl Default for Outcomes {
+    fn default() -> Outcomes {
+        Outcomes {
+            here: f64::NAN,
+            workers: f64::NAN,
+            choices: 0,
+        }
+    }
+}
+
+impl Outcomes {
+    /// Whether the workers are chosen, given `prior` (the choice before any frame was
+    /// timed): the faster path once both are timed, but the slower one every
+    /// [`RETRY_EVERY`]-th choice; with one path timed and slower than a frame, the other;
+    /// else `prior`. Counts the choice.
+    pub fn choose(&mut self, prior: bool) -> bool {
+        self.choices += 1;
+        let (h, w) = (self.here, self.workers);
+        match (h.is_nan(), w.is_nan()) {
+            (false, false) => (w < h) != self.choices.is_multiple_of(RETRY_EVERY),
+            (false, true) => prior || h > FRAME_MS,
+            (true, false) => prior && w <= FRAME_MS,
+            (true, true) => prior,
+        }
+    }
+}
+
+/// The size class of a design of `poses` poses: ⌈log2 poses⌉ (designs within a factor of two
+/// share their measured frame times).
+pub fn size_class(poses: usize) -> u32 {
+    poses.max(1).next_power_of_two().trailing_zeros()
+}
 
 /// Numbers a row takes in [`Band::sums`]: poses, three sums, three counts, for the grid then
 /// the WCW; then the force maps' poses, wrench-feasible poses and sum of margins.
@@ -359,14 +412,35 @@ pub struct Pool {
     always: bool,
     /// Workers that computed the maps shown (0: this thread alone).
     by: usize,
+    /// The measured frame times of both paths, by [`size_class`].
+    outcomes: std::collections::BTreeMap<u32, Outcomes>,
+    /// The generation whose frame time was recorded last (each is recorded once).
+    timed_generation: u64,
 }
 
 impl Pool {
-    /// Whether a design of `poses` poses goes to the workers: there are some, and it would
-    /// take this thread [`WORKERS_FROM_MS`] or more (or that is not known yet, or always).
-    fn wants(&self, poses: usize) -> bool {
+    /// Whether a design of `poses` poses goes to the workers: there are some, and either
+    /// always, or by the frame times measured for its size ([`Outcomes::choose`]); before
+    /// those, when this thread's speed says it would take [`WORKERS_FROM_MS`] or more (or its
+    /// speed is not known yet).
+    fn wants(&mut self, poses: usize) -> bool {
+        if self.workers == 0 {
+            return false;
+        }
+        if self.always {
+            return true;
+        }
         let ms = poses as f64 / self.rates.first().copied().unwrap_or(f64::NAN);
-        self.workers > 0 && (self.always || ms.is_nan() || ms >= WORKERS_FROM_MS)
+        let prior = ms.is_nan() || ms >= WORKERS_FROM_MS;
+        self.outcomes
+            .entry(size_class(poses))
+            .or_default()
+            .choose(prior)
+    }
+
+    /// The frame times measured for designs of `poses` poses' size.
+    pub fn outcomes(&self, poses: usize) -> Outcomes {
+        (self.outcomes.get(&size_class(poses)).copied()).unwrap_or_default()
     }
 
     /// Records that thread `k` (0: this one) computed `poses` poses in `ms` ms: its speed
@@ -497,6 +571,37 @@ impl Session {
         self.pool.timed(k, rows * nx, ms);
     }
 
+    /// Records that the maps now shown took `ms` from the edit to their frame drawn (the
+    /// front end's measure: computing, or sending out and assembling, plus drawing), for the
+    /// path that computed them and their design's size; once per generation of maps, never
+    /// for a preview. By these [`Pool::wants`] routes the next designs of that size.
+    pub fn frame_time(&mut self, ms: f64) {
+        let p = &self.primary;
+        let fresh = p.generation != self.pool.timed_generation;
+        if !(fresh && !p.preview && p.pending.is_none() && ms.is_finite() && ms > 0.0) {
+            return;
+        }
+        self.pool.timed_generation = p.generation;
+        let o = self.pool.outcomes.entry(size_class(p.maps.grid.poses()));
+        let o = o.or_default();
+        let slot = if self.pool.by == 0 {
+            &mut o.here
+        } else {
+            &mut o.workers
+        };
+        *slot = if slot.is_nan() {
+            ms
+        } else {
+            0.5 * (*slot + ms)
+        };
+    }
+
+    /// The frame times measured for designs of `poses` poses' size (see
+    /// [`Session::frame_time`]).
+    pub fn outcomes(&self, poses: usize) -> Outcomes {
+        self.pool.outcomes(poses)
+    }
+
     /// Records that this thread was free to take the workers' bands `ms` after the end of
     /// its own band (see `Pool::lag`); a running mean like [`Session::band_time`]'s.
     pub fn band_lag(&mut self, ms: f64) {
@@ -505,8 +610,8 @@ impl Session {
         }
     }
 
-    /// Spreads every design over the workers from now on (`always`), or only those that
-    /// would take this thread [`WORKERS_FROM_MS`] or more (the default).
+    /// Spreads every design over the workers from now on (`always`), or routes each by the
+    /// measured frame times of both paths (the default, see [`Pool::wants`]).
     pub fn set_always_workers(&mut self, always: bool) {
         self.pool.always = always;
     }

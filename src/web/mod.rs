@@ -171,7 +171,6 @@ forward! {
     openPair fn open_pair(a: &str, b: &str) -> ();
     swap fn swap() -> ();
     setPose fn set_pose(x: f64, y: f64) -> ();
-    nudge fn nudge(dx: f64, dy: f64) -> Vec<usize>;
     undo fn undo() -> bool;
     redo fn redo() -> bool;
     restoreState fn restore_state(text: &str) -> ();
@@ -284,6 +283,16 @@ methods! {
     }
     /// Ends a drag and records it for undo.
     [js_name = robotUp] fn robot_up(&mut self) -> Result<(), JsValue> { Ok(self.0.robot_up()?) }
+    /// Moves the picked anchor by (dx, dy) m (the maps a preview until `settle`); the
+    /// cables moved.
+    [js_name = nudge] fn nudge(&mut self, dx: f64, dy: f64) -> Result<Vec<usize>, JsValue> {
+        Ok(self.0.nudge(dx, dy)?)
+    }
+    /// Ends a drag's pause or a run of key-moves: the whole grid replaces the preview;
+    /// whether there was one.
+    [js_name = settle] fn settle(&mut self) -> Result<bool, JsValue> { Ok(self.0.settle()?) }
+    /// Whether a drag or key-move is in progress (its maps a preview).
+    [getter] fn previewing(&self) -> bool { self.0.session.previewing() }
     /// Picks the next (1) or previous (-1) anchor; returns its cable or -1.
     [js_name = selectAnchor] fn select_anchor(&mut self, delta: i32) -> Result<i32, JsValue> {
         Ok(index(self.0.select_anchor(delta)?))

@@ -970,6 +970,8 @@ test('hovering a map reads the local indices cdpr pose gives; clicking moves the
   await page.keyboard.press('n');
   await page.keyboard.press('ArrowRight');
   await settle(page);
+  // a key-move previews until its pause (150 ms), then the whole grid and its globals
+  await page.waitForFunction(() => !window.cdprPreview && !window.cdprBusy, null, { timeout: READY_TIMEOUT });
   const v1 = await anchorValues(page);
   log(`keys n, ArrowRight: cable 1 base x ${v0[0]} -> ${v1[0]}`);
   assert.ok(Math.abs(Number(v1[0]) - Number(v0[0]) - 0.01) < 1e-9, 'the arrow key did not move the anchor 1 cm');

@@ -116,8 +116,10 @@ test('the status line says how many threads computed the maps: this one and a wo
     log(`hardwareConcurrency ${n}; rigid8p 512 x 512: ${slow}; fig3a 101 x 101: ${quick}`);
     const m = STATUS.exec(slow);
     assert.ok(m, `the status line lacks "in X ms, drawn in Y ms (...)": ${slow}`);
-    if (n >= 2) assert.equal(Number(m[4]), n - 1, 'not one thread per core (the page\'s and n - 1 workers)');
-    else assert.equal(m[3], 'maps on one thread');
+    // the router picks the path measured faster for this size (issue 15): either is right,
+    // but the workers, when used, are one per core but this one
+    if (n >= 2 && m[4] !== undefined) assert.equal(Number(m[4]), n - 1, 'not one thread per core (the page\'s and n - 1 workers)');
+    if (n < 2) assert.equal(m[3], 'maps on one thread');
     // fig3a's 10,201 poses take this thread a few ms: no worker is worth its fixed cost
     assert.match(quick, /\(maps on one thread\)/);
     assert.deepEqual(errors, []);
