@@ -22,6 +22,8 @@ class DesignError(ValueError):
     A subclass of ValueError; it pickles with its attributes (e.g. back from a worker).
     """
 
+    __module__ = "cdpr"  # shown and pickled as cdpr.DesignError
+
     def __init__(
         self,
         message: str,

@@ -105,5 +105,5 @@ def test_pose_arrays():
     assert set(p.forces) == {"wrench_feasible", "capacity_margin", "tensions", "tension_margin"}
     if p.forces["tensions"] is not None:
         assert p.forces["tensions"].shape == (m,)
-    q = cdpr.preset("fig3a").pose(0.0, 0.0)
-    assert q.A.shape == (2, 4) and q.phi is None and q.forces is None
+    q = cdpr.preset("fig3a").pose(0.5, 0.5)
+    assert q.A.shape == (2, 3) and q.phi is None and q.forces is None
