@@ -1,4 +1,4 @@
-//! The native module `cdpr._cdpr` of the Python package `cdpr` (python/cdpr/ re-exports it).
+//! The native module `cdpr._cdpr` of the Python package `cdpr` (python/pkg/cdpr/ re-exports it).
 //!
 //! Thin wrappers: every call goes to the library functions the `cdpr` command calls, on the
 //! same types ([`cdpr::Design`], [`cdpr::Robot`], [`cdpr::grid::evaluate`],
@@ -11,7 +11,7 @@
 //! - [`pose`]: `Design.pose` and its `Pose` (A, J, K, the indices, the forces).
 //! - [`explore`]: `explore`, `merge`, `candidates` (sharded enumerations of C).
 //!
-//! Errors of the core become `cdpr.DesignError` (python/cdpr/_support.py), with the message
+//! Errors of the core become `cdpr.DesignError` (python/pkg/cdpr/_support.py), with the message
 //! the command prints and the field it names.
 
 use pyo3::prelude::*;
