@@ -51,8 +51,8 @@ def main() -> int:
     ap.add_argument("--n", type=int, default=1024)
     ap.add_argument("--preset", default="fig3a", help="a preset id, or 'all'")
     ap.add_argument("--repeat", type=int, default=5)
-    ap.add_argument("--cdpr", default=os.environ.get("CDPR_BIN",
-                                                     str(ROOT / "target/release/cdpr")))
+    target = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")  # ROOT / an absolute path = it
+    ap.add_argument("--cdpr", default=os.environ.get("CDPR_BIN", str(target / "release/cdpr")))
     a = ap.parse_args()
     if not Path(a.cdpr).exists():
         print(f"bench: no command at {a.cdpr}: run `cargo build --release --bin cdpr` "

@@ -26,6 +26,11 @@ say() { printf 'python: %s\n' "$*"; }
 if [ -x "$VENV/bin/python" ]; then
     say "virtual environment $VENV: present ($("$VENV/bin/python" --version))"
 else
+    if ! "$PYTHON" -c 'import venv, ensurepip' 2>/dev/null; then
+        say "$PYTHON cannot make a virtual environment: install Python 3.9+ with venv (Debian:" \
+            "apt-get install python3 python3-venv), or give PYTHON=/path/to/python3"
+        exit 1
+    fi
     say "virtual environment $VENV: creating with $PYTHON -m venv"
     "$PYTHON" -m venv "$VENV"
 fi

@@ -1,5 +1,6 @@
 //! Conversions between the core's values and Python: JSON values (the small outputs, laid out
-//! as the command prints them) to dicts and lists, maps and matrices to numpy arrays.
+//! as the command prints them) to dicts and lists, matrices and vectors to numpy arrays (the
+//! maps: `evaluate::arrays`).
 
 use nalgebra::DMatrix;
 use numpy::ndarray::Array2;
@@ -46,26 +47,6 @@ pub fn ser_to_py<'py, T: serde::Serialize>(py: Python<'py>, v: &T) -> PyResult<B
     let value = serde_json::to_value(v)
         .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
     to_py(py, &value)
-}
-
-/// A row-major map (x fastest, row 0 at y_min) as an (ny, nx) float64 array: f32 values
-/// widened exactly, NaN kept.
-pub fn map_f32(v: &[f32], nx: usize, ny: usize) -> Array2<f64> {
-    shaped(v.iter().map(|&x| f64::from(x)).collect(), nx, ny)
-}
-
-/// A 0/1 map as an (ny, nx) float64 array of 0.0 and 1.0.
-pub fn map_u8(v: &[u8], nx: usize, ny: usize) -> Array2<f64> {
-    shaped(v.iter().map(|&x| f64::from(x)).collect(), nx, ny)
-}
-
-/// nx * ny values (row-major, x fastest) as an (ny, nx) array, without copying them.
-fn shaped(values: Vec<f64>, nx: usize, ny: usize) -> Array2<f64> {
-    let n = values.len();
-    Array2::from_shape_vec((ny, nx), values).unwrap_or_else(|_| {
-        // a map always holds nx * ny values; a wrong length is a bug of the core, not a crash
-        Array2::from_elem((if nx == 0 { 0 } else { n / nx }, nx), f64::NAN)
-    })
 }
 
 /// A matrix as a 2-D float64 array of the same shape.

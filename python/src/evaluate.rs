@@ -10,8 +10,7 @@ use cdpr::grid::{self, AverageOver, GlobalIndices, Grid};
 use cdpr::interference::{self, Interference};
 use cdpr::orientation::{self, OrientationGlobal};
 use cdpr::{Platform, Robot};
-use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -104,7 +103,58 @@ struct Computed {
     characteristic_length: Option<f64>,
     interference_free: f64,
     orientation: Option<OrientationGlobal>,
-    maps: Vec<(&'static str, Array2<f64>)>,
+    maps: Vec<(&'static str, Map)>,
+}
+
+/// A map as the core gives it (row-major, x fastest, row 0 at y_min).
+enum Map {
+    /// NaN where undefined.
+    F32(Vec<f32>),
+    /// 0/1.
+    U8(Vec<u8>),
+}
+
+impl Map {
+    /// Widens the values into `out` (as many), exactly.
+    fn widen_into(&self, out: &mut [f64]) {
+        match self {
+            Map::F32(v) => out.iter_mut().zip(v).for_each(|(o, &x)| *o = f64::from(x)),
+            Map::U8(v) => out.iter_mut().zip(v).for_each(|(o, &x)| *o = f64::from(x)),
+        }
+    }
+}
+
+/// The maps as (ny, nx) float64 numpy arrays. numpy allocates them (it backs large arrays
+/// with huge pages, a few page faults instead of thousands) and the values are widened into
+/// them with the GIL released.
+fn arrays<'py>(
+    py: Python<'py>,
+    maps: &[(&'static str, Map)],
+    nx: usize,
+    ny: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    // SAFETY: new arrays, C-contiguous, filled below before any Python code sees them.
+    let made: Vec<Bound<'py, PyArray2<f64>>> = maps
+        .iter()
+        .map(|_| unsafe { PyArray2::<f64>::new(py, [ny, nx], false) })
+        .collect();
+    let mut slices = Vec::with_capacity(made.len());
+    for a in &made {
+        // SAFETY: each array is ours alone until returned; one slice per array.
+        let s = unsafe { a.as_slice_mut() }
+            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
+        slices.push(s);
+    }
+    py.detach(|| {
+        for ((_, m), out) in maps.iter().zip(slices) {
+            m.widen_into(out);
+        }
+    });
+    let d = PyDict::new(py);
+    for ((name, _), a) in maps.iter().zip(made) {
+        d.set_item(*name, a)?;
+    }
+    Ok(d)
 }
 
 /// The core's part of `cdpr eval` (its `run` and `workspaces::evaluate`), maps as arrays.
@@ -125,34 +175,22 @@ fn compute(design: cdpr::Design, over: AverageOver, with_maps: bool) -> cdpr::Re
         .phi_samples()
         .map(|phis| orientation::evaluate(&robot, &g, &phis));
     let forces = robot.forces().is_some();
-    let (nx, ny) = (g.nx, g.ny);
     let mut out = Vec::new();
-    if let Some(m) = &maps {
-        out.push(("dexterity", convert::map_f32(&m.dexterity, nx, ny)));
-        out.push((
-            "stiffness_index",
-            convert::map_f32(&m.stiffness_index, nx, ny),
-        ));
-        let sm = convert::map_f32(&m.stiffness_magnitude, nx, ny);
-        out.push(("stiffness_magnitude", sm));
-        out.push(("wrench_closure", convert::map_u8(&m.wrench_closure, nx, ny)));
+    if let Some(m) = maps {
+        out.push(("dexterity", Map::F32(m.dexterity)));
+        out.push(("stiffness_index", Map::F32(m.stiffness_index)));
+        out.push(("stiffness_magnitude", Map::F32(m.stiffness_magnitude)));
+        out.push(("wrench_closure", Map::U8(m.wrench_closure)));
         if forces {
-            out.push((
-                "wrench_feasible",
-                convert::map_u8(&m.wrench_feasible, nx, ny),
-            ));
-            out.push((
-                "capacity_margin",
-                convert::map_f32(&m.capacity_margin, nx, ny),
-            ));
+            out.push(("wrench_feasible", Map::U8(m.wrench_feasible)));
+            out.push(("capacity_margin", Map::F32(m.capacity_margin)));
         }
-        out.push(("interference_free", convert::map_u8(&free, nx, ny)));
+        out.push(("interference_free", Map::U8(free)));
         if let Some((om, _)) = &orient {
-            let fr = convert::map_f32(&om.fraction(), nx, ny);
-            out.push(("orientation_fraction", fr));
+            out.push(("orientation_fraction", Map::F32(om.fraction())));
             if !om.feasible.is_empty() {
-                let ff = convert::map_f32(&om.feasible_fraction(), nx, ny);
-                out.push(("orientation_fraction_wrench_feasible", ff));
+                let ff = om.feasible_fraction();
+                out.push(("orientation_fraction_wrench_feasible", Map::F32(ff)));
             }
         }
     }
@@ -245,10 +283,7 @@ pub(crate) fn run(
     let ys: Vec<f64> = (0..g.ny).map(|r| g.y_at(r)).collect();
     let global = global_dict(py, &c, over)?;
     let rigid = c.design.platform == Platform::Rigid;
-    let out = PyDict::new(py);
-    for (name, a) in c.maps {
-        out.set_item(name, a.into_pyarray(py))?;
-    }
+    let out = arrays(py, &c.maps, g.nx, g.ny)?;
     Ok(Evaluation {
         name: c.design.name.clone(),
         platform: platform_name(c.design.platform),

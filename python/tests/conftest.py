@@ -1,7 +1,7 @@
 """Shared helpers: the `cdpr` command (the reference the package must equal) and the presets.
 
-The command is CDPR_BIN when set, else <repo>/target/debug/cdpr, built with
-`cargo build --bin cdpr` when missing.
+The command is CDPR_BIN when set, else target/debug/cdpr (in CARGO_TARGET_DIR when set, else in
+the repository's target/), built with `cargo build --bin cdpr` when missing.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ def cdpr_bin() -> str:
     env = os.environ.get("CDPR_BIN")
     if env:
         return env
-    path = ROOT / "target" / "debug" / "cdpr"
+    path = ROOT / os.environ.get("CARGO_TARGET_DIR", "target") / "debug" / "cdpr"
     if not path.exists():
         subprocess.run(["cargo", "build", "--bin", "cdpr"], cwd=ROOT, check=True)
     return str(path)
