@@ -64,6 +64,11 @@ def main() -> int:
     worst = 0.0
     for pid in ids:
         d = cdpr.preset(pid)
+        try:
+            d.evaluate(nx=n, ny=n, maps=False)  # also a warm-up
+        except cdpr.DesignError as e:
+            print(f"{pid}: skipped: {e}")
+            continue
         with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
             f.write(d.to_json())
             path = f.name

@@ -237,9 +237,16 @@ pub fn explore<'py>(
     candidates_out(py, &kept.candidates, forces)
 }
 
-/// Reads one part: a list of candidate dicts, or the path of a `cdpr explore` JSON output.
+/// Reads one part: a list of candidate dicts, a `cdpr explore` JSON output (its text, or the
+/// path of the file).
 fn part_of(py: Python<'_>, part: &Bound<'_, PyAny>) -> PyResult<Vec<Candidate>> {
-    let text: String = if part.cast::<PyString>().is_ok() || part.hasattr("__fspath__")? {
+    let text: String = if let Some(t) = part
+        .extract::<String>()
+        .ok()
+        .filter(|t| t.trim_start().starts_with('['))
+    {
+        t
+    } else if part.cast::<PyString>().is_ok() || part.hasattr("__fspath__")? {
         let os = py.import("os")?;
         let path: String = os.call_method1("fspath", (part,))?.extract()?;
         std::fs::read_to_string(&path).map_err(|e| {
@@ -278,8 +285,8 @@ fn part_of(py: Python<'_>, part: &Bound<'_, PyAny>) -> PyResult<Vec<Candidate>> 
 
 /// merge(parts, *, rank=None, top=20, min=None, pareto=None, distinct=None) -> list[dict]
 ///
-/// Merges the outputs of explore(..., shard=(i, n)) runs (lists of candidate dicts, or paths
-/// of `cdpr explore` JSON outputs) into one ranked list, as `cdpr merge PART.json...` does: a
+/// Merges the outputs of explore(..., shard=(i, n)) runs (lists of candidate dicts, or
+/// `cdpr explore` JSON outputs: their text or their paths) into one ranked list, as `cdpr merge PART.json...` does: a
 /// candidate present in several parts counts once. Each part keeps only its own best top, so
 /// make the parts with the same rank and filters and a top at least as large (or top=0).
 /// distinct: the design the parts were explored from, to keep one candidate of each

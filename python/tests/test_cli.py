@@ -10,6 +10,7 @@ then compared with ==.
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -139,6 +140,7 @@ def test_explore_and_shards_equal_cli(cli, tmp_path):
     merged = cdpr.merge(parts, top=10)
     assert merged == cli.json("merge", *paths, "--top", "10")
     assert cdpr.merge(paths, top=10) == merged  # parts written by the command merge too
+    assert cdpr.merge([Path(p).read_text() for p in paths], top=10) == merged
     assert merged == whole[:10]  # the shards partition the enumeration
 
 
