@@ -133,6 +133,10 @@ fn arrays<'py>(
     nx: usize,
     ny: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
+    if maps.is_empty() {
+        // maps=False: the GIL is let go once, around the computation (a test relies on it)
+        return Ok(PyDict::new(py));
+    }
     // SAFETY: new arrays, C-contiguous, filled below before any Python code sees them.
     let made: Vec<Bound<'py, PyArray2<f64>>> = maps
         .iter()

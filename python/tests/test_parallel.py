@@ -5,6 +5,9 @@ from __future__ import annotations
 
 import multiprocessing
 import pickle
+import sys
+import threading
+import time
 from concurrent.futures import ProcessPoolExecutor
 
 import cdpr
@@ -30,3 +33,33 @@ def test_shards_on_worker_processes_merge_into_the_whole_run():
     assert cdpr.merge(parts, top=0) == whole
     assert cdpr.merge(parts, rank="gsi", top=7) == cdpr.explore(d, 3, nx=10, ny=10, rank="gsi",
                                                                 top=7)
+
+
+def test_evaluate_releases_the_gil():
+    """With a switch interval of 100 s no thread is made to give up the GIL, so the main thread
+    runs while the worker is inside evaluate(maps=False) only if evaluate lets go of it; and it
+    does so exactly once, around the core's computation. Without that release the worker holds
+    the GIL from its start to its end and the main thread counts nothing. (A 2048 x 2048 grid
+    keeps the core busy long enough for the main thread to be woken.)"""
+    d = cdpr.preset("fig3a")
+    d.evaluate(nx=2, ny=2, maps=False)  # the first call imports numpy (I/O lets go of the GIL)
+    done = threading.Event()
+    counted = [0]
+
+    def work():
+        d.evaluate(nx=2048, ny=2048, maps=False)
+        done.set()
+
+    old = sys.getswitchinterval()
+    sys.setswitchinterval(100.0)
+    try:
+        t = threading.Thread(target=work)
+        t.start()  # returns once the worker lets go of the GIL: in evaluate, or at its end
+        while not done.is_set():
+            counted[0] += 1
+            if counted[0] % 100 == 0:
+                time.sleep(0)  # lets the worker take the GIL back to return
+        t.join()
+    finally:
+        sys.setswitchinterval(old)
+    assert counted[0] > 0, "the main thread never ran while evaluate computed"
