@@ -15,9 +15,8 @@ workspaces), each figure the best of --repeat runs:
    (no interference map, no output), against evaluate(): what the interference map, the
    float64 arrays and the call cost on top.
 
-Also prints two evaluate calls on two threads against the same two calls one after the other:
-the GIL is released during the computation, so on two free cores the pair takes about the time
-of one call.
+(That evaluate lets go of the GIL while the core computes is a test:
+tests/test_parallel.py::test_evaluate_releases_the_gil.)
 """
 
 from __future__ import annotations
@@ -28,7 +27,6 @@ import os
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 from pathlib import Path
 
@@ -98,21 +96,6 @@ def main() -> int:
               f"{t_maps:.3f} s = {t_maps / t_cli_maps:.2f}x\n"
               f"  3. cdpr bench (the four maps alone) {t_core:.3f} s | evaluate() "
               f"{t_maps:.3f} s = {t_maps / t_core:.2f}x")
-    d = cdpr.preset(ids[0])
-    one = best_of(1, lambda: d.evaluate(nx=n, ny=n, maps=False))
-
-    def pair():
-        ts = [threading.Thread(target=d.evaluate, kwargs=dict(nx=n, ny=n, maps=False))
-              for _ in range(2)]
-        for t in ts:
-            t.start()
-        for t in ts:
-            t.join()
-
-    both = best_of(1, pair)
-    print(f"GIL: two evaluate(maps=False) calls on two threads {both:.3f} s, one call {one:.3f} s "
-          f"({os.cpu_count()} cores; about 1x when the GIL is released and two cores are free, "
-          "2x if it were held)")
     print(f"worst ratio evaluate(maps=False) / cdpr eval (1.): {worst:.2f} "
           "(the issue asks for <= 1.2)")
     return 0
