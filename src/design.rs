@@ -25,6 +25,10 @@ pub mod limits {
     pub const MAX_FORCE: f64 = 1.0e9;
     /// Largest |phi| of an orientation range, in radians (two full turns).
     pub const MAX_PHI_RANGE: f64 = 2.0 * std::f64::consts::PI;
+    /// Largest platform mass, kg, and moment of inertia, kg m^2.
+    pub const MAX_MASS: f64 = 1.0e6;
+    /// Largest gravity component, m/s^2 (a hundred times the Earth's).
+    pub const MAX_GRAVITY: f64 = 1.0e3;
 }
 use limits::*;
 
@@ -213,6 +217,22 @@ impl Tolerance {
     }
 }
 
+/// The platform's mass (issue 16): what gravity and the accelerations of a path act on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Mass {
+    /// m, kg (> 0).
+    pub mass: f64,
+    /// I, kg m^2, about the centre of mass and the plane's normal (rigid platforms only,
+    /// >= 0; default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertia: Option<f64>,
+    /// The centre of mass, m, in the platform frame (rigid platforms only; default the
+    /// reference point).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub com: Option<[f64; 2]>,
+}
+
 /// The optional `forces` section: tension bounds, the load and its tolerance box.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -225,6 +245,14 @@ pub struct Forces {
     /// The tolerance box around the load; default zero (the load alone).
     #[serde(default, skip_serializing_if = "Tolerance::is_default")]
     pub tolerance: Tolerance,
+    /// The platform's mass, inertia and centre of mass (issue 16); none: a massless platform
+    /// (the load alone, today's numbers).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<Mass>,
+    /// g, m/s^2, in the fixed frame (default [0, 0]: a horizontal plane); it acts on `mass`
+    /// at its centre of mass, so that `load` is any *other* external wrench.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gravity: Option<[f64; 2]>,
 }
 
 /// A planar CDPR design, exactly as the design file spells it.
@@ -252,6 +280,9 @@ pub struct Design {
     /// Tension bounds and load for the force analysis; none: no force analysis.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub forces: Option<Forces>,
+    /// A path of the platform over time (issue 16, [`crate::motion`]); none: no motion.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trajectory: Option<crate::motion::Trajectory>,
 }
 
 fn check_coordinate(field: String, v: f64) -> Result<()> {
@@ -338,6 +369,71 @@ impl Design {
         }
         if let Some(f) = &self.forces {
             self.validate_forces(f)?;
+            self.validate_mass(f)?;
+        }
+        if let Some(t) = &self.trajectory {
+            crate::motion::validate(t, self.platform)?;
+        }
+        Ok(())
+    }
+
+    /// `forces.mass` and `forces.gravity` (issue 16): a positive finite mass, inertia and
+    /// centre of mass on rigid platforms only, gravity finite and only with a mass.
+    fn validate_mass(&self, f: &Forces) -> Result<()> {
+        if let Some(g) = f.gravity {
+            for (a, v) in g.iter().enumerate() {
+                if !v.is_finite() || v.abs() > MAX_GRAVITY {
+                    return Err(Error::field(
+                        format!("forces.gravity[{a}]"),
+                        format!("is not a usable acceleration: give m/s^2 within {MAX_GRAVITY}"),
+                    ));
+                }
+            }
+            if f.mass.is_none() {
+                return Err(Error::field(
+                    "forces.gravity",
+                    "acts on forces.mass, which is missing: give the platform's mass (kg), \
+                     or remove gravity (a weight without a mass goes in forces.load.force)",
+                ));
+            }
+        }
+        let Some(mass) = &f.mass else {
+            return Ok(());
+        };
+        if !mass.mass.is_finite() || mass.mass <= 0.0 || mass.mass > MAX_MASS {
+            return Err(Error::field(
+                "forces.mass.mass",
+                format!(
+                    "is {}: give the platform's mass in kg, above 0 and at most {MAX_MASS:e}",
+                    mass.mass
+                ),
+            ));
+        }
+        let point = self.platform == Platform::Point;
+        let rigid_only = |field: &str| {
+            Error::field(
+                field,
+                "a point platform does not turn: remove it, or set platform to \"rigid\"",
+            )
+        };
+        if let Some(i) = mass.inertia {
+            if point {
+                return Err(rigid_only("forces.mass.inertia"));
+            }
+            if !i.is_finite() || !(0.0..=MAX_MASS).contains(&i) {
+                return Err(Error::field(
+                    "forces.mass.inertia",
+                    format!("is {i}: give kg m^2, 0 or more and at most {MAX_MASS:e}"),
+                ));
+            }
+        }
+        if let Some(com) = mass.com {
+            if point {
+                return Err(rigid_only("forces.mass.com"));
+            }
+            for (a, v) in com.iter().enumerate() {
+                check_coordinate(format!("forces.mass.com[{a}]"), *v)?;
+            }
         }
         Ok(())
     }

@@ -10,6 +10,8 @@
 //! - [`grid`]: maps over the workspace grid and the global indices.
 //! - [`interference`]: cables touching each other or crossing the platform at a pose, and the
 //!   interference-free map.
+//! - [`motion`]: paths over time with dynamics: winch lengths and speeds, tensions, infeasible
+//!   intervals ([`motion::Motion`]).
 //! - [`orientation`]: orientation workspaces of a rigid platform over a range of phi.
 //! - [`lanes`]: the lane type of the SIMD kernels and the kernel builds ([`lanes::Kernel`]).
 //! - [`presets`]: the paper's designs and ours, and the paper's Table 1.
@@ -28,6 +30,7 @@ pub mod grid;
 pub mod interference;
 pub mod lanes;
 pub mod link;
+pub mod motion;
 pub mod orientation;
 pub mod presets;
 pub mod render;

@@ -564,6 +564,7 @@ mod v1 {
             },
             characteristic_length,
             forces: None,
+            trajectory: None,
         })
     }
 
@@ -879,6 +880,8 @@ mod v2 {
         let tol_force = read_pair(r, flags, F_TOL_FORCE)?.unwrap_or_default();
         let tol_moment = read_one(r, flags, F_TOL_MOMENT)?;
         Ok(Forces {
+            mass: None,
+            gravity: None,
             tension: TensionBounds { min, max },
             load: Load { force, at, moment },
             tolerance: Tolerance {

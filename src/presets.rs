@@ -88,6 +88,7 @@ fn design(
         },
         characteristic_length: None,
         forces: None,
+        trajectory: None,
     }
 }
 
@@ -296,6 +297,8 @@ fn carrying_5kg(
 ) -> Design {
     d.name = name.to_string();
     d.forces = Some(Forces {
+        mass: None,
+        gravity: None,
         tension: TensionBounds {
             min: PerActuator::Uniform(5.0),
             max: PerActuator::Uniform(max),

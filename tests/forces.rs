@@ -25,6 +25,8 @@ fn assert_field(d: &Design, field: &str, words: &[&str]) {
 
 fn bounds(min: f64, max: f64) -> Forces {
     Forces {
+        mass: None,
+        gravity: None,
         tension: TensionBounds {
             min: PerActuator::Uniform(min),
             max: PerActuator::Uniform(max),

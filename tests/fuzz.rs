@@ -131,6 +131,8 @@ fn check_design(d: &Design) {
 fn v2_designs() -> Vec<Design> {
     let mut payload = presets::fig3b();
     payload.forces = Some(Forces {
+        mass: None,
+        gravity: None,
         tension: TensionBounds {
             min: PerActuator::Uniform(5.0),
             max: PerActuator::Uniform(80.0),
@@ -147,6 +149,8 @@ fn v2_designs() -> Vec<Design> {
     });
     let mut rigid = presets::rigid_parallelogram();
     rigid.forces = Some(Forces {
+        mass: None,
+        gravity: None,
         tension: TensionBounds {
             min: PerActuator::List(vec![5.0, 4.0, 2.5, 0.0]),
             max: PerActuator::List(vec![50.0, 60.0, 50.0, 40.0]),

@@ -344,6 +344,7 @@ prop_compose! {
             },
             characteristic_length: if rigid { char_length.or(Some(0.1)) } else { char_length },
             forces: None,
+            trajectory: None,
         }
     }
 }
@@ -375,6 +376,8 @@ proptest! {
 /// `d` in a vertical plane with 5 kg on it: tensions 5..80 N, a +-2 N tolerance box.
 fn payload(mut d: Design) -> Design {
     d.forces = Some(Forces {
+        mass: None,
+        gravity: None,
         tension: TensionBounds {
             min: PerActuator::Uniform(5.0),
             max: PerActuator::Uniform(80.0),
@@ -397,6 +400,8 @@ fn payload(mut d: Design) -> Design {
 fn rigid_load() -> Design {
     let mut d = presets::rigid_parallelogram();
     d.forces = Some(Forces {
+        mass: None,
+        gravity: None,
         tension: TensionBounds {
             min: PerActuator::List(vec![5.0, 5.0, 2.5, 0.0]),
             max: PerActuator::Uniform(50.0),
@@ -677,6 +682,8 @@ fn fit_forces(raw: RawForces, m: usize, rigid: bool) -> Forces {
     let min_of = |i: usize| mins[if lists.0 { i } else { 0 }];
     let top = (0..m).map(min_of).fold(0.0f64, f64::max);
     Forces {
+        mass: None,
+        gravity: None,
         tension: TensionBounds {
             min: if lists.0 {
                 PerActuator::List(mins[..m].to_vec())

@@ -17,6 +17,7 @@ use clap::{Args, Parser, Subcommand};
 const SYNOPSIS: &str = "\
 cdpr eval DESIGN.json [--nx N --ny N] [--maps] [--over wcw|grid]
        cdpr pose DESIGN.json X Y [PHI]
+       cdpr motion DESIGN.json [--dt S] [--csv]
        cdpr presets [--json] | cdpr preset NAME | cdpr table1 [--json]
        cdpr bench [--n 512] [--preset ID] [--repeat 10] [--kernel K] [--json]
        cdpr link DESIGN.json [--url BASE] | cdpr unlink LINK [--state]
@@ -53,6 +54,8 @@ pub enum Command {
     /// Every matrix and index at one pose (JSON)
     #[command(allow_negative_numbers = true)]
     Pose(PoseArgs),
+    /// Along the design's trajectory: winch lengths and speeds, tensions, infeasible intervals
+    Motion(MotionArgs),
     /// List the built-in designs
     Presets(JsonArg),
     /// Print a built-in design as a design file
@@ -122,6 +125,26 @@ pub struct PoseArgs {
     /// The orientation, radians: only for a rigid platform (default: the workspace's phi)
     #[arg(value_name = "PHI", value_parser = coordinate("the platform's orientation in radians"))]
     pub phi: Option<f64>,
+}
+
+/// `cdpr motion`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "Along the design's trajectory section, at every sample: pose, velocity, \
+    acceleration, cable lengths, actuator lengths q = C l and speeds q' = C l', the tensions of \
+    minimum 2-norm, the tension and capacity margins, wrench feasibility and closure, cable \
+    interference; a summary and the infeasible intervals (JSON), or one CSV row a sample."
+)]
+pub struct MotionArgs {
+    /// The design file (with a trajectory section), or - for standard input
+    #[arg(value_name = "DESIGN.json")]
+    pub design: String,
+    /// The time step, seconds (default: the trajectory's time_step)
+    #[arg(long, value_name = "S", value_parser = coordinate("the time step in seconds"))]
+    pub dt: Option<f64>,
+    /// One CSV row a sample instead of JSON
+    #[arg(long)]
+    pub csv: bool,
 }
 
 /// `cdpr preset`.

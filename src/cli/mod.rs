@@ -25,6 +25,7 @@ mod eval;
 mod explore;
 mod link;
 mod merge;
+mod motion;
 mod pose;
 mod presets;
 mod progress;
@@ -143,6 +144,7 @@ fn dispatch(command: Command, io: &mut Io<'_>) -> Outcome {
     match command {
         Command::Eval(a) => eval::run(&a, io),
         Command::Pose(a) => pose::run(&a, io),
+        Command::Motion(a) => motion::run(&a, io),
         Command::Presets(a) => presets::run_list(&a, io),
         Command::Preset(a) => presets::run_one(&a, io),
         Command::Table1(a) => table1::run(&a, io),

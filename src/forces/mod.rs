@@ -77,6 +77,19 @@ impl Required {
     }
 }
 
+/// The platform's mass (issue 16), compiled from `forces.mass` and `forces.gravity`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Body {
+    /// m, kg.
+    pub mass: f64,
+    /// I, kg m^2, about the centre of mass (0 for a point platform).
+    pub inertia: f64,
+    /// The centre of mass in the platform frame, m ([0, 0] for a point platform).
+    pub com: [f64; 2],
+    /// g, m/s^2, fixed frame.
+    pub gravity: [f64; 2],
+}
+
 /// A design's `forces` section, compiled: per-actuator bounds and the load in the units of the
 /// columns of A.
 #[derive(Debug, Clone, PartialEq)]
@@ -92,6 +105,7 @@ pub struct ForceSpec {
     moment: f64,
     tolerance: [f64; 3],
     inv_l: f64,
+    body: Option<Body>,
 }
 
 impl ForceSpec {
@@ -120,12 +134,23 @@ impl ForceSpec {
             moment: f.load.moment.unwrap_or(0.0),
             tolerance: [f.tolerance.force[0], f.tolerance.force[1], dm * inv_l],
             inv_l,
+            body: f.mass.as_ref().map(|b| Body {
+                mass: b.mass,
+                inertia: b.inertia.unwrap_or(0.0),
+                com: b.com.unwrap_or([0.0, 0.0]),
+                gravity: f.gravity.unwrap_or([0.0, 0.0]),
+            }),
         })
     }
 
     /// The required box at orientation `phi` (ignored for a point platform): the load's moment
-    /// about the reference point is (R(phi) at) x force + moment, divided by L.
+    /// about the reference point is (R(phi) at) x force + moment, divided by L. With a mass,
+    /// the platform at rest: [`ForceSpec::required_moving`] with no velocity or acceleration,
+    /// -(load + m g) and the weight's moment (R com) x m g.
     pub fn required(&self, phi: f64) -> Required {
+        if self.body.is_some() {
+            return self.required_moving(phi, 0.0, [0.0, 0.0], 0.0);
+        }
         let [fx, fy] = self.force;
         if self.dof == 2 {
             return Required {
@@ -139,6 +164,54 @@ impl ForceSpec {
         let moment = rx * fy - ry * fx + self.moment;
         Required {
             centre: [-fx, -fy, -moment * self.inv_l],
+            half: self.tolerance,
+        }
+    }
+
+    /// The platform's mass, `None` without `forces.mass`.
+    pub fn body(&self) -> Option<&Body> {
+        self.body.as_ref()
+    }
+
+    /// The required box of a platform moving through orientation `phi` with angular velocity
+    /// `omega` (rad/s), acceleration `acc` of its reference point (m/s^2, fixed frame) and
+    /// angular acceleration `alpha` (rad/s^2): with r = R(phi) com and
+    /// a_com = acc + alpha z x r - omega^2 r, the cables must supply
+    /// f = m (a_com - g) - load.force and, for a rigid platform, the moment about the reference
+    /// point I alpha + r x m (a_com - g) - ((R at) x load.force + load.moment), over L. Without
+    /// a mass the path is quasi-static: [`ForceSpec::required`]. Point platforms ignore `phi`,
+    /// `omega` and `alpha`.
+    pub fn required_moving(&self, phi: f64, omega: f64, acc: [f64; 2], alpha: f64) -> Required {
+        let Some(b) = self.body else {
+            return self.required(phi);
+        };
+        let [fx, fy] = self.force;
+        let [gx, gy] = b.gravity;
+        if self.dof == 2 {
+            return Required {
+                centre: [
+                    b.mass * (acc[0] - gx) - fx,
+                    b.mass * (acc[1] - gy) - fy,
+                    0.0,
+                ],
+                half: [self.tolerance[0], self.tolerance[1], 0.0],
+            };
+        }
+        let (s, c) = phi.sin_cos();
+        let r = [c * b.com[0] - s * b.com[1], s * b.com[0] + c * b.com[1]];
+        let w2 = omega * omega;
+        let a_com = [
+            acc[0] - alpha * r[1] - w2 * r[0],
+            acc[1] + alpha * r[0] - w2 * r[1],
+        ];
+        // m (a_com - g): the force the platform's inertia and weight ask of everything else
+        let mf = [b.mass * (a_com[0] - gx), b.mass * (a_com[1] - gy)];
+        let rx = c * self.at[0] - s * self.at[1];
+        let ry = s * self.at[0] + c * self.at[1];
+        let load_moment = rx * fy - ry * fx + self.moment;
+        let moment = b.inertia * alpha + (r[0] * mf[1] - r[1] * mf[0]) - load_moment;
+        Required {
+            centre: [mf[0] - fx, mf[1] - fy, moment * self.inv_l],
             half: self.tolerance,
         }
     }

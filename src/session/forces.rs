@@ -122,6 +122,8 @@ impl ForcesEdit {
         let moment = opt(p, "forces.load.moment", &self.moment);
         let dm = opt(p, "forces.tolerance.moment", &self.tolerance_moment);
         Some(Forces {
+            mass: None,
+            gravity: None,
             tension: TensionBounds { min, max },
             load: Load { force, at, moment },
             tolerance: Tolerance {

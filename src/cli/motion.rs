@@ -1,0 +1,100 @@
+//! `cdpr motion DESIGN.json [--dt S] [--csv]`: the design's `trajectory` evaluated at every
+//! sample ([`crate::motion::Motion::run`]): JSON with `samples`, `summary` and `infeasible`,
+//! or with `--csv` one row a sample under the header of [`crate::motion::Path::columns`]
+//! (empty cells where undefined).
+
+use super::args::MotionArgs;
+use super::{Io, Outcome, read_design, write_json};
+use crate::motion::{Motion, Path, Summary};
+use serde::Serialize;
+use std::io::Write;
+
+#[derive(Serialize)]
+struct SampleOut<'a> {
+    t: f64,
+    pose: &'a [f64],
+    velocity: &'a [f64],
+    acceleration: &'a [f64],
+    lengths: Vec<Option<f64>>,
+    actuator_lengths: Vec<Option<f64>>,
+    actuator_speeds: Vec<Option<f64>>,
+    tensions: Option<&'a [f64]>,
+    tension_margin: Option<f64>,
+    capacity_margin: Option<f64>,
+    wrench_feasible: Option<bool>,
+    wrench_closure: bool,
+    interference: &'a [[usize; 2]],
+    platform_crossing: &'a [usize],
+}
+
+#[derive(Serialize)]
+struct MotionOut<'a> {
+    name: &'a str,
+    samples: Vec<SampleOut<'a>>,
+    summary: &'a Summary,
+    infeasible: &'a [[f64; 2]],
+}
+
+fn defined(v: &[f64]) -> Vec<Option<f64>> {
+    v.iter().map(|&x| (!x.is_nan()).then_some(x)).collect()
+}
+
+/// `cdpr motion`.
+pub fn run(args: &MotionArgs, io: &mut Io<'_>) -> Outcome {
+    let design = read_design(&args.design, io.stdin)?;
+    let motion = Motion::new(&design, args.dt)?;
+    let path = motion.run();
+    if args.csv {
+        return write_csv(io.stdout, &path);
+    }
+    let n = motion.robot().dof();
+    let samples = (0..path.len())
+        .map(|i| SampleOut {
+            t: path.t[i],
+            pose: &path.pose[i][..n],
+            velocity: &path.velocity[i][..n],
+            acceleration: &path.acceleration[i][..n],
+            lengths: defined(path.lengths(i)),
+            actuator_lengths: defined(path.actuator_lengths(i)),
+            actuator_speeds: defined(path.actuator_speeds(i)),
+            tensions: path.tensions(i),
+            tension_margin: path.tension_margin[i],
+            capacity_margin: path.capacity_margin[i],
+            wrench_feasible: path.wrench_feasible[i],
+            wrench_closure: path.wrench_closure[i],
+            interference: path.interference(i),
+            platform_crossing: path.platform_crossing(i),
+        })
+        .collect();
+    let out = MotionOut {
+        name: &design.name,
+        samples,
+        summary: &path.summary,
+        infeasible: &path.infeasible,
+    };
+    write_json(io.stdout, &out, false)
+}
+
+/// One row a sample, numbers in Rust's shortest round-trip form, empty cells where undefined.
+fn write_csv(out: &mut dyn Write, path: &Path) -> Outcome {
+    let mut w = std::io::BufWriter::new(out);
+    writeln!(w, "{}", path.columns().join(","))?;
+    let mut row = Vec::new();
+    let mut line = String::new();
+    for i in 0..path.len() {
+        path.row(i, &mut row);
+        line.clear();
+        for (c, v) in row.iter().enumerate() {
+            if c > 0 {
+                line.push(',');
+            }
+            if let Some(v) = v {
+                // + 0.0 turns -0 into 0
+                line.push_str(&(v + 0.0).to_string());
+            }
+        }
+        writeln!(w, "{line}")?;
+    }
+    w.flush()?;
+    Ok(())
+}
