@@ -316,6 +316,45 @@ fn carrying_5kg(
     d
 }
 
+/// [`payload_3b`] with its 5 kg as a mass under gravity (issue 16; `forces.load` is then
+/// empty: the weight is not entered twice) and a path over 2 s: from the lower left corner of
+/// its workspace (0.15, 0.1) to the lower right (0.85, 0.1) in 1.6 s, then up the right side
+/// to (0.85, 0.8) in 0.4 s, quintic, at rest at every waypoint, sampled every 10 ms. Lifting
+/// the payload that fast needs up to 5 kg x 25 m/s^2 more from the cables: the path is not
+/// wrench-feasible from t = 1.664 s to 1.770 s (the capacity margin falls to -19 N), where
+/// the same path ten times slower keeps a margin of at least 8.2 N.
+pub fn payload_3b_move() -> Design {
+    use crate::design::Mass;
+    use crate::motion::{Interpolation, Trajectory, Waypoint};
+    let mut d = payload_3b();
+    d.name = "Fig. 3b moving 5 kg, tensions 5..80 N".to_string();
+    if let Some(f) = &mut d.forces {
+        f.load = Load::default();
+        f.mass = Some(Mass {
+            mass: 5.0,
+            inertia: None,
+            com: None,
+        });
+        f.gravity = Some([0.0, -G]);
+    }
+    let point = |t: f64, pose: [f64; 2]| Waypoint {
+        t,
+        pose: pose.to_vec(),
+        velocity: None,
+        acceleration: None,
+    };
+    d.trajectory = Some(Trajectory {
+        interpolation: Interpolation::Quintic,
+        time_step: 0.01,
+        points: vec![
+            point(0.0, [0.15, 0.1]),
+            point(1.6, [0.85, 0.1]),
+            point(2.0, [0.85, 0.8]),
+        ],
+    });
+    d
+}
+
 /// Every preset, the paper's first.
 pub fn all() -> Vec<Preset> {
     vec![
@@ -350,6 +389,10 @@ pub fn all() -> Vec<Preset> {
         Preset {
             id: "rigid8p-load",
             design: rigid_parallelogram_load(),
+        },
+        Preset {
+            id: "payload3b-move",
+            design: payload_3b_move(),
         },
     ]
 }

@@ -5,7 +5,9 @@
 //! made both on the text and on the decoded body (re-packed stored or deflated, under its own
 //! version or now and then the other one), so that they reach the binary reader behind the
 //! base64 and the compression. The corpus holds v1 links (the presets) and v2 links (designs
-//! with a forces section, layers and an orientation range), and design files with them.
+//! with a forces section, layers and an orientation range), and design files with them and
+//! with issue 16's sections (payload3b-move: `forces.mass`, `forces.gravity`, `trajectory`;
+//! a rigid design with an inertia and a centre of mass on a cubic path).
 //!
 //! Checked on every input: no panic; an accepted input gives a design that passes
 //! `validate`, that compiles into a `Robot` and an `Interference` and evaluates at a pose
@@ -23,6 +25,7 @@ use base64::engine::general_purpose::URL_SAFE_NO_PAD as B64;
 use cdpr::design::{Forces, Load, PerActuator, TensionBounds, Tolerance};
 use cdpr::interference::{Interference, Report};
 use cdpr::link::{self, Compare, Embed, LinkState, View};
+use cdpr::motion::{Motion, Scratchpad};
 use cdpr::{Design, MapKind, Robot, presets};
 use std::time::Instant;
 
@@ -123,6 +126,30 @@ fn check_design(d: &Design) {
         assert_eq!(contacts.free_at(x, y, phi), report.is_free());
         let _ = contacts.pairs(w.x[0], w.y[1], phi);
     }
+    check_motion(d);
+}
+
+/// A design with a trajectory evaluates along it: a few samples always, the whole path with
+/// its intervals when it is short.
+fn check_motion(d: &Design) {
+    let Some(tr) = &d.trajectory else {
+        return;
+    };
+    let m = Motion::new(d, None).expect("accepted trajectory does not compile");
+    let times = m.times();
+    assert!(times.len() >= 2 && times.len() <= cdpr::motion::MAX_SAMPLES);
+    assert_eq!(times[0], tr.points[0].t);
+    let mut w = Scratchpad::new();
+    for t in [times[0], times[times.len() / 2], times[times.len() - 1]] {
+        m.sample(t, &mut w);
+    }
+    if times.len() <= 300 {
+        let path = m.run();
+        assert_eq!(path.len(), times.len());
+        for iv in &path.infeasible {
+            assert!(iv[0] <= iv[1]);
+        }
+    }
 }
 
 /// Designs with every field link v1 cannot hold: a payload on fig3b (one bound for all,
@@ -172,6 +199,37 @@ fn v2_designs() -> Vec<Design> {
     layered.workspace.phi_range = Some([-0.5, 0.5]);
     layered.workspace.nphi = Some(21);
     vec![payload, rigid, layered]
+}
+
+/// Designs with issue 16's sections beyond payload3b-move's: a rigid platform with an
+/// inertia and an offset centre of mass on a cubic path with velocities and a linear one.
+fn motion_designs() -> Vec<Design> {
+    let mut d = presets::rigid_parallelogram_load();
+    let f = d.forces.as_mut().unwrap();
+    f.mass = Some(cdpr::design::Mass {
+        mass: 5.0,
+        inertia: Some(0.02),
+        com: Some([0.04, 0.0]),
+    });
+    f.gravity = Some([0.0, -9.81]);
+    d.trajectory = Some(
+        serde_json::from_str(
+            r#"{"interpolation": "cubic", "time_step": 0.05, "points": [
+                {"t": 0, "pose": [0.3, 0.3, 0]},
+                {"t": 1, "pose": [0.5, 0.6, 0.2], "velocity": [0.1, 0, -0.2]},
+                {"t": 1.5, "pose": [0.7, 0.4, 0]}]}"#,
+        )
+        .unwrap(),
+    );
+    let mut linear = presets::fig3a();
+    linear.trajectory = Some(
+        serde_json::from_str(
+            r#"{"interpolation": "linear", "time_step": 0.1, "points": [
+                {"t": 0, "pose": [0.2, 0.2]}, {"t": 1, "pose": [0.8, 0.5]}]}"#,
+        )
+        .unwrap(),
+    );
+    vec![d, linear]
 }
 
 fn link_corpus() -> Vec<LinkState> {
@@ -392,7 +450,14 @@ fn mutate_value(rng: &mut Rng, v: &mut serde_json::Value) {
 }
 
 /// Tokens spliced into design files: extreme numbers, wrong types, the new fields.
-const DESIGN_TOKENS: [&[u8]; 30] = [
+const DESIGN_TOKENS: [&[u8]; 37] = [
+    b"\"mass\":{\"mass\":5,\"inertia\":0.1,\"com\":[0.01,0]},\"gravity\":[0,-9.81],",
+    b"\"mass\":{\"mass\":-1}",
+    b",\"trajectory\":{\"interpolation\":\"cubic\",\"time_step\":0.1,\"points\":[{\"t\":0,\"pose\":[0.3,0.3]},{\"t\":1,\"pose\":[0.6,0.6],\"velocity\":[0.1,0]}]}",
+    b"\"interpolation\":\"linear\"",
+    b"\"time_step\":1e-9",
+    b"{\"t\":0.5,\"pose\":[0.4,0.5,0.1],\"acceleration\":[1,1,1]},",
+    b"\"velocity\":[0,0]",
     b",\"layer\":1",
     b",\"layer\":65",
     b",\"phi_range\":[-0.5,0.5],\"nphi\":3",
@@ -432,7 +497,13 @@ fn fuzz_design_parser() {
         .iter()
         .map(|p| p.design.to_json().into_bytes())
         .chain(v2_designs().iter().map(|d| d.to_json().into_bytes()))
+        .chain(motion_designs().iter().map(|d| d.to_json().into_bytes()))
         .collect();
+    assert!(
+        corpus
+            .iter()
+            .any(|c| String::from_utf8_lossy(c).contains("\"trajectory\""))
+    );
     // compact forms and the short spellings (single E S, omitted platform points)
     corpus.extend(
         presets::all()

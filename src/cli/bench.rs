@@ -3,7 +3,9 @@
 //! prints poses per second: the best of `--repeat` runs, and the slowest for the spread.
 //! `--kernel portable|avx2|avx512` picks the build of the point-platform kernel (default:
 //! the widest this CPU runs). A rigid preset gets a second line: the interference-free map
-//! alone ([`crate::interference::interference_map`]), best of the same runs.
+//! alone ([`crate::interference::interference_map`]), best of the same runs. Last, the motion
+//! figure (issue 16, [`motion_design`]): samples per second of [`crate::motion::Motion::run`]
+//! on a 10,001-sample path of rigid8p-load with a mass, tensions and interference.
 
 use super::args::BenchArgs;
 use super::{Io, Outcome, printable, usage, write_json};
@@ -112,6 +114,72 @@ pub fn run(args: &BenchArgs, io: &mut Io<'_>) -> Outcome {
     }
     if json {
         write_json(io.stdout, &figures, false)?;
+    } else if args.preset.as_deref().is_none_or(|id| id == "rigid8p-load") {
+        let (samples, best, worst, infeasible) = motion_figure(runs)?;
+        writeln!(
+            io.stdout,
+            "motion   rigid8p-load with 5 kg, {samples} samples: {:.0} samples/s ({:.0}), \
+             {:.2} ms per path  [{infeasible} infeasible samples]",
+            samples as f64 / best,
+            samples as f64 / worst,
+            best * 1e3
+        )?;
     }
     Ok(())
+}
+
+/// rigid8p-load carrying its 5 kg as a mass (inertia 0.01 kg m^2, centre of mass 0.04 m
+/// off the reference point, gravity [0, -9.81]) along a quintic path over its workspace
+/// through five waypoints in 10 s, sampled every millisecond: 10,001 samples.
+pub fn motion_design() -> crate::Design {
+    use crate::design::Mass;
+    use crate::motion::{Interpolation, Trajectory, Waypoint};
+    let mut d = presets::rigid_parallelogram_load();
+    if let Some(f) = &mut d.forces {
+        f.load = Default::default();
+        f.mass = Some(Mass {
+            mass: 5.0,
+            inertia: Some(0.01),
+            com: Some([0.04, 0.0]),
+        });
+        f.gravity = Some([0.0, -9.81]);
+    }
+    let poses = [
+        [0.3, 0.3, 0.0],
+        [0.7, 0.35, 0.2],
+        [0.65, 0.7, -0.1],
+        [0.3, 0.65, 0.15],
+        [0.5, 0.5, 0.0],
+    ];
+    let points = poses
+        .iter()
+        .enumerate()
+        .map(|(i, p)| Waypoint {
+            t: 2.5 * i as f64,
+            pose: p.to_vec(),
+            velocity: None,
+            acceleration: None,
+        })
+        .collect();
+    d.trajectory = Some(Trajectory {
+        interpolation: Interpolation::Quintic,
+        time_step: 0.001,
+        points,
+    });
+    d
+}
+
+/// (samples, best and worst seconds per path, infeasible samples) of `runs` runs.
+fn motion_figure(runs: usize) -> std::result::Result<(usize, f64, f64, usize), super::Failure> {
+    let motion = crate::motion::Motion::new(&motion_design(), None)?;
+    let (mut best, mut worst, mut infeasible) = (f64::INFINITY, 0.0f64, 0);
+    for _ in 0..runs {
+        let t = Instant::now();
+        let path = motion.run();
+        let dt = t.elapsed().as_secs_f64().max(1e-9);
+        infeasible = path.summary.infeasible_samples;
+        best = best.min(dt);
+        worst = worst.max(dt);
+    }
+    Ok((motion.times().len(), best, worst, infeasible))
 }

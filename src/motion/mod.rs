@@ -37,6 +37,8 @@ pub const MAX_SAMPLES: usize = 1_000_000;
 pub const MAX_POINTS: usize = 10_000;
 /// Largest |t| of a waypoint, seconds (about 30 years).
 pub const MAX_TIME: f64 = 1.0e9;
+/// Shortest segment, seconds (a quintic's coefficients grow as 1 / T^5).
+pub const MIN_SEGMENT: f64 = 1.0e-6;
 /// Largest velocity or acceleration component of a waypoint (m/s, rad/s, m/s^2, rad/s^2).
 pub const MAX_RATE: f64 = 1.0e6;
 /// Largest |phi| of a waypoint, radians (as the workspace's phi).
@@ -114,6 +116,17 @@ pub fn validate(t: &Trajectory, platform: Platform) -> Result<()> {
                     "{} s is not after the previous point's {} s: give strictly increasing times",
                     w.t,
                     p[i - 1].t
+                ),
+            ));
+        }
+        if i > 0 && w.t - p[i - 1].t < MIN_SEGMENT {
+            return Err(Error::field(
+                format!("trajectory.points[{i}].t"),
+                format!(
+                    "{} s is only {:e} s after the previous point: give points at least \
+                     {MIN_SEGMENT:e} s apart",
+                    w.t,
+                    w.t - p[i - 1].t
                 ),
             ));
         }
