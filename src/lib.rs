@@ -2,6 +2,7 @@
 //! after Khodadadi, Hosseini, Khalilpour, Taghirad and Cardou, "Kinematic analysis of planar
 //! cable-driven robots with parallelogram links" (CCToMM M3 2021).
 //!
+//! - [`caspr`] (native): CASPR model files as a design ([`caspr::import`]).
 //! - [`design`]: the design file ([`Design`]), its validation and caps.
 //! - [`robot`]: a compiled design ([`Robot`]): indices and matrices at one pose.
 //! - [`closure`]: exact wrench-closure tests.
@@ -19,6 +20,8 @@
 //! - [`report`]: the texts shown about a design (summary, hover readout, inspector, CSV).
 #![warn(missing_docs)]
 
+#[cfg(not(target_arch = "wasm32"))]
+pub mod caspr;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 pub mod closure;

@@ -18,6 +18,7 @@ const SYNOPSIS: &str = "\
 cdpr eval DESIGN.json [--nx N --ny N] [--maps] [--over wcw|grid]
        cdpr pose DESIGN.json X Y [PHI]
        cdpr motion DESIGN.json [--dt S] [--csv]
+       cdpr import caspr BODIES.xml CABLES.xml [TRAJECTORIES.xml] [--cable-set ID] [--trajectory ID]
        cdpr presets [--json] | cdpr preset NAME | cdpr table1 [--json]
        cdpr bench [--n 512] [--preset ID] [--repeat 10] [--kernel K] [--json]
        cdpr link DESIGN.json [--url BASE] | cdpr unlink LINK [--state]
@@ -56,6 +57,8 @@ pub enum Command {
     Pose(PoseArgs),
     /// Along the design's trajectory: winch lengths and speeds, tensions, infeasible intervals
     Motion(MotionArgs),
+    /// Another tool's model files as a design file (standard output)
+    Import(ImportArgs),
     /// List the built-in designs
     Presets(JsonArg),
     /// Print a built-in design as a design file
@@ -145,6 +148,41 @@ pub struct MotionArgs {
     /// One CSV row a sample instead of JSON
     #[arg(long)]
     pub csv: bool,
+}
+
+/// `cdpr import`.
+#[derive(Debug, Args)]
+pub struct ImportArgs {
+    /// The files' format.
+    #[command(subcommand)]
+    pub format: ImportFormat,
+}
+
+/// The formats `cdpr import` reads.
+#[derive(Debug, Subcommand)]
+pub enum ImportFormat {
+    /// A CASPR model: its bodies and cables XML files, and optionally its trajectories
+    Caspr(CasprArgs),
+}
+
+/// `cdpr import caspr`.
+#[derive(Debug, Args)]
+pub struct CasprArgs {
+    /// The bodies file (one link_rigid, a planar joint)
+    #[arg(value_name = "BODIES.xml")]
+    pub bodies: String,
+    /// The cables file (cable_ideal cables)
+    #[arg(value_name = "CABLES.xml")]
+    pub cables: String,
+    /// The trajectories file
+    #[arg(value_name = "TRAJECTORIES.xml")]
+    pub trajectories: Option<String>,
+    /// The cable set's id (default: the file's default_cable_set)
+    #[arg(long, value_name = "ID")]
+    pub cable_set: Option<String>,
+    /// The trajectory's id (default: the first)
+    #[arg(long, value_name = "ID")]
+    pub trajectory: Option<String>,
 }
 
 /// `cdpr preset`.

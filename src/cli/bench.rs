@@ -115,16 +115,28 @@ pub fn run(args: &BenchArgs, io: &mut Io<'_>) -> Outcome {
     if json {
         write_json(io.stdout, &figures, false)?;
     } else if args.preset.as_deref().is_none_or(|id| id == "rigid8p-load") {
-        let (samples, best, worst, infeasible) = motion_figure(runs)?;
-        writeln!(
-            io.stdout,
-            "motion   rigid8p-load with 5 kg, {samples} samples: {:.0} samples/s ({:.0}), \
-             {:.2} ms per path  [{infeasible} infeasible samples]",
-            samples as f64 / best,
-            samples as f64 / worst,
-            best * 1e3
-        )?;
+        write_motion_figure(io, runs)?;
     }
+    Ok(())
+}
+
+/// The motion figure's line.
+fn write_motion_figure(io: &mut Io<'_>, runs: usize) -> Outcome {
+    let (samples, best, worst, cpu, infeasible) = motion_figure(runs)?;
+    let per_cpu = cpu.map_or(String::new(), |c| {
+        format!(
+            ", {:.0} samples per CPU second",
+            (samples * runs) as f64 / c
+        )
+    });
+    writeln!(
+        io.stdout,
+        "motion   rigid8p-load with 5 kg, {samples} samples: {:.0} samples/s ({:.0}){per_cpu}, \
+         {:.2} ms per path  [{infeasible} infeasible samples]",
+        samples as f64 / best,
+        samples as f64 / worst,
+        best * 1e3
+    )?;
     Ok(())
 }
 
@@ -169,10 +181,28 @@ pub fn motion_design() -> crate::Design {
     d
 }
 
-/// (samples, best and worst seconds per path, infeasible samples) of `runs` runs.
-fn motion_figure(runs: usize) -> std::result::Result<(usize, f64, f64, usize), super::Failure> {
+/// The CPU time this thread has used, seconds (Linux: /proc/thread-self/stat, in clock ticks
+/// of 10 ms), so that a busy machine's waits do not count; `None` elsewhere.
+fn thread_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/thread-self/stat").ok()?;
+    // the fields after the command name (which is in parentheses and may hold spaces)
+    let rest = stat.rsplit_once(')')?.1;
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let (utime, stime) = (
+        f.get(11)?.parse::<f64>().ok()?,
+        f.get(12)?.parse::<f64>().ok()?,
+    );
+    Some((utime + stime) / 100.0)
+}
+
+/// (samples, best and worst seconds per path, CPU seconds of all runs, infeasible samples)
+/// of `runs` runs.
+type MotionFigure = (usize, f64, f64, Option<f64>, usize);
+
+fn motion_figure(runs: usize) -> std::result::Result<MotionFigure, super::Failure> {
     let motion = crate::motion::Motion::new(&motion_design(), None)?;
     let (mut best, mut worst, mut infeasible) = (f64::INFINITY, 0.0f64, 0);
+    let cpu0 = thread_cpu_seconds();
     for _ in 0..runs {
         let t = Instant::now();
         let path = motion.run();
@@ -181,5 +211,9 @@ fn motion_figure(runs: usize) -> std::result::Result<(usize, f64, f64, usize), s
         best = best.min(dt);
         worst = worst.max(dt);
     }
-    Ok((motion.times().len(), best, worst, infeasible))
+    let cpu = cpu0
+        .zip(thread_cpu_seconds())
+        .map(|(a, b)| b - a)
+        .filter(|&c| c >= 0.2);
+    Ok((motion.times().len(), best, worst, cpu, infeasible))
 }

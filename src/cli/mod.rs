@@ -23,6 +23,7 @@ pub mod args;
 mod bench;
 mod eval;
 mod explore;
+mod import;
 mod link;
 mod merge;
 mod motion;
@@ -145,6 +146,7 @@ fn dispatch(command: Command, io: &mut Io<'_>) -> Outcome {
         Command::Eval(a) => eval::run(&a, io),
         Command::Pose(a) => pose::run(&a, io),
         Command::Motion(a) => motion::run(&a, io),
+        Command::Import(a) => import::run(&a, io),
         Command::Presets(a) => presets::run_list(&a, io),
         Command::Preset(a) => presets::run_one(&a, io),
         Command::Table1(a) => table1::run(&a, io),

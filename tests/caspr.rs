@@ -1,0 +1,352 @@
+#![cfg(not(target_arch = "wasm32"))]
+//! `cdpr import caspr` (issue 16) on CASPR-format files written here from what CASPR's own
+//! planar models say (darwinlau/CASPR, data/model_config/models/SCDM/planar_manipulators:
+//! KNTU_planar's four cables and 5 kg platform, simple_planar_xy's trajectories), and on
+//! variants for every plane and every refusal.
+
+mod common;
+
+use cdpr::Platform;
+use cdpr::caspr::import;
+use cdpr::motion::Motion;
+use common::cdpr;
+
+/// A bodies file with one link on `joint`, the KNTU platform's mass and inertia.
+fn bodies(joint: &str, com: &str) -> String {
+    format!(
+        r#"<?xml version="1.0" encoding="utf-8"?>
+<!DOCTYPE bodies_system SYSTEM "../../../../templates/bodies.dtd">
+<bodies_system>
+  <links display_range="-1.5 1.5 -1.25 1.25 -0.25 0.25" view_angle="0 90">
+    <link_rigid num="1" name="Platform">
+      {joint}
+      <physical>
+        <mass>5</mass>
+        <com_location>{com}</com_location>
+        <end_location>0 0 0</end_location>
+        <inertia ref="com">
+          <Ixx>0.3</Ixx> <Iyy>0.2</Iyy> <Izz>0.1</Izz>
+          <Ixy>0</Ixy> <Ixz>0</Ixz> <Iyz>0</Iyz>
+        </inertia>
+      </physical>
+      <parent><num>0</num><location>0 0 0</location></parent>
+    </link_rigid>
+  </links>
+</bodies_system>"#
+    )
+}
+
+const XY_JOINT: &str =
+    r#"<joint type="PLANAR_XY" q_initial="0 0 0.1" q_min="-1 -0.9 -3.1416" q_max="1 0.9 3.1416"/>"#;
+
+/// One cable: anchor `a` (link 0) and platform point `b` (link 1), 3-D coordinates.
+fn cable(name: &str, a: &str, b: &str, kind: &str) -> String {
+    format!(
+        r#"<{kind} name="{name}" attachment_reference="com">
+      <properties><force_min>0.001</force_min><force_max>60</force_max></properties>
+      <attachments>
+        <attachment><link>0</link><location>{a}</location></attachment>
+        <attachment><link>1</link><location>{b}</location></attachment>
+      </attachments>
+    </{kind}>"#
+    )
+}
+
+/// KNTU_planar's cables: anchors at (+-1.12, +-1.05), platform points (+-0.15, 0), in the
+/// plane of `axes` (the third coordinate 0).
+fn cables(plane: &str) -> String {
+    let p = |u: f64, v: f64| match plane {
+        "xz" => format!("{u} 0 {v}"),
+        "yz" => format!("0 {u} {v}"),
+        _ => format!("{u} {v} 0"),
+    };
+    let list = [
+        ("cable 1", p(-1.12, -1.05), p(-0.15, 0.0)),
+        ("cable 2", p(-1.12, 1.05), p(-0.15, 0.0)),
+        ("cable 3", p(1.12, -1.05), p(0.15, 0.0)),
+        ("cable 4", p(1.12, 1.05), p(0.15, 0.0)),
+    ]
+    .map(|(n, a, b)| cable(n, &a, &b, "cable_ideal"))
+    .join("\n");
+    format!(
+        r#"<?xml version="1.0" encoding="utf-8"?>
+<cables default_cable_set="original">
+  <cable_set id="original">
+{list}
+  </cable_set>
+  <cable_set id="two">
+{}
+{}
+  </cable_set>
+</cables>"#,
+        cable("a", &p(-1.0, 0.0), &p(-0.1, 0.0), "cable_ideal"),
+        cable("b", &p(1.0, 0.0), &p(0.1, 0.0), "cable_ideal")
+    )
+}
+
+const TRAJECTORIES: &str = r#"<?xml version="1.0" encoding="utf-8"?>
+<!DOCTYPE trajectories [
+  <!ATTLIST trajectory id ID #REQUIRED>
+]>
+<trajectories>
+  <trajectory id="x_simple" time_step="0.01">
+    <points>
+      <point><q>0.3 0.5 0.0</q><q_dot>0 0 0</q_dot><q_ddot>0 0 0</q_ddot></point>
+      <point time="5.0"><q>0.7 0.5 0.0</q><q_dot>0 0 0</q_dot><q_ddot>0 0 0</q_ddot></point>
+    </points>
+  </trajectory>
+  <trajectory id="general_1" time_step="0.05">
+    <points>
+      <point><q>0.1 0.2 0.1</q><q_dot>0 0 0</q_dot><q_ddot>0 0 0</q_ddot></point>
+      <point time="2.0"><q>-0.2 0.3 -0.2</q><q_dot>0.1 0 0</q_dot><q_ddot>0 0 0</q_ddot></point>
+      <point time="5.0"><q>0.3 -0.2 0.3</q><q_dot>0 0 0</q_dot><q_ddot>0 0 0</q_ddot></point>
+    </points>
+  </trajectory>
+</trajectories>"#;
+
+#[test]
+fn kntu_planar_imports_as_a_rigid_design_with_its_trajectory() {
+    let im = import(
+        &bodies(XY_JOINT, "0 0 0"),
+        &cables("xy"),
+        Some(TRAJECTORIES),
+        None,
+        None,
+    )
+    .unwrap();
+    assert!(im.warnings.is_empty(), "{:?}", im.warnings);
+    let d = &im.design;
+    assert_eq!(d.platform, Platform::Rigid);
+    assert_eq!(d.cables.len(), 4);
+    assert_eq!(d.cables[1].base, [-1.12, 1.05]);
+    assert_eq!(d.cables[2].platform, Some([0.15, 0.0]));
+    assert_eq!(
+        d.transmission,
+        vec![
+            vec![1, 0, 0, 0],
+            vec![0, 1, 0, 0],
+            vec![0, 0, 1, 0],
+            vec![0, 0, 0, 1]
+        ]
+    );
+    assert_eq!(
+        (d.workspace.x, d.workspace.y, d.workspace.phi),
+        ([-1.0, 1.0], [-0.9, 0.9], 0.1)
+    );
+    let f = d.forces.as_ref().unwrap();
+    assert_eq!(f.tension.min.values(4), vec![0.001; 4]);
+    assert_eq!(f.tension.max.values(4), vec![60.0; 4]);
+    let m = f.mass.as_ref().unwrap();
+    assert_eq!(
+        (m.mass, m.inertia, m.com),
+        (5.0, Some(0.1), Some([0.0, 0.0]))
+    );
+    // CASPR's gravity is along -z: none in the XY plane
+    assert_eq!(f.gravity, None);
+    let t = d.trajectory.as_ref().unwrap();
+    assert_eq!((t.time_step, t.points.len(), t.points[1].t), (0.01, 2, 5.0));
+    assert_eq!(t.points[1].pose, vec![0.7, 0.5, 0.0]);
+    // the design is a design: it round-trips and its path evaluates (501 samples)
+    assert_eq!(&cdpr::Design::from_json(&d.to_json()).unwrap(), d);
+    let path = Motion::new(d, None).unwrap().run();
+    assert_eq!(path.len(), 501);
+    // another trajectory and another cable set, by id
+    let im = import(
+        &bodies(XY_JOINT, "0 0 0"),
+        &cables("xy"),
+        Some(TRAJECTORIES),
+        Some("two"),
+        Some("general_1"),
+    )
+    .unwrap();
+    assert_eq!(im.design.cables.len(), 2);
+    let t = im.design.trajectory.unwrap();
+    assert_eq!(
+        (t.time_step, t.points[1].velocity.clone()),
+        (0.05, Some(vec![0.1, 0.0, 0.0]))
+    );
+}
+
+/// The attachment reference: with `com` the platform points are relative to the centre of
+/// mass (com_location (0.02, 0.01) added), with `joint` to the joint.
+#[test]
+fn com_referenced_attachments_move_with_the_centre_of_mass() {
+    let im = import(
+        &bodies(XY_JOINT, "0.02 0.01 0"),
+        &cables("xy"),
+        None,
+        None,
+        None,
+    )
+    .unwrap();
+    assert_eq!(im.design.cables[0].platform, Some([-0.15 + 0.02, 0.01]));
+    assert_eq!(
+        im.design.forces.unwrap().mass.unwrap().com,
+        Some([0.02, 0.01])
+    );
+    let joint = cables("xy").replace(
+        "attachment_reference=\"com\"",
+        "attachment_reference=\"joint\"",
+    );
+    let im = import(&bodies(XY_JOINT, "0.02 0.01 0"), &joint, None, None, None).unwrap();
+    assert_eq!(im.design.cables[0].platform, Some([-0.15, 0.0]));
+}
+
+/// PLANAR_XZ rotates about y: a platform point (bx, 0, bz) of the link frame sits at
+/// (cos t bx + sin t bz, -sin t bx + cos t bz) in the x-z plane (R_y(t)), so the imported
+/// design's cable lengths at (x, z, phi = -t) equal the 3-D lengths computed with R_y, to
+/// 1e-12 m. Its inertia is Iyy and gravity is in the plane.
+#[test]
+fn planar_xz_maps_the_plane_and_the_sign_of_the_angle() {
+    let joint = r#"<joint type="PLANAR_XZ" q_initial="0 0 0" q_min="-1 -0.9 -3.1416" q_max="1 0.9 3.1416"/>"#;
+    let im = import(
+        &bodies(joint, "0 0 0"),
+        &cables("xz"),
+        Some(TRAJECTORIES),
+        None,
+        Some("general_1"),
+    )
+    .unwrap();
+    let d = &im.design;
+    let f = d.forces.as_ref().unwrap();
+    assert_eq!(f.mass.as_ref().unwrap().inertia, Some(0.2));
+    assert_eq!(f.gravity, Some([0.0, -9.81]));
+    let t = d.trajectory.as_ref().unwrap();
+    assert_eq!(t.points[1].pose, vec![-0.2, 0.3, 0.2]);
+    let robot = cdpr::Robot::new(d).unwrap();
+    let (x, z, theta) = (0.12, -0.3, 0.4);
+    let a = robot.analyse(x, z, -theta).unwrap();
+    let anchors = [(-1.12, -1.05), (-1.12, 1.05), (1.12, -1.05), (1.12, 1.05)];
+    let points = [-0.15, -0.15, 0.15, 0.15];
+    for j in 0..4 {
+        let (bx, bz) = (points[j], 0.0);
+        // R_y(theta) (bx, 0, bz): x' = cos bx + sin bz, z' = -sin bx + cos bz
+        let px = x + theta.cos() * bx + theta.sin() * bz;
+        let pz = z - theta.sin() * bx + theta.cos() * bz;
+        let l = (anchors[j].0 - px).hypot(anchors[j].1 - pz);
+        assert!(
+            (a.lengths[j] - l).abs() < 1e-12,
+            "{j}: {} {l}",
+            a.lengths[j]
+        );
+    }
+}
+
+#[test]
+fn a_point_mass_p_xy_is_a_point_platform() {
+    let joint = r#"<joint type="P_XY" q_initial="0 0"/>"#;
+    let im = import(
+        &bodies(joint, "0 0 0"),
+        &cables("xy"),
+        None,
+        Some("two"),
+        None,
+    )
+    .unwrap();
+    assert_eq!(im.design.platform, Platform::Point);
+    assert_eq!(im.design.cables[0].platform, None);
+    // the workspace without q_min/q_max: the anchors' bounding box (flat: the other side's
+    // extent), and both said
+    assert_eq!(
+        (im.design.workspace.x, im.design.workspace.y),
+        ([-1.0, 1.0], [-1.0, 1.0])
+    );
+    assert!(
+        im.warnings.iter().any(|w| w.contains("bounding box")),
+        "{:?}",
+        im.warnings
+    );
+    assert!(
+        im.warnings
+            .iter()
+            .any(|w| w.contains("a point mass has no platform points"))
+    );
+}
+
+#[test]
+fn what_cannot_be_represented_is_refused_by_name() {
+    let spring = cables("xy").replacen("cable_ideal", "cable_passive_spring", 2);
+    let via = cables("xy").replacen(
+        "<attachment><link>1</link>",
+        "<attachment><link>0</link><location>0 0 0</location></attachment><attachment><link>1</link>",
+        1,
+    );
+    let two_links = bodies(XY_JOINT, "0 0 0").replace(
+        "</link_rigid>",
+        "</link_rigid><link_rigid num=\"2\"><joint type=\"R_Z\"/></link_rigid>",
+    );
+    let spatial = bodies(r#"<joint type="SPHERICAL"/>"#, "0 0 0");
+    let cases = [
+        (bodies(XY_JOINT, "0 0 0"), spring, "cable_passive_spring"),
+        (bodies(XY_JOINT, "0 0 0"), via, "via points"),
+        (two_links, cables("xy"), "several links"),
+        (spatial, cables("xy"), "SPHERICAL"),
+        (bodies(XY_JOINT, "0 0 0"), "<cables".to_string(), "not XML"),
+    ];
+    for (b, c, word) in cases {
+        let e = import(&b, &c, None, None, None).unwrap_err().to_string();
+        assert!(e.contains(word), "{e} (wanted {word})");
+    }
+    let e = import(
+        &bodies(XY_JOINT, "0 0 0"),
+        &cables("xy"),
+        None,
+        Some("nine"),
+        None,
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("original, two"), "{e}");
+    let e = import(
+        &bodies(XY_JOINT, "0 0 0"),
+        &cables("xy"),
+        Some(TRAJECTORIES),
+        None,
+        Some("z"),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("x_simple, general_1"), "{e}");
+    // an out-of-plane coordinate is a warning, not dropped in silence
+    let im = import(
+        &bodies(XY_JOINT, "0 0 0.05"),
+        &cables("xy"),
+        None,
+        None,
+        None,
+    )
+    .unwrap();
+    assert_eq!(im.warnings.len(), 1, "{:?}", im.warnings);
+}
+
+#[test]
+fn the_command_writes_the_design_and_refuses_with_one_line() {
+    let dir = std::env::temp_dir().join(format!("cdpr-caspr-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_string_lossy().into_owned()
+    };
+    let b = write("b.xml", &bodies(XY_JOINT, "0 0 0"));
+    let c = write("c.xml", &cables("xy"));
+    let t = write("t.xml", TRAJECTORIES);
+    let (code, out, err) = cdpr(
+        &["import", "caspr", &b, &c, &t, "--trajectory", "general_1"],
+        "",
+    );
+    assert_eq!((code, err.as_str()), (0, ""));
+    let d = cdpr::Design::from_json(&out).unwrap();
+    assert_eq!(d.trajectory.unwrap().points.len(), 3);
+    // the imported file runs through cdpr motion
+    let (code, _, err) = cdpr(&["motion", "-", "--dt", "0.5"], &out);
+    assert_eq!((code, err.as_str()), (0, ""));
+    let (code, _, err) = cdpr(&["import", "caspr", &b, &c, "--trajectory", "x"], "");
+    assert_eq!(code, 2);
+    assert!(
+        err.starts_with("cdpr: --trajectory:") && err.lines().count() == 1,
+        "{err}"
+    );
+    let (code, _, err) = cdpr(&["import", "caspr", &b, "/nonexistent/c.xml"], "");
+    assert_eq!(code, 2);
+    assert!(err.starts_with("cdpr: CABLES.xml: cannot open"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
