@@ -824,17 +824,15 @@ fn the_command_without_forces_uses_wrench_closure() {
     assert_eq!(&row[row.len() - 6..], ["", "", "", "", "", "0"]);
 }
 
-#[test]
-fn the_command_refuses_bad_paths_naming_the_field() {
+/// Bad paths: (design file, extra arguments, the field that starts the message, a word of it).
+fn bad_paths() -> Vec<(String, Vec<&'static str>, &'static str, &'static str)> {
     let base = presets::payload_3b_move();
     let edit = |f: &dyn Fn(&mut serde_json::Value)| {
         let mut v: serde_json::Value = serde_json::from_str(&base.to_json()).unwrap();
         f(&mut v);
         v.to_string()
     };
-    let tr = |v: &mut serde_json::Value| v["trajectory"].clone();
-    let _ = tr;
-    let cases: Vec<(String, Vec<&str>, &str, &str)> = vec![
+    let cases: Vec<(String, Vec<&'static str>, &'static str, &'static str)> = vec![
         (
             edit(&|v| {
                 v["trajectory"]["points"]
@@ -871,6 +869,7 @@ fn the_command_refuses_bad_paths_naming_the_field() {
             "20000001 samples",
         ),
         (base.to_json(), vec!["--dt", "0"], "--dt:", "positive"),
+        (base.to_json(), vec!["--dt", "-1"], "--dt:", "positive"),
         (
             base.to_json(),
             vec!["--dt", "1e-9"],
@@ -914,6 +913,13 @@ fn the_command_refuses_bad_paths_naming_the_field() {
             "missing",
         ),
     ];
+    cases
+}
+
+#[test]
+fn the_command_refuses_bad_paths_naming_the_field() {
+    let base = presets::payload_3b_move();
+    let cases = bad_paths();
     for (text, extra, field, word) in cases {
         let mut args = vec!["motion", "-"];
         args.extend(extra);

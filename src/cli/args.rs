@@ -56,6 +56,7 @@ pub enum Command {
     #[command(allow_negative_numbers = true)]
     Pose(PoseArgs),
     /// Along the design's trajectory: winch lengths and speeds, tensions, infeasible intervals
+    #[command(allow_negative_numbers = true)]
     Motion(MotionArgs),
     /// Another tool's model files as a design file (standard output)
     Import(ImportArgs),

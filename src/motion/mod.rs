@@ -9,13 +9,13 @@
 //! required wrench the platform's inertia and weight
 //! ([`crate::forces::ForceSpec::required_moving`]).
 //!
-//! - [`Interpolated`] ([`trajectory`](self::Interpolated)): the polynomials, and the
-//!   [`State`] (pose, velocity, acceleration) at any time; [`sample_times`]: the samples
-//!   t_i = t_0 + i dt for every t_i < t_end, then t_end.
+//! - [`Interpolated`]: the polynomials, and the [`State`] (pose, velocity, acceleration) at
+//!   any time; [`sample_times`]: the samples t_i = t_0 + i dt for every t_i < t_end, then
+//!   t_end; [`validate`]: the section's checks (called by [`crate::Design::validate`]).
 //! - [`Motion`]: a design compiled for a path; [`Motion::sample`] evaluates one time into a
-//!   [`Sample`] (no allocation but the tensions' QP), [`Motion::run`] the whole path into a
-//!   [`Path`] with its [`Summary`] and its infeasible intervals, each boundary located by
-//!   bisection to [`BOUNDARY_TOL`] of the duration.
+//!   [`Sample`] held in a [`Scratchpad`] (no allocation but the tensions' QP), and
+//!   [`Motion::run`] the whole path into a [`Path`] with its [`Summary`] and its infeasible
+//!   intervals, each boundary located by bisection to [`BOUNDARY_TOL`] of the duration.
 //!
 //! Pure maths, native and wasm32.
 

@@ -136,6 +136,17 @@ impl Motion {
     /// Compiles a design with a `trajectory` section; `dt` overrides its time step (the
     /// command's `--dt`, named so in the error).
     pub fn new(design: &Design, dt: Option<f64>) -> Result<Motion> {
+        // with --dt, the file's own time step need not be usable
+        let mut own = None;
+        if let (Some(dt), Some(tr)) = (dt, &design.trajectory) {
+            super::validate_time_step(tr, dt, "--dt")?;
+            let mut d = design.clone();
+            if let Some(t) = &mut d.trajectory {
+                t.time_step = dt;
+            }
+            own = Some(d);
+        }
+        let design = own.as_ref().unwrap_or(design);
         design.validate()?;
         let Some(tr) = &design.trajectory else {
             return Err(Error::field(
@@ -144,13 +155,7 @@ impl Motion {
                  points (see the README's Motion section)",
             ));
         };
-        let step = match dt {
-            Some(dt) => {
-                super::validate_time_step(tr, dt, "--dt")?;
-                dt
-            }
-            None => tr.time_step,
-        };
+        let step = tr.time_step;
         let robot = Robot::new(design)?;
         let (mut leg_base, mut leg_plat, mut cable_leg) =
             (Vec::new(), Vec::<[f64; 2]>::new(), vec![]);
