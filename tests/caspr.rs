@@ -350,3 +350,72 @@ fn the_command_writes_the_design_and_refuses_with_one_line() {
     assert!(err.starts_with("cdpr: CABLES.xml: cannot open"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The importer takes files from anyone: 3,000 mutations of the files above (bytes flipped,
+/// runs deleted or repeated, numbers and tags spliced in) never panic, and every accepted
+/// import is a valid design whose path (if any) compiles.
+#[test]
+fn mutated_files_never_panic() {
+    let mut rng = common::Rng(0xca5b_0016);
+    let files = [
+        bodies(XY_JOINT, "0 0 0"),
+        cables("xy"),
+        TRAJECTORIES.to_string(),
+    ];
+    let tokens = [
+        "NaN",
+        "1e308",
+        "-1",
+        "<link>1</link>",
+        "</attachment>",
+        "<q>1 2</q>",
+        "P_XY",
+        "PLANAR_XZ",
+        "time=\"0\"",
+        "<point>",
+        "\"",
+        "<!DOCTYPE x [<!ENTITY a \"b\">]>",
+    ];
+    let (mut accepted, mut refused) = (0, 0);
+    for _ in 0..3000 {
+        let which = rng.below(3);
+        let mut t = files[which].clone().into_bytes();
+        for _ in 0..1 + rng.below(3) {
+            let i = rng.below(t.len());
+            match rng.below(4) {
+                0 => t[i] ^= 1 << rng.below(8),
+                1 => {
+                    let n = (1 + rng.below(12)).min(t.len() - i);
+                    t.drain(i..i + n);
+                }
+                2 => {
+                    let tok = tokens[rng.below(tokens.len())].as_bytes();
+                    t.splice(i..i, tok.iter().copied());
+                }
+                _ => {
+                    let n = (1 + rng.below(40)).min(t.len() - i);
+                    let run = t[i..i + n].to_vec();
+                    t.splice(i..i, run);
+                }
+            }
+        }
+        let text = String::from_utf8_lossy(&t).into_owned();
+        let mut f = files.clone();
+        f[which] = text;
+        let got = std::panic::catch_unwind(|| import(&f[0], &f[1], Some(&f[2]), None, None));
+        match got.expect("the importer panicked") {
+            Ok(im) => {
+                im.design.validate().unwrap();
+                if im.design.trajectory.is_some() {
+                    Motion::new(&im.design, None).unwrap();
+                }
+                accepted += 1;
+            }
+            Err(e) => {
+                assert!(!e.to_string().contains('\n'), "{e}");
+                refused += 1;
+            }
+        }
+    }
+    assert!(accepted > 100 && refused > 100, "{accepted} {refused}");
+}
