@@ -2,6 +2,7 @@
 //! after Khodadadi, Hosseini, Khalilpour, Taghirad and Cardou, "Kinematic analysis of planar
 //! cable-driven robots with parallelogram links" (CCToMM M3 2021).
 //!
+//! - [`caspr`] (native): CASPR model files as a design ([`caspr::import`]).
 //! - [`design`]: the design file ([`Design`]), its validation and caps.
 //! - [`robot`]: a compiled design ([`Robot`]): indices and matrices at one pose.
 //! - [`closure`]: exact wrench-closure tests.
@@ -10,6 +11,8 @@
 //! - [`grid`]: maps over the workspace grid and the global indices.
 //! - [`interference`]: cables touching each other or crossing the platform at a pose, and the
 //!   interference-free map.
+//! - [`motion`]: paths over time with dynamics: winch lengths and speeds, tensions, infeasible
+//!   intervals ([`motion::Motion`]).
 //! - [`orientation`]: orientation workspaces of a rigid platform over a range of phi.
 //! - [`lanes`]: the lane type of the SIMD kernels and the kernel builds ([`lanes::Kernel`]).
 //! - [`presets`]: the paper's designs and ours, and the paper's Table 1.
@@ -17,6 +20,8 @@
 //! - [`report`]: the texts shown about a design (summary, hover readout, inspector, CSV).
 #![warn(missing_docs)]
 
+#[cfg(not(target_arch = "wasm32"))]
+pub mod caspr;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 pub mod closure;
@@ -28,6 +33,7 @@ pub mod grid;
 pub mod interference;
 pub mod lanes;
 pub mod link;
+pub mod motion;
 pub mod orientation;
 pub mod presets;
 pub mod render;

@@ -51,7 +51,11 @@ fn version_of(state: &LinkState) -> &'static str {
 
 #[test]
 fn every_preset_round_trips_and_stays_under_300_characters() {
-    for p in presets::all() {
+    // issue 16's sections (mass, gravity, trajectory) travel in no link version yet
+    for p in presets::all()
+        .into_iter()
+        .filter(|p| p.design.trajectory.is_none())
+    {
         for view in [View::default(), full_view()] {
             let state = LinkState {
                 design: p.design.clone(),
@@ -344,6 +348,7 @@ prop_compose! {
             },
             characteristic_length: if rigid { char_length.or(Some(0.1)) } else { char_length },
             forces: None,
+            trajectory: None,
         }
     }
 }
@@ -375,6 +380,8 @@ proptest! {
 /// `d` in a vertical plane with 5 kg on it: tensions 5..80 N, a +-2 N tolerance box.
 fn payload(mut d: Design) -> Design {
     d.forces = Some(Forces {
+        mass: None,
+        gravity: None,
         tension: TensionBounds {
             min: PerActuator::Uniform(5.0),
             max: PerActuator::Uniform(80.0),
@@ -397,6 +404,8 @@ fn payload(mut d: Design) -> Design {
 fn rigid_load() -> Design {
     let mut d = presets::rigid_parallelogram();
     d.forces = Some(Forces {
+        mass: None,
+        gravity: None,
         tension: TensionBounds {
             min: PerActuator::List(vec![5.0, 5.0, 2.5, 0.0]),
             max: PerActuator::Uniform(50.0),
@@ -677,6 +686,8 @@ fn fit_forces(raw: RawForces, m: usize, rigid: bool) -> Forces {
     let min_of = |i: usize| mins[if lists.0 { i } else { 0 }];
     let top = (0..m).map(min_of).fold(0.0f64, f64::max);
     Forces {
+        mass: None,
+        gravity: None,
         tension: TensionBounds {
             min: if lists.0 {
                 PerActuator::List(mins[..m].to_vec())
@@ -748,7 +759,10 @@ proptest! {
 #[test]
 fn command_line_link_and_unlink() {
     let with_new_fields = [payload(presets::fig3b()), layered_rigid(), rigid_load()];
-    let designs = presets::all().into_iter().map(|p| p.design);
+    // issue 16's sections (mass, gravity, trajectory) travel in no link version yet
+    let designs = (presets::all().into_iter())
+        .filter(|p| p.design.trajectory.is_none())
+        .map(|p| p.design);
     for design in designs.chain(with_new_fields) {
         let (code, out, err) = cdpr(&["link", "-"], design.to_json());
         assert_eq!((code, err.as_str()), (0, ""));

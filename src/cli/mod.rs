@@ -23,8 +23,10 @@ pub mod args;
 mod bench;
 mod eval;
 mod explore;
+mod import;
 mod link;
 mod merge;
+mod motion;
 mod pose;
 mod presets;
 mod progress;
@@ -143,6 +145,8 @@ fn dispatch(command: Command, io: &mut Io<'_>) -> Outcome {
     match command {
         Command::Eval(a) => eval::run(&a, io),
         Command::Pose(a) => pose::run(&a, io),
+        Command::Motion(a) => motion::run(&a, io),
+        Command::Import(a) => import::run(&a, io),
         Command::Presets(a) => presets::run_list(&a, io),
         Command::Preset(a) => presets::run_one(&a, io),
         Command::Table1(a) => table1::run(&a, io),
