@@ -49,6 +49,13 @@
 //! Unknown flag bits are refused ("uses features this version does not know"), as in v1. A
 //! design without the new fields costs one byte more in v2 than in v1 (the extension's flags).
 //!
+//! # Format v3
+//!
+//! `v3.` then v1's blob of the whole state as compact JSON (the design file as
+//! [`Design::to_json`] writes it, and the view): written only for designs with a field that
+//! v2 cannot hold (`forces.mass`, `forces.gravity`, `trajectory`), so that every section of the
+//! design file, and any added later, travels without another format.
+
 //! # Hostile input
 //!
 //! [`decode`] never panics and never allocates more than a few tens of kilobytes: the text, the
@@ -67,7 +74,7 @@ pub const MAX_BODY_BYTES: usize = 64 * 1024;
 /// Longest compare preset id, in bytes.
 pub const MAX_PRESET_ID: usize = 32;
 /// The newest version [`encode`] writes (it writes v1 for designs that v1 can hold).
-pub const CURRENT_VERSION: &str = "v2";
+pub const CURRENT_VERSION: &str = "v3";
 
 /// Everything a link restores: the design and how it is viewed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -144,11 +151,14 @@ impl LinkState {
 /// cannot hold (so links of such designs stay exactly as they were, and open in older pages),
 /// else v2.
 pub fn encode(state: &LinkState) -> String {
-    let compare_needs = match &state.view.compare {
-        Some(Compare::Design(d)) => v2::needs(d),
-        _ => false,
+    let compare = match &state.view.compare {
+        Some(Compare::Design(d)) => Some(&**d),
+        _ => None,
     };
-    if v2::needs(&state.design) || compare_needs {
+    let needs = |f: fn(&Design) -> bool| f(&state.design) || compare.is_some_and(f);
+    if needs(v3::needs) {
+        v3::encode(state)
+    } else if needs(v2::needs) {
         v2::encode(state)
     } else {
         v1::encode(state)
@@ -177,10 +187,11 @@ pub fn decode(text: &str) -> Result<LinkState> {
     match version {
         "v1" => v1::decode(payload),
         "v2" => v2::decode(payload),
+        "v3" => v3::decode(payload),
         v if v.len() <= 8 && v.starts_with('v') && v[1..].bytes().all(|b| b.is_ascii_digit()) => {
             Err(Error::parse(format!(
-                "link: it is a {v} link, newer than this version of the tool (it reads v1 and \
-                 v2): reload the page to update the tool, or ask the sender for a v2 link"
+                "link: it is a {v} link, newer than this version of the tool (it reads v1, v2 \
+                 and v3): reload the page to update the tool, or ask the sender for a v3 link"
             )))
         }
         _ => Err(link_error(
@@ -889,5 +900,48 @@ mod v2 {
                 moment: tol_moment,
             },
         })
+    }
+}
+
+/// The v3 format: `v3.` then v1's blob (mode byte, stored or raw deflate, base64url) of the
+/// state as compact JSON: the design file with every section (motion's `mass`, `gravity` and
+/// `trajectory`, and any section added later, travel as the design file writes them) and the
+/// view. Written only for designs that v2 cannot hold, so every older link stays as it was.
+/// The body is capped as v1's ([`MAX_BODY_BYTES`]), read by serde_json (whose nesting limit
+/// holds), and the designs validated.
+mod v3 {
+    use super::*;
+
+    /// Whether `d` uses a field that v2 cannot hold.
+    pub fn needs(d: &Design) -> bool {
+        let moving = d
+            .forces
+            .as_ref()
+            .is_some_and(|f| f.mass.is_some() || f.gravity.is_some());
+        moving || d.trajectory.is_some()
+    }
+
+    pub fn encode(state: &LinkState) -> String {
+        // a LinkState is plain data: it always serialises
+        let body = serde_json::to_vec(state).unwrap_or_default();
+        v1::pack("v3", &body)
+    }
+
+    pub fn decode(payload: &str) -> Result<LinkState> {
+        let body = v1::unpack(payload)?;
+        let state: LinkState = serde_json::from_slice(&body)
+            .map_err(|e| link_error(format!("its design cannot be read ({e})")))?;
+        let designs = std::iter::once(&state.design).chain(match &state.view.compare {
+            Some(Compare::Design(d)) => Some(&**d),
+            _ => None,
+        });
+        for d in designs {
+            d.validate().map_err(|e| {
+                link_error(format!(
+                    "the design in it is not valid ({e}); it cannot be opened"
+                ))
+            })?;
+        }
+        Ok(state)
     }
 }

@@ -276,8 +276,8 @@ fn fuzz_link_decoder() {
     let texts: Vec<String> = corpus.iter().map(link::encode).collect();
     let bodies: Vec<Vec<u8>> = texts.iter().map(|t| body_of(t)).collect();
     let versions: Vec<&str> = texts.iter().map(|t| t.split_once('.').unwrap().0).collect();
-    assert!(versions.contains(&"v1") && versions.contains(&"v2"));
-    let tokens: [&[u8]; 6] = [b"v1.", b"#", b"v2.", b"AAAA", b"_-_-", b"=="];
+    assert!(["v1", "v2", "v3"].iter().all(|v| versions.contains(v)));
+    let tokens: [&[u8]; 7] = [b"v1.", b"#", b"v2.", b"v3.", b"AAAA", b"_-_-", b"=="];
     let mut rng = Rng(0x5eed_1234_abcd_0001);
     let (mut accepted, mut refused, mut accepted_v2) = (0u64, 0u64, 0u64);
     let start = Instant::now();
@@ -309,10 +309,11 @@ fn fuzz_link_decoder() {
                     blob[i] ^= 1 << rng.below(8);
                 }
             }
-            // its own version, or one time in eight the other one
-            let version = match (versions[pick], rng.below(8) == 0) {
-                ("v1", true) | ("v2", false) => "v2",
-                _ => "v1",
+            // its own version, or one time in eight another one
+            let version = if rng.below(8) == 0 {
+                ["v1", "v2", "v3"][rng.below(3)]
+            } else {
+                versions[pick]
             };
             format!("{version}.{}", B64.encode(blob))
         };

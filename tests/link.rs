@@ -36,13 +36,22 @@ fn needs_v2(d: &Design) -> bool {
         || d.workspace.nphi.is_some()
 }
 
-/// The version a link of `state` must have: v1 unless a design in it needs v2.
+/// Whether a design uses a field that only link v3 holds (issue 16's sections).
+fn needs_v3(d: &Design) -> bool {
+    let f = d.forces.as_ref();
+    f.is_some_and(|f| f.mass.is_some() || f.gravity.is_some()) || d.trajectory.is_some()
+}
+
+/// The version a link of `state` must have: v1 unless a design in it needs v2 or v3.
 fn version_of(state: &LinkState) -> &'static str {
     let compare = match &state.view.compare {
-        Some(Compare::Design(d)) => needs_v2(d),
-        _ => false,
+        Some(Compare::Design(d)) => Some(&**d),
+        _ => None,
     };
-    if needs_v2(&state.design) || compare {
+    let needs = |f: fn(&Design) -> bool| f(&state.design) || compare.is_some_and(f);
+    if needs(needs_v3) {
+        "v3."
+    } else if needs(needs_v2) {
         "v2."
     } else {
         "v1."
@@ -51,11 +60,7 @@ fn version_of(state: &LinkState) -> &'static str {
 
 #[test]
 fn every_preset_round_trips_and_stays_under_300_characters() {
-    // issue 16's sections (mass, gravity, trajectory) travel in no link version yet
-    for p in presets::all()
-        .into_iter()
-        .filter(|p| p.design.trajectory.is_none())
-    {
+    for p in presets::all() {
         for view in [View::default(), full_view()] {
             let state = LinkState {
                 design: p.design.clone(),
@@ -64,9 +69,10 @@ fn every_preset_round_trips_and_stays_under_300_characters() {
             let text = link::encode(&state);
             println!("{:8} {} characters: #{text}", p.id, text.len() + 1);
             assert!(text.starts_with(version_of(&state)), "{text}");
-            // the `#` counts too
+            // the `#` counts too; a v3 link (a path, a mass) holds the design file's JSON
+            let cap = if text.starts_with("v3.") { 1500 } else { 300 };
             assert!(
-                text.len() + 1 < 300,
+                text.len() + 1 < cap,
                 "{}: {} characters",
                 p.id,
                 text.len() + 1
@@ -122,9 +128,15 @@ fn the_encoder_still_writes_the_frozen_text() {
 
 #[test]
 fn newer_and_unknown_versions_say_so() {
-    // (v2 became a version this tool reads: v3 is the newer one now)
+    // (v2 and v3 became versions this tool reads: v4 is the newer one now)
+    let e = link::decode("#v4.AAAA").unwrap_err().to_string();
+    assert!(e.contains("v4 link") && e.contains("newer"), "{e}");
+    // a v3 link that is not JSON says so, as a link error
     let e = link::decode("#v3.AAAA").unwrap_err().to_string();
-    assert!(e.contains("v3 link") && e.contains("newer"), "{e}");
+    assert!(
+        e.starts_with("link: ") && e.contains("ask the sender"),
+        "{e}"
+    );
     for bad in ["", "#", "hello", "x1.AAAA", "#v1", "v.AA"] {
         let e = link::decode(bad).unwrap_err().to_string();
         assert!(e.starts_with("link: "), "{bad}: {e}");
@@ -505,7 +517,8 @@ fn v2_costs_one_byte_for_a_design_without_new_fields() {
     assert!(extended.iter().any(|p| p.id == "rigid4x"));
     for p in &extended {
         let text = link::encode(&LinkState::of(p.design.clone()));
-        assert!(text.starts_with("v2."), "{}: {text}", p.id);
+        let v = if needs_v3(&p.design) { "v3." } else { "v2." };
+        assert!(text.starts_with(v), "{}: {text}", p.id);
     }
     for p in plain {
         let body = v2_of_plain(&p.design);
@@ -759,10 +772,7 @@ proptest! {
 #[test]
 fn command_line_link_and_unlink() {
     let with_new_fields = [payload(presets::fig3b()), layered_rigid(), rigid_load()];
-    // issue 16's sections (mass, gravity, trajectory) travel in no link version yet
-    let designs = (presets::all().into_iter())
-        .filter(|p| p.design.trajectory.is_none())
-        .map(|p| p.design);
+    let designs = presets::all().into_iter().map(|p| p.design);
     for design in designs.chain(with_new_fields) {
         let (code, out, err) = cdpr(&["link", "-"], design.to_json());
         assert_eq!((code, err.as_str()), (0, ""));

@@ -1509,3 +1509,49 @@ fn quick_designs_stay_on_this_thread_unless_the_workers_are_asked_for_always() {
     q.set_field("cables[0].base[0]", "0.1").unwrap();
     assert!(q.take_job().is_some(), "always: the workers");
 }
+
+/// The sections the page has no editor for yet (issue 16's mass, gravity and path) are kept
+/// through an edit, an autosave and a share link (v3), so that opening payload3b-move on the
+/// page shows its weight's maps, the CLI's.
+#[test]
+fn the_mass_gravity_and_path_of_a_design_survive_the_page() {
+    let preset = presets::get("payload3b-move").expect("the moving preset");
+    assert!(preset.trajectory.is_some() && preset.forces.as_ref().unwrap().mass.is_some());
+    let mut s = untimed("payload3b-move");
+    assert_eq!(s.design(), &preset);
+    let (maps, _) = grid::evaluate(
+        &Robot::new(&preset).unwrap(),
+        &Grid::of(&Robot::new(&preset).unwrap()),
+    );
+    assert_eq!(
+        s.primary().maps.capacity_margin.len(),
+        maps.capacity_margin.len()
+    );
+    assert!(
+        s.primary()
+            .maps
+            .capacity_margin
+            .iter()
+            .zip(&maps.capacity_margin)
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+    );
+    s.set_field("cables[0].base[0]", "0.01").unwrap();
+    let d = s.design().clone();
+    assert_eq!(d.trajectory, preset.trajectory);
+    assert_eq!(
+        d.forces.as_ref().unwrap().mass,
+        preset.forces.as_ref().unwrap().mass
+    );
+    assert_eq!(
+        d.forces.as_ref().unwrap().gravity,
+        preset.forces.as_ref().unwrap().gravity
+    );
+    let link = s.share_link(Embed::default());
+    assert!(link.starts_with("v3."), "{link}");
+    let mut t = untimed("fig3a");
+    t.open_link(&link).unwrap();
+    assert_eq!(t.design(), &d);
+    let mut u = untimed("fig3a");
+    u.restore_state(&s.save_state()).unwrap();
+    assert_eq!(u.design(), &d);
+}

@@ -76,6 +76,22 @@ pub struct Edit {
     /// The `forces` section as typed.
     #[serde(default = "no_forces")]
     pub forces: ForcesEdit,
+    /// The sections the page keeps from the design file without editors of their own (yet):
+    /// the platform's mass and gravity (put back into `forces` while it is on) and the path.
+    #[serde(default)]
+    pub kept: Kept,
+}
+
+/// What [`Edit`] keeps of a design file as it is: see [`Edit::kept`].
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Kept {
+    /// `forces.mass`.
+    pub mass: Option<crate::design::Mass>,
+    /// `forces.gravity`.
+    pub gravity: Option<[f64; 2]>,
+    /// `trajectory`.
+    pub trajectory: Option<crate::motion::Trajectory>,
 }
 
 fn no_forces() -> ForcesEdit {
@@ -146,6 +162,11 @@ impl Edit {
             },
             characteristic_length: d.characteristic_length,
             forces: ForcesEdit::of(d.forces.as_ref(), m),
+            kept: Kept {
+                mass: d.forces.as_ref().and_then(|f| f.mass.clone()),
+                gravity: d.forces.as_ref().and_then(|f| f.gravity),
+                trajectory: d.trajectory.clone(),
+            },
         }
     }
 
@@ -178,7 +199,10 @@ impl Edit {
         let (phi_range, nphi) = p.range(w);
         let nx = p.cells("workspace.nx", &w.nx);
         let ny = p.cells("workspace.ny", &w.ny);
-        let forces = self.forces.section(&mut p, rigid);
+        let mut forces = self.forces.section(&mut p, rigid);
+        if let Some(f) = forces.as_mut() {
+            (f.mass, f.gravity) = (self.kept.mass.clone(), self.kept.gravity);
+        }
         if !p.problems.is_empty() {
             return Err(Error::Invalid(p.problems));
         }
@@ -206,7 +230,7 @@ impl Edit {
             },
             characteristic_length: self.characteristic_length,
             forces,
-            trajectory: None,
+            trajectory: self.kept.trajectory.clone(),
         };
         design.validate().map_err(|e| Error::Invalid(vec![e]))?;
         Ok(design)
