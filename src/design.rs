@@ -252,6 +252,9 @@ pub struct Design {
     /// Tension bounds and load for the force analysis; none: no force analysis.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub forces: Option<Forces>,
+    /// The requirement a design is synthesised for (issue 17, [`crate::synthesis`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub synthesis: Option<crate::synthesis::Synthesis>,
 }
 
 fn check_coordinate(field: String, v: f64) -> Result<()> {
@@ -338,6 +341,9 @@ impl Design {
         }
         if let Some(f) = &self.forces {
             self.validate_forces(f)?;
+        }
+        if let Some(s) = &self.synthesis {
+            crate::synthesis::validate(self, s)?;
         }
         Ok(())
     }

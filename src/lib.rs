@@ -35,6 +35,7 @@ pub mod report;
 pub mod robot;
 pub mod session;
 pub mod statics;
+pub mod synthesis;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 

@@ -564,6 +564,7 @@ mod v1 {
             },
             characteristic_length,
             forces: None,
+            synthesis: None,
         })
     }
 

@@ -88,6 +88,7 @@ fn design(
         },
         characteristic_length: None,
         forces: None,
+        synthesis: None,
     }
 }
 
@@ -313,6 +314,46 @@ fn carrying_5kg(
     d
 }
 
+/// The requirement of issue 17 on Fig. 3b's frame: payload3b's motors (5..80 N per actuator)
+/// and 5 kg load with its +-2 N tolerance, each of the eight anchors free along a frame edge
+/// its Fig. 3b anchor sits on (cables 1, 3 along the top, 4, 6 the right, 5, 7 the bottom,
+/// 2, 8 the left edge), any C with 4 actuators, anchors at least 0.02 m apart, and the
+/// central region [0.3, 0.7] x [0.3, 0.7]. The design itself is payload3b, so that
+/// `cdpr synth` starts from (and compares with) Fig. 3b.
+pub fn synth_3b() -> Design {
+    use crate::synthesis::spec::{
+        Actuators, Box2, Budget, Objective, Region, Require, Synthesis, TransmissionChoice,
+        TransmissionKind,
+    };
+    let mut d = payload_3b();
+    d.name = "Synthesis on Fig. 3b's frame: 5 kg, 4 actuators".to_string();
+    let top = Box2 { x: [0.0, C], y: [D, D] };
+    let bottom = Box2 { x: [0.0, C], y: [0.0, 0.0] };
+    let left = Box2 { x: [0.0, 0.0], y: [0.0, D] };
+    let right = Box2 { x: [C, C], y: [0.0, D] };
+    d.synthesis = Some(Synthesis {
+        region: Region {
+            x: [0.3, 0.7],
+            y: [0.3, 0.7],
+            phi_range: None,
+        },
+        anchors: vec![top, left, top, right, bottom, right, bottom, left],
+        platform: None,
+        actuators: Some(Actuators::Count(4)),
+        transmission: TransmissionChoice::Kind(TransmissionKind::Any),
+        objective: Some(Objective::Capacity),
+        require: Require {
+            interference_free: false,
+            min_anchor_spacing: 0.02,
+        },
+        budget: Some(Budget {
+            evaluations: 200_000,
+        }),
+        seed: 1,
+    });
+    d
+}
+
 /// Every preset, the paper's first.
 pub fn all() -> Vec<Preset> {
     vec![
@@ -347,6 +388,10 @@ pub fn all() -> Vec<Preset> {
         Preset {
             id: "rigid8p-load",
             design: rigid_parallelogram_load(),
+        },
+        Preset {
+            id: "synth3b",
+            design: synth_3b(),
         },
     ]
 }

@@ -365,6 +365,7 @@ fn random_point_design(rng: &mut Rng, k: usize, m: usize) -> Design {
         },
         characteristic_length: None,
         forces: None,
+        synthesis: None,
     }
 }
 

@@ -344,6 +344,7 @@ prop_compose! {
             },
             characteristic_length: if rigid { char_length.or(Some(0.1)) } else { char_length },
             forces: None,
+            synthesis: None,
         }
     }
 }

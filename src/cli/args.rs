@@ -23,6 +23,7 @@ cdpr eval DESIGN.json [--nx N --ny N] [--maps] [--over wcw|grid]
        cdpr explore DESIGN.json --actuators M [--rank R] [--top N] [--shard I/N] [...]
        cdpr merge PART.json... [--rank R] [--top N] [--distinct DESIGN.json] [...]
        cdpr bench-explore [--n 64] [--actuators 4] [--repeat 3] [--json]
+       cdpr synth DESIGN.json [--seed S] [--evaluations N] [--threads T] [--top K] [--quiet]
        cdpr help [COMMAND]";
 
 const AFTER: &str = "DESIGN.json may be - to read the design from standard input.
@@ -73,6 +74,51 @@ pub enum Command {
     Merge(MergeArgs),
     /// Seconds to evaluate every candidate for fig3a's 8 cables, one thread and all cores
     BenchExplore(BenchExploreArgs),
+    /// Synthesise anchors and C for the design's synthesis section, with a certificate (JSON)
+    Synth(SynthArgs),
+}
+
+/// `cdpr synth`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "Synthesises a design for the requirement in the design file's synthesis \
+    section (region, anchor boxes, actuators, transmission, objective, budget): searches the \
+    transmission matrices and the anchors, then proves a lower bound of the margin over the \
+    whole region. Prints JSON: design, objective, certificate, evaluations, seconds, top, \
+    pareto. Shows a progress bar on standard error when it is a terminal."
+)]
+pub struct SynthArgs {
+    /// The design file (with a synthesis section), or - for standard input
+    #[arg(value_name = "DESIGN.json")]
+    pub design: String,
+    /// The seed of the search (default: the section's seed)
+    #[arg(long, value_name = "S", value_parser = seed)]
+    pub seed: Option<u64>,
+    /// Most design evaluations (default: the section's budget.evaluations)
+    #[arg(long, value_name = "N",
+          value_parser = whole(1, crate::synthesis::spec::MAX_EVALUATIONS as usize,
+                               "the most design evaluations"))]
+    pub evaluations: Option<usize>,
+    /// Threads to use (default: every core); the result does not depend on it
+    #[arg(long, value_name = "T", value_parser = whole(1, 1024, "how many threads to use"))]
+    pub threads: Option<usize>,
+    /// Designs listed in top
+    #[arg(long, value_name = "K", default_value_t = 5,
+          value_parser = whole(1, 1000, "how many designs to list"))]
+    pub top: usize,
+    /// No progress on standard error
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// A seed: a whole number from 0 to 2^64 - 1.
+fn seed(s: &str) -> Parsed<u64> {
+    s.trim().parse::<u64>().map_err(|_| {
+        format!(
+            "'{}' is not a whole number from 0 to 18446744073709551615: give a seed",
+            printable(s)
+        )
+    })
 }
 
 /// `--json` alone.

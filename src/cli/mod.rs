@@ -28,6 +28,7 @@ mod merge;
 mod pose;
 mod presets;
 mod progress;
+mod synth;
 mod table1;
 
 /// The three streams of a command.
@@ -152,6 +153,7 @@ fn dispatch(command: Command, io: &mut Io<'_>) -> Outcome {
         Command::Explore(a) => explore::run(&a, io),
         Command::Merge(a) => merge::run(&a, io),
         Command::BenchExplore(a) => explore::run_bench(&a, io),
+        Command::Synth(a) => synth::run(&a, io),
     }
 }
 

@@ -206,6 +206,7 @@ impl Edit {
             },
             characteristic_length: self.characteristic_length,
             forces,
+            synthesis: None,
         };
         design.validate().map_err(|e| Error::Invalid(vec![e]))?;
         Ok(design)

@@ -1,0 +1,459 @@
+//! The search: discrete over C, continuous over the anchors (and platform points).
+//!
+//! 1. The candidates: every C of [`crate::explore::Enumeration`] for k cables and each count
+//!    of actuators (`"any"`, at most [`MAX_CANDIDATES`] of them, a seeded random subset
+//!    beyond), the design's C (`"fixed"`) or the list given. [`super::prune::hopeless`]
+//!    discards those that cannot meet the requirement at the region's centre.
+//! 2. Screening (a quarter of the budget): each surviving C is scored by its best of a few
+//!    random anchor sets (the first C also by the design's own anchors) on a coarse sample
+//!    (4 x 4 positions, 3 orientations).
+//! 3. Differential evolution (DE/rand-to-best/1/bin, F dithered in [0.5, 0.8], CR 0.9,
+//!    restarts from random populations keeping the best when the population has collapsed
+//!    or stalled) on the best few C, on a sample that is refined (8 x 8, then 16 x 16 and 5
+//!    orientations) as the search narrows; the best C gets the rest of the budget.
+//!
+//! The budget counts every evaluation of a design on a sample and is never exceeded.
+//! Determinism: every random number is drawn on the calling thread in a fixed order; only
+//! the evaluations of one generation run in parallel (natively, with rayon), and their
+//! results are taken in index order, so the answer does not depend on the thread count.
+
+use super::eval::{Cand, Geometry, Problem, Sample};
+use super::prune::hopeless;
+use super::rng::Rng;
+use super::spec::{Synthesis, TransmissionChoice, TransmissionKind};
+use crate::design::Design;
+use crate::error::Result;
+use crate::explore::{Enumeration, transmission_of};
+
+/// Most candidate matrices per count of actuators.
+pub const MAX_CANDIDATES: usize = 4096;
+
+/// One design found: its C, its free coordinates and its objective on the finest sample.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Found {
+    /// Index of the C among the candidates.
+    pub cand: usize,
+    /// The free coordinates.
+    pub x: Vec<f64>,
+    /// The objective on the sample it was last evaluated on.
+    pub value: f64,
+}
+
+/// The levels of the region's sample: positions a side and orientations.
+pub const LEVELS: [(usize, usize); 3] = [(4, 3), (8, 3), (16, 5)];
+
+/// What the search hands back.
+#[derive(Debug, Clone)]
+pub struct SearchOutcome {
+    /// The candidates (compiled C).
+    pub cands: Vec<Cand>,
+    /// The candidates discarded by the necessary conditions.
+    pub pruned: usize,
+    /// The best design per C searched, best first, values on the finest sample.
+    pub ranked: Vec<Found>,
+    /// Evaluations spent.
+    pub evaluations: u64,
+}
+
+/// Progress reports: evaluations so far and the best objective so far.
+pub type Progress<'a> = &'a mut dyn FnMut(u64, f64);
+
+/// Evaluates `xs` with `cand` on `sample`, in parallel natively; results in index order.
+fn evaluate_all(p: &Problem, cand: &Cand, sample: &Sample, xs: &[Vec<f64>]) -> Vec<f64> {
+    let one = |x: &Vec<f64>| p.value(&p.geometry(x), cand, sample);
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        use rayon::prelude::*;
+        xs.par_iter().map(one).collect()
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        xs.iter().map(one).collect()
+    }
+}
+
+/// The budget: evaluations used and allowed.
+struct Budget {
+    used: u64,
+    total: u64,
+}
+
+impl Budget {
+    fn left(&self) -> u64 {
+        self.total - self.used
+    }
+}
+
+/// The candidates of the section's `transmission` and `actuators`.
+pub fn candidates(design: &Design, s: &Synthesis, rng: &mut Rng) -> Result<Vec<Vec<Vec<u8>>>> {
+    let k = design.cable_count();
+    Ok(match &s.transmission {
+        TransmissionChoice::Kind(TransmissionKind::Fixed) => vec![design.transmission.clone()],
+        TransmissionChoice::List(l) => l.clone(),
+        TransmissionChoice::Kind(TransmissionKind::Any) => {
+            let [lo, hi] = s.actuator_range(design);
+            let mut all = Vec::new();
+            for m in lo..=hi {
+                let e = Enumeration::new(k, m, false)?;
+                if e.count() <= MAX_CANDIDATES as u64 {
+                    all.extend(e.iter().map(|a| transmission_of(&a, m)));
+                } else {
+                    let mut seen = std::collections::BTreeSet::new();
+                    while seen.len() < MAX_CANDIDATES {
+                        let r = rng.next_u64() % e.count();
+                        seen.insert(r);
+                    }
+                    all.extend(
+                        seen.into_iter()
+                            .filter_map(|r| e.unrank(r))
+                            .map(|a| transmission_of(&a, m)),
+                    );
+                }
+            }
+            all
+        }
+    })
+}
+
+/// A random point of the search space.
+fn random_point(p: &Problem, rng: &mut Rng) -> Vec<f64> {
+    p.lo.iter()
+        .zip(&p.hi)
+        .map(|(&l, &h)| rng.uniform(l, h))
+        .collect()
+}
+
+/// Screening: the best of a few random anchor sets for each C, on the coarse sample.
+fn screen(
+    p: &Problem,
+    cands: &[Cand],
+    alive: &[usize],
+    per: usize,
+    sample: &Sample,
+    rng: &mut Rng,
+    budget: &mut Budget,
+) -> Vec<Found> {
+    let mut out = Vec::new();
+    for (n, &ci) in alive.iter().enumerate() {
+        let mut xs: Vec<Vec<f64>> = (0..per).map(|_| random_point(p, rng)).collect();
+        if n == 0 || p.free.is_empty() {
+            xs[0] = p.start();
+        }
+        if p.free.is_empty() {
+            xs.truncate(1);
+        }
+        let take = (xs.len() as u64).min(budget.left()) as usize;
+        if take == 0 {
+            break;
+        }
+        xs.truncate(take);
+        let v = evaluate_all(p, &cands[ci], sample, &xs);
+        budget.used += take as u64;
+        let (bi, bv) = v
+            .iter()
+            .enumerate()
+            .fold((0, f64::NEG_INFINITY), |(bi, bv), (i, &x)| {
+                if x > bv { (i, x) } else { (bi, bv) }
+            });
+        out.push(Found {
+            cand: ci,
+            x: xs[bi].clone(),
+            value: bv,
+        });
+    }
+    out
+}
+
+/// Differential evolution on one C from `seeds`, spending at most `allow` evaluations.
+#[allow(clippy::too_many_arguments)]
+fn evolve(
+    p: &Problem,
+    cand: &Cand,
+    ci: usize,
+    seeds: &[Vec<f64>],
+    samples: &[Sample],
+    allow: u64,
+    rng: &mut Rng,
+    budget: &mut Budget,
+    progress: &mut Option<Progress<'_>>,
+) -> Found {
+    let d = p.free.len();
+    let np = (4 + 2 * d).clamp(10, 40);
+    let stop = budget.used + allow.min(budget.left());
+    let mut level = 0usize;
+    let spend = |n: usize, budget: &Budget| (n as u64).min(stop.saturating_sub(budget.used));
+    // the first population: the seeds, then random points
+    let mut pop: Vec<Vec<f64>> = seeds.iter().take(np).cloned().collect();
+    while pop.len() < np {
+        pop.push(random_point(p, rng));
+    }
+    let n0 = spend(np, budget) as usize;
+    pop.truncate(n0.max(1));
+    if n0 == 0 {
+        return Found {
+            cand: ci,
+            x: pop.swap_remove(0),
+            value: f64::NEG_INFINITY,
+        };
+    }
+    let mut val = evaluate_all(p, cand, &samples[level], &pop);
+    budget.used += pop.len() as u64;
+    let best_of = |val: &[f64]| {
+        (0..val.len())
+            .reduce(|a, b| if val[b] > val[a] { b } else { a })
+            .unwrap_or(0)
+    };
+    let mut best = best_of(&val);
+    let mut stall = 0usize;
+    let level_at = |used: u64, start: u64| -> usize {
+        // refine at a third and at two thirds of this run's evaluations
+        let span = (stop - start).max(1);
+        ((3 * (used - start)) / span).min(2) as usize
+    };
+    let start = budget.used - pop.len() as u64;
+    while d > 0 && pop.len() >= 4 {
+        let want = level_at(budget.used, start).max(level);
+        let spread = spread(p, &pop);
+        let want = if spread < 1e-3 { want.max(level + 1).min(2) } else { want };
+        if want != level {
+            let n = spend(pop.len(), budget) as usize;
+            if n < pop.len() {
+                break;
+            }
+            level = want;
+            val = evaluate_all(p, cand, &samples[level], &pop);
+            budget.used += n as u64;
+            best = best_of(&val);
+        }
+        if spread < 1e-6 || stall > 40 {
+            // restart around nothing: random points, the best kept
+            for (i, x) in pop.iter_mut().enumerate() {
+                if i != best {
+                    *x = random_point(p, rng);
+                }
+            }
+            let others: Vec<usize> = (0..pop.len()).filter(|&i| i != best).collect();
+            let xs: Vec<Vec<f64>> = others.iter().map(|&i| pop[i].clone()).collect();
+            let n = spend(xs.len(), budget) as usize;
+            if n < xs.len() {
+                break;
+            }
+            let v = evaluate_all(p, cand, &samples[level], &xs);
+            budget.used += n as u64;
+            for (q, &i) in others.iter().enumerate() {
+                val[i] = v[q];
+            }
+            best = best_of(&val);
+            stall = 0;
+        }
+        let n = spend(pop.len(), budget) as usize;
+        if n == 0 {
+            break;
+        }
+        let f = 0.5 + 0.3 * rng.unit();
+        let trials: Vec<Vec<f64>> = (0..n)
+            .map(|i| trial(p, &pop, i, best, f, rng))
+            .collect();
+        let tv = evaluate_all(p, cand, &samples[level], &trials);
+        budget.used += n as u64;
+        let before = val[best];
+        for (i, (t, v)) in trials.into_iter().zip(tv).enumerate() {
+            if v >= val[i] {
+                pop[i] = t;
+                val[i] = v;
+            }
+        }
+        best = best_of(&val);
+        stall = if val[best] > before { 0 } else { stall + 1 };
+        if let Some(cb) = progress.as_mut() {
+            cb(budget.used, val[best]);
+        }
+    }
+    Found {
+        cand: ci,
+        x: pop[best].clone(),
+        value: val[best],
+    }
+}
+
+/// The largest spread of the population along a free coordinate, relative to its range.
+fn spread(p: &Problem, pop: &[Vec<f64>]) -> f64 {
+    (0..p.free.len())
+        .map(|q| {
+            let (lo, hi) = pop.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                (a.min(x[q]), b.max(x[q]))
+            });
+            (hi - lo) / (p.hi[q] - p.lo[q])
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The DE/rand-to-best/1/bin trial vector of member `i`.
+fn trial(p: &Problem, pop: &[Vec<f64>], i: usize, best: usize, f: f64, rng: &mut Rng) -> Vec<f64> {
+    let n = pop.len();
+    let mut pick = |avoid: &[usize]| loop {
+        let r = rng.below(n);
+        if !avoid.contains(&r) {
+            return r;
+        }
+    };
+    let r1 = pick(&[i]);
+    let r2 = pick(&[i, r1]);
+    let r3 = pick(&[i, r1, r2]);
+    let d = p.free.len();
+    let forced = rng.below(d);
+    (0..d)
+        .map(|q| {
+            let keep = q != forced && rng.unit() >= 0.9;
+            if keep {
+                return pop[i][q];
+            }
+            let v = pop[r1][q] + f * (pop[best][q] - pop[r1][q]) + f * (pop[r2][q] - pop[r3][q]);
+            let (lo, hi) = (p.lo[q], p.hi[q]);
+            if v < lo {
+                0.5 * (lo + pop[i][q])
+            } else if v > hi {
+                0.5 * (hi + pop[i][q])
+            } else {
+                v
+            }
+        })
+        .collect()
+}
+
+/// The whole search (see the module docs).
+pub fn search(
+    p: &Problem,
+    s: &Synthesis,
+    evaluations: u64,
+    seed: u64,
+    mut progress: Option<Progress<'_>>,
+) -> Result<SearchOutcome> {
+    let mut rng = Rng::new(seed);
+    let matrices = candidates(&p.design, s, &mut rng)?;
+    let cands: Vec<Cand> = matrices.into_iter().map(|c| Cand::new(p, c)).collect();
+    let mut alive: Vec<usize> = (0..cands.len()).filter(|&i| !hopeless(p, &cands[i])).collect();
+    let pruned = cands.len() - alive.len();
+    if alive.is_empty() {
+        alive = (0..cands.len()).collect();
+    }
+    // the design's own C first, so that its own anchors are screened with it
+    if let Some(own) = alive
+        .iter()
+        .position(|&i| cands[i].transmission == p.design.transmission)
+    {
+        alive[..=own].rotate_right(1);
+    }
+    let [x, y, phi] = p.region;
+    let nphi = |n: usize| if p.dof == 3 && phi[1] > phi[0] { n } else { 1 };
+    let samples: Vec<Sample> = LEVELS
+        .iter()
+        .map(|&(n, f)| Sample::grid(x, y, phi, n, nphi(f)))
+        .collect();
+    let mut budget = Budget {
+        used: 0,
+        total: evaluations,
+    };
+    // screening: a quarter of the budget, at most 8 anchor sets per C, at least one
+    let quarter = (evaluations / 4).max(1);
+    let per = (quarter / alive.len() as u64).clamp(1, 8) as usize;
+    let mut order = alive.clone();
+    if (alive.len() as u64) > quarter {
+        // more C than a quarter of the budget: a seeded random subset (own C kept first)
+        for i in (2..order.len()).rev() {
+            let j = 1 + rng.below(i);
+            order.swap(i, j);
+        }
+        order.truncate(quarter as usize);
+    }
+    let mut screened = screen(p, &cands, &order, per, &samples[0], &mut rng, &mut budget);
+    screened.sort_by(|a, b| b.value.total_cmp(&a.value).then(a.cand.cmp(&b.cand)));
+    if let Some(cb) = progress.as_mut() {
+        cb(budget.used, screened.first().map_or(f64::NEG_INFINITY, |f| f.value));
+    }
+    // DE on the best few C (a share each), then the best of them again with the rest
+    let few = screened.len().min(4);
+    let mut results = Vec::new();
+    let share = budget.left() / 2 / few.max(1) as u64;
+    for f in screened.iter().take(few) {
+        let seeds = vec![f.x.clone()];
+        let r = evolve(
+            p,
+            &cands[f.cand],
+            f.cand,
+            &seeds,
+            &samples,
+            share,
+            &mut rng,
+            &mut budget,
+            &mut progress,
+        );
+        results.push(r);
+    }
+    // rank the evolved on the finest sample (one evaluation each)
+    rank_on(p, &cands, &mut results, &samples[2], &mut budget);
+    if let Some(top) = results.first().cloned() {
+        let r = evolve(
+            p,
+            &cands[top.cand],
+            top.cand,
+            &[top.x.clone()],
+            &samples,
+            budget.left().saturating_sub(screened.len().min(16) as u64),
+            &mut rng,
+            &mut budget,
+            &mut progress,
+        );
+        let mut again = vec![r];
+        rank_on(p, &cands, &mut again, &samples[2], &mut budget);
+        if again[0].value > top.value {
+            results[0] = again.swap_remove(0);
+        }
+    }
+    // the rest of the screened C, on the finest sample, while the budget lasts
+    let mut rest: Vec<Found> = screened
+        .into_iter()
+        .skip(few)
+        .take(budget.left() as usize)
+        .collect();
+    rank_on(p, &cands, &mut rest, &samples[2], &mut budget);
+    results.extend(rest);
+    results.sort_by(|a, b| b.value.total_cmp(&a.value).then(a.cand.cmp(&b.cand)));
+    Ok(SearchOutcome {
+        cands,
+        pruned,
+        ranked: results,
+        evaluations: budget.used,
+    })
+}
+
+/// Re-evaluates `list` on `sample` (as far as the budget goes; the rest keep their value
+/// and go last) and sorts it, best first.
+fn rank_on(p: &Problem, cands: &[Cand], list: &mut [Found], sample: &Sample, budget: &mut Budget) {
+    let n = (list.len() as u64).min(budget.left()) as usize;
+    let values: Vec<f64> = {
+        let one = |f: &Found| p.value(&p.geometry(&f.x), &cands[f.cand], sample);
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            use rayon::prelude::*;
+            list[..n].par_iter().map(one).collect()
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            list[..n].iter().map(one).collect()
+        }
+    };
+    budget.used += n as u64;
+    for (f, v) in list.iter_mut().zip(values) {
+        f.value = v;
+    }
+    for f in list[n..].iter_mut() {
+        f.value = f64::NEG_INFINITY;
+    }
+    list.sort_by(|a, b| b.value.total_cmp(&a.value).then(a.cand.cmp(&b.cand)));
+}
+
+/// The geometry of a found design.
+pub fn geometry_of(p: &Problem, f: &Found) -> Geometry {
+    p.geometry(&f.x)
+}
