@@ -123,6 +123,19 @@ fn check_design(d: &Design) {
         assert_eq!(contacts.free_at(x, y, phi), report.is_free());
         let _ = contacts.pairs(w.x[0], w.y[1], phi);
     }
+    if d.synthesis.is_some() && d.to_json().len() % 16 == 0 {
+        // one in about 16 accepted sections (the search enumerates up to thousands of C),
+        // with a few evaluations and boxes: the search and the certificate take any accepted
+        // section without panicking
+        let opts = cdpr::synthesis::Options {
+            evaluations: Some(20),
+            max_boxes: 50,
+            ..Default::default()
+        };
+        if let Ok(out) = cdpr::synthesis::synthesize(d, &opts, None) {
+            assert!(out.evaluations <= 20);
+        }
+    }
 }
 
 /// Designs with every field link v1 cannot hold: a payload on fig3b (one bound for all,
@@ -388,7 +401,13 @@ fn mutate_value(rng: &mut Rng, v: &mut serde_json::Value) {
 }
 
 /// Tokens spliced into design files: extreme numbers, wrong types, the new fields.
-const DESIGN_TOKENS: [&[u8]; 30] = [
+const DESIGN_TOKENS: [&[u8]; 36] = [
+    b"\"actuators\":[3,5]",
+    b"\"transmission\":\"fixed\"",
+    b"\"objective\":\"gdi\"",
+    b"\"objective\":\"wcw\"",
+    b"\"budget\":{\"evaluations\":0}",
+    b"\"region\":{\"x\":[0.4,0.6],\"y\":[0.4,0.6],\"phi_range\":[0.1,-0.1]}",
     b",\"layer\":1",
     b",\"layer\":65",
     b",\"phi_range\":[-0.5,0.5],\"nphi\":3",

@@ -112,6 +112,8 @@ pub fn run(args: &BenchArgs, io: &mut Io<'_>) -> Outcome {
     }
     if json {
         write_json(io.stdout, &figures, false)?;
+    } else if args.preset.as_deref().is_none_or(|id| id == "synth3b") {
+        super::synth::bench(io)?;
     }
     Ok(())
 }

@@ -116,3 +116,77 @@ pub fn run(a: &SynthArgs, io: &mut Io<'_>) -> Outcome {
         false,
     )
 }
+
+/// The synthesis figures of `cdpr bench`: design evaluations per second (one thread, an
+/// 8-cable 4-actuator point design with forces on a 16 x 16 sample of its region), synth3b
+/// end to end on every core, and its certified margin against Fig. 3b's own and against a
+/// plain random search with ten times the evaluations.
+pub(super) fn bench(io: &mut Io<'_>) -> Outcome {
+    use crate::synthesis::eval::{Cand, Problem, Sample};
+    use crate::synthesis::rng::Rng;
+    use crate::synthesis::{assess, certify, search};
+    let d = crate::presets::synth_3b();
+    let s = d.synthesis.clone().unwrap_or_else(|| unreachable!());
+    let p = Problem::new(&d, &s);
+    let c = Cand::new(&p, d.transmission.clone());
+    let sample = Sample::grid(s.region.x, s.region.y, [0.0, 0.0], 16, 1);
+    let mut rng = Rng::new(1);
+    let xs: Vec<Vec<f64>> = (0..1000)
+        .map(|_| p.lo.iter().zip(&p.hi).map(|(&l, &h)| rng.uniform(l, h)).collect())
+        .collect();
+    let mut best = f64::INFINITY;
+    let mut check = 0.0;
+    for _ in 0..5 {
+        let t = Instant::now();
+        for _ in 0..20 {
+            for x in &xs {
+                check += p.value(&p.geometry(x), &c, &sample).max(-1e3);
+            }
+        }
+        best = best.min(t.elapsed().as_secs_f64() / 20_000.0);
+    }
+    writeln!(
+        io.stdout,
+        "synthesis: {:.0} design evaluations/s (8 cables, 4 actuators, forces, 16 x 16 \
+         sample, one thread, best of 5) [checksum {:.3}]",
+        1.0 / best,
+        check / 1e5
+    )?;
+    let opts = Options::default();
+    let t = Instant::now();
+    let out = synthesize(&d, &opts, None)?;
+    let secs = t.elapsed().as_secs_f64();
+    let found = out.certificate.lower_bound.unwrap_or(f64::NAN);
+    writeln!(
+        io.stdout,
+        "synthesis: synth3b in {secs:.2} s on {} threads, {} evaluations: objective {:.3} N, \
+         certified {} (bound {found:.3} N, {} boxes)",
+        rayon::current_num_threads(),
+        out.evaluations,
+        out.objective,
+        out.certificate.certified,
+        out.certificate.boxes_proved
+    )?;
+    let mut own = crate::presets::payload_3b();
+    own.synthesis = Some(s.clone());
+    let (own_value, own_cert) = assess(&own, &opts)?;
+    writeln!(
+        io.stdout,
+        "synthesis: Fig. 3b's own design over the same region: objective {own_value:.3} N, \
+         certified bound {:.3} N",
+        own_cert.lower_bound.unwrap_or(f64::NAN)
+    )?;
+    let t = Instant::now();
+    let n = 10 * out.evaluations;
+    let (cands, r) = search::random_search(&p, &s, n, 1)?;
+    let rc = certify(&p, &p.geometry(&r.x), &cands[r.cand], opts.max_boxes, opts.rel_gap);
+    writeln!(
+        io.stdout,
+        "synthesis: random search, {n} evaluations in {:.1} s: objective {:.3} N, certified \
+         bound {:.3} N",
+        t.elapsed().as_secs_f64(),
+        r.value,
+        rc.lower_bound.unwrap_or(f64::NAN)
+    )?;
+    Ok(())
+}

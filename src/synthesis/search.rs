@@ -457,3 +457,50 @@ fn rank_on(p: &Problem, cands: &[Cand], list: &mut [Found], sample: &Sample, bud
 pub fn geometry_of(p: &Problem, f: &Found) -> Geometry {
     p.geometry(&f.x)
 }
+
+/// Plain random search, the baseline of `cdpr bench`: `evaluations` designs, each a C drawn
+/// uniformly from the candidates and anchors uniformly in their boxes, evaluated on the
+/// finest sample; the best (the first of equals). Deterministic for a seed, in parallel
+/// natively in blocks whose draws are made first.
+pub fn random_search(
+    p: &Problem,
+    s: &Synthesis,
+    evaluations: u64,
+    seed: u64,
+) -> Result<(Vec<Cand>, Found)> {
+    let mut rng = Rng::new(seed);
+    let cands: Vec<Cand> = candidates(&p.design, s, &mut rng)?
+        .into_iter()
+        .map(|c| Cand::new(p, c))
+        .collect();
+    let [x, y, phi] = p.region;
+    let (n, f) = LEVELS[2];
+    let sample = Sample::grid(x, y, phi, n, if p.dof == 3 && phi[1] > phi[0] { f } else { 1 });
+    let mut best = Found {
+        cand: 0,
+        x: random_point(p, &mut rng),
+        value: f64::NEG_INFINITY,
+    };
+    let mut done = 0u64;
+    while done < evaluations {
+        let block = (evaluations - done).min(4096) as usize;
+        let draws: Vec<(usize, Vec<f64>)> = (0..block)
+            .map(|_| (rng.below(cands.len()), random_point(p, &mut rng)))
+            .collect();
+        let one = |(c, x): &(usize, Vec<f64>)| p.value(&p.geometry(x), &cands[*c], &sample);
+        #[cfg(not(target_arch = "wasm32"))]
+        let values: Vec<f64> = {
+            use rayon::prelude::*;
+            draws.par_iter().map(one).collect()
+        };
+        #[cfg(target_arch = "wasm32")]
+        let values: Vec<f64> = draws.iter().map(one).collect();
+        for ((c, x), v) in draws.into_iter().zip(values) {
+            if v > best.value {
+                best = Found { cand: c, x, value: v };
+            }
+        }
+        done += block as u64;
+    }
+    Ok((cands, best))
+}
