@@ -2,7 +2,7 @@
 //! ERRATA.md), rigid-platform designs of ours, two of them carrying a load (issue 9), and the
 //! paper's Table 1.
 //!
-//! Entry points: [`all`], [`get`], [`TABLE1`].
+//! Entry points: [`all`], [`requirements`], [`get`], [`TABLE1`].
 
 use crate::design::{
     AxialStiffness, Cable, Design, Forces, Load, PerActuator, Platform, TensionBounds, Tolerance,
@@ -327,10 +327,22 @@ pub fn synth_3b() -> Design {
     };
     let mut d = payload_3b();
     d.name = "Synthesis on Fig. 3b's frame: 5 kg, 4 actuators".to_string();
-    let top = Box2 { x: [0.0, C], y: [D, D] };
-    let bottom = Box2 { x: [0.0, C], y: [0.0, 0.0] };
-    let left = Box2 { x: [0.0, 0.0], y: [0.0, D] };
-    let right = Box2 { x: [C, C], y: [0.0, D] };
+    let top = Box2 {
+        x: [0.0, C],
+        y: [D, D],
+    };
+    let bottom = Box2 {
+        x: [0.0, C],
+        y: [0.0, 0.0],
+    };
+    let left = Box2 {
+        x: [0.0, 0.0],
+        y: [0.0, D],
+    };
+    let right = Box2 {
+        x: [C, C],
+        y: [0.0, D],
+    };
     d.synthesis = Some(Synthesis {
         region: Region {
             x: [0.3, 0.7],
@@ -389,14 +401,23 @@ pub fn all() -> Vec<Preset> {
             id: "rigid8p-load",
             design: rigid_parallelogram_load(),
         },
-        Preset {
-            id: "synth3b",
-            design: synth_3b(),
-        },
     ]
 }
 
-/// A preset by id.
+/// The requirements (designs with a `synthesis` section, issue 17), kept apart from [`all`]
+/// (the designs the page lists and share links carry): `synth3b`.
+pub fn requirements() -> Vec<Preset> {
+    vec![Preset {
+        id: "synth3b",
+        design: synth_3b(),
+    }]
+}
+
+/// A preset (or requirement) by id.
 pub fn get(id: &str) -> Option<Design> {
-    all().into_iter().find(|p| p.id == id).map(|p| p.design)
+    all()
+        .into_iter()
+        .chain(requirements())
+        .find(|p| p.id == id)
+        .map(|p| p.design)
 }

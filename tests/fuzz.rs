@@ -447,6 +447,11 @@ fn fuzz_design_parser() {
         .iter()
         .map(|p| p.design.to_json().into_bytes())
         .chain(v2_designs().iter().map(|d| d.to_json().into_bytes()))
+        .chain(
+            presets::requirements()
+                .iter()
+                .map(|p| p.design.to_json().into_bytes()),
+        )
         .collect();
     // compact forms and the short spellings (single E S, omitted platform points)
     corpus.extend(

@@ -28,10 +28,8 @@ struct SynthOut<'a> {
 
 /// The bar: evaluations of the budget, the best objective so far and an ETA.
 fn bar() -> indicatif::ProgressBar {
-    let bar = indicatif::ProgressBar::with_draw_target(
-        Some(1),
-        indicatif::ProgressDrawTarget::stderr(),
-    );
+    let bar =
+        indicatif::ProgressBar::with_draw_target(Some(1), indicatif::ProgressDrawTarget::stderr());
     if let Ok(style) = indicatif::ProgressStyle::with_template(
         "synth: {wide_bar} {pos}/{len} evaluations, best {msg}, {eta} left",
     ) {
@@ -92,8 +90,13 @@ pub fn run(a: &SynthArgs, io: &mut Io<'_>) -> Outcome {
             out.pruned,
             seconds,
             out.objective,
-            if c.certified { "certified" } else { "not certified" },
-            c.lower_bound.map_or("none".to_string(), |v| format!("{v:.6}")),
+            if c.certified {
+                "certified"
+            } else {
+                "not certified"
+            },
+            c.lower_bound
+                .map_or("none".to_string(), |v| format!("{v:.6}")),
             c.boxes_proved,
             c.boxes_failed,
             c.boxes_undecided
@@ -132,7 +135,12 @@ pub(super) fn bench(io: &mut Io<'_>) -> Outcome {
     let sample = Sample::grid(s.region.x, s.region.y, [0.0, 0.0], 16, 1);
     let mut rng = Rng::new(1);
     let xs: Vec<Vec<f64>> = (0..1000)
-        .map(|_| p.lo.iter().zip(&p.hi).map(|(&l, &h)| rng.uniform(l, h)).collect())
+        .map(|_| {
+            p.lo.iter()
+                .zip(&p.hi)
+                .map(|(&l, &h)| rng.uniform(l, h))
+                .collect()
+        })
         .collect();
     let mut best = f64::INFINITY;
     let mut check = 0.0;
@@ -179,7 +187,13 @@ pub(super) fn bench(io: &mut Io<'_>) -> Outcome {
     let t = Instant::now();
     let n = 10 * out.evaluations;
     let (cands, r) = search::random_search(&p, &s, n, 1)?;
-    let rc = certify(&p, &p.geometry(&r.x), &cands[r.cand], opts.max_boxes, opts.rel_gap);
+    let rc = certify(
+        &p,
+        &p.geometry(&r.x),
+        &cands[r.cand],
+        opts.max_boxes,
+        opts.rel_gap,
+    );
     writeln!(
         io.stdout,
         "synthesis: random search, {n} evaluations in {:.1} s: objective {:.3} N, certified \

@@ -148,7 +148,12 @@ fn bound_box(p: &Problem, g: &Geometry, c: &Cand, r: &[[f64; 2]; 3]) -> (f64, f6
                 scale += norm(&cols[i]) * t;
             }
             let req = spec.required(f0);
-            scale += req.centre.iter().chain(&req.half).map(|v| v.abs()).sum::<f64>();
+            scale += req
+                .centre
+                .iter()
+                .chain(&req.half)
+                .map(|v| v.abs())
+                .sum::<f64>();
             if p.dof == 3 {
                 lip += p.arm_force * hf * p.inv_l;
             }
@@ -234,13 +239,7 @@ fn listed(p: &Problem, r: &[[f64; 2]; 3]) -> Vec<f64> {
 /// Certifies a design over the region of `p`: at most `max_boxes` box centres, splitting the
 /// box of lowest bound until it is within `rel_gap` (relative) of the smallest value met, or
 /// (when a box has failed) until every remaining box is proved.
-pub fn certify(
-    p: &Problem,
-    g: &Geometry,
-    c: &Cand,
-    max_boxes: usize,
-    rel_gap: f64,
-) -> Certificate {
+pub fn certify(p: &Problem, g: &Geometry, c: &Cand, max_boxes: usize, rel_gap: f64) -> Certificate {
     let mut st = State {
         heap: BinaryHeap::new(),
         failed: Vec::new(),

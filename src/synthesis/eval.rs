@@ -11,7 +11,9 @@ use super::spec::{Box2, Objective, Synthesis};
 use super::wcw::{wcw_2d, wcw_3d};
 use crate::design::limits::{MAX_ACTUATORS, MAX_CABLES};
 use crate::design::{Design, Platform};
-use crate::forces::{Bounds2, ForceSpec, Scratch2, capacity_margin_2d, capacity_margin_3d, margin_2d};
+use crate::forces::{
+    Bounds2, ForceSpec, Scratch2, capacity_margin_2d, capacity_margin_3d, margin_2d,
+};
 use crate::lanes::{Float, Kernel, LANES, Mask, Real};
 
 /// One transmission matrix, compiled.
@@ -352,7 +354,9 @@ impl Problem {
             }
         };
         PoseValue {
-            certified: certified.filter(|v| !v.is_nan()).unwrap_or(f64::NEG_INFINITY),
+            certified: certified
+                .filter(|v| !v.is_nan())
+                .unwrap_or(f64::NEG_INFINITY),
             dexterity: dex,
         }
     }

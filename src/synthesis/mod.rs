@@ -181,11 +181,10 @@ pub fn synthesize(
         }
     }
     // best first; ties: fewer actuators, then the order found
-    all.sort_by(|a, b| {
-        b.0.objective
-            .total_cmp(&a.0.objective)
-            .then(a.1.cmp(&b.1))
-    });
+    all.sort_by(|a, b| b.0.objective.total_cmp(&a.0.objective).then(a.1.cmp(&b.1)));
+    if s.require.interference_free {
+        all = interference_free(&p, all, opts.top.max(1));
+    }
     let Some((best, _, cand, geom)) = all.first().cloned() else {
         return Err(Error::Usage(
             "--evaluations: the budget allowed no evaluation: give more".into(),
@@ -204,6 +203,39 @@ pub fn synthesize(
         top: all.into_iter().take(opts.top).map(|t| t.0).collect(),
         pareto,
     })
+}
+
+/// The designs (in order) whose cables touch nowhere on the finest sample, as many as `want`;
+/// all of them when none is free (the best then comes back, uncertified for the constraint).
+fn interference_free<T>(
+    p: &Problem,
+    all: Vec<(TopDesign, usize, T, eval::Geometry)>,
+    want: usize,
+) -> Vec<(TopDesign, usize, T, eval::Geometry)> {
+    let [x, y, phi] = p.region;
+    let (n, f) = search::LEVELS[2];
+    let sample = Sample::grid(
+        x,
+        y,
+        phi,
+        n,
+        if p.dof == 3 && phi[1] > phi[0] { f } else { 1 },
+    );
+    let free = |t: &(TopDesign, usize, T, eval::Geometry)| {
+        let d = p.design_of(&t.3, &t.0.transmission);
+        crate::interference::Interference::new(&d)
+            .is_ok_and(|i| sample.poses.iter().all(|q| i.free_at(q[0], q[1], q[2])))
+    };
+    let mut kept = Vec::new();
+    let mut rest = Vec::new();
+    for t in all {
+        if kept.len() < want && free(&t) {
+            kept.push(t);
+        } else {
+            rest.push(t);
+        }
+    }
+    if kept.is_empty() { rest } else { kept }
 }
 
 fn top_of(p: &Problem, g: &eval::Geometry, c: &eval::Cand, value: f64) -> TopDesign {
@@ -234,7 +266,10 @@ fn front(mut pts: Vec<ParetoPoint>) -> Vec<ParetoPoint> {
 pub fn assess(design: &Design, opts: &Options) -> Result<(f64, Certificate)> {
     design.validate()?;
     let Some(s) = &design.synthesis else {
-        return Err(Error::field("synthesis", "is missing: add a synthesis section"));
+        return Err(Error::field(
+            "synthesis",
+            "is missing: add a synthesis section",
+        ));
     };
     let mut p = Problem::new(design, s);
     p.spacing = 0.0; // the margin alone, whatever the anchors' spacing

@@ -92,6 +92,9 @@ mod tests {
             counts[r.below(3)] += 1;
         }
         // each count 10000 +- 82 (binomial sd); 500 is six sd
-        assert!(counts.iter().all(|&c| c.abs_diff(10_000) < 500), "{counts:?}");
+        assert!(
+            counts.iter().all(|&c| c.abs_diff(10_000) < 500),
+            "{counts:?}"
+        );
     }
 }

@@ -124,6 +124,7 @@ fn random_point(p: &Problem, rng: &mut Rng) -> Vec<f64> {
 }
 
 /// Screening: the best of a few random anchor sets for each C, on the coarse sample.
+#[allow(clippy::too_many_arguments)]
 fn screen(
     p: &Problem,
     cands: &[Cand],
@@ -132,17 +133,18 @@ fn screen(
     sample: &Sample,
     rng: &mut Rng,
     budget: &mut Budget,
+    (stop, with_start): (u64, bool),
 ) -> Vec<Found> {
     let mut out = Vec::new();
     for (n, &ci) in alive.iter().enumerate() {
-        let mut xs: Vec<Vec<f64>> = (0..per).map(|_| random_point(p, rng)).collect();
-        if n == 0 || p.free.is_empty() {
+        let mut xs: Vec<Vec<f64>> = (0..per.max(1)).map(|_| random_point(p, rng)).collect();
+        if (n == 0 && with_start) || p.free.is_empty() {
             xs[0] = p.start();
         }
         if p.free.is_empty() {
             xs.truncate(1);
         }
-        let take = (xs.len() as u64).min(budget.left()) as usize;
+        let take = (xs.len() as u64).min(stop.saturating_sub(budget.used)) as usize;
         if take == 0 {
             break;
         }
@@ -214,7 +216,11 @@ fn evolve(
     while d > 0 && pop.len() >= 4 {
         let want = level_at(budget.used, start).max(level);
         let spread = spread(p, &pop);
-        let want = if spread < 1e-3 { want.max(level + 1).min(2) } else { want };
+        let want = if spread < 1e-3 {
+            want.max(level + 1).min(2)
+        } else {
+            want
+        };
         if want != level {
             let n = spend(pop.len(), budget) as usize;
             if n < pop.len() {
@@ -251,9 +257,7 @@ fn evolve(
             break;
         }
         let f = 0.5 + 0.3 * rng.unit();
-        let trials: Vec<Vec<f64>> = (0..n)
-            .map(|i| trial(p, &pop, i, best, f, rng))
-            .collect();
+        let trials: Vec<Vec<f64>> = (0..n).map(|i| trial(p, &pop, i, best, f, rng)).collect();
         let tv = evaluate_all(p, cand, &samples[level], &trials);
         budget.used += n as u64;
         let before = val[best];
@@ -280,9 +284,11 @@ fn evolve(
 fn spread(p: &Problem, pop: &[Vec<f64>]) -> f64 {
     (0..p.free.len())
         .map(|q| {
-            let (lo, hi) = pop.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
-                (a.min(x[q]), b.max(x[q]))
-            });
+            let (lo, hi) = pop
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                    (a.min(x[q]), b.max(x[q]))
+                });
             (hi - lo) / (p.hi[q] - p.lo[q])
         })
         .fold(0.0, f64::max)
@@ -332,7 +338,9 @@ pub fn search(
     let mut rng = Rng::new(seed);
     let matrices = candidates(&p.design, s, &mut rng)?;
     let cands: Vec<Cand> = matrices.into_iter().map(|c| Cand::new(p, c)).collect();
-    let mut alive: Vec<usize> = (0..cands.len()).filter(|&i| !hopeless(p, &cands[i])).collect();
+    let mut alive: Vec<usize> = (0..cands.len())
+        .filter(|&i| !hopeless(p, &cands[i]))
+        .collect();
     let pruned = cands.len() - alive.len();
     if alive.is_empty() {
         alive = (0..cands.len()).collect();
@@ -366,54 +374,112 @@ pub fn search(
         }
         order.truncate(quarter as usize);
     }
-    let mut screened = screen(p, &cands, &order, per, &samples[0], &mut rng, &mut budget);
-    screened.sort_by(|a, b| b.value.total_cmp(&a.value).then(a.cand.cmp(&b.cand)));
-    if let Some(cb) = progress.as_mut() {
-        cb(budget.used, screened.first().map_or(f64::NEG_INFINITY, |f| f.value));
-    }
-    // DE on the best few C (a share each), then the best of them again with the rest
-    let few = screened.len().min(4);
-    let mut results = Vec::new();
-    let share = budget.left() / 2 / few.max(1) as u64;
-    for f in screened.iter().take(few) {
-        let seeds = vec![f.x.clone()];
-        let r = evolve(
+    let stop = quarter.min(budget.total);
+    let mut screened = screen(
+        p,
+        &cands,
+        &order,
+        per.min(2),
+        &samples[0],
+        &mut rng,
+        &mut budget,
+        (stop, true),
+    );
+    sort_found(&mut screened);
+    // successive halving: the best quarter gets twice the anchor sets, until eight remain
+    let mut per_round = 2 * per.min(2);
+    let mut pool = screened.clone();
+    while pool.len() > 8 && budget.used < stop && !p.free.is_empty() {
+        pool.truncate((pool.len() / 4).max(8));
+        let ids: Vec<usize> = pool.iter().map(|f| f.cand).collect();
+        let more = screen(
             p,
-            &cands[f.cand],
-            f.cand,
-            &seeds,
-            &samples,
-            share,
+            &cands,
+            &ids,
+            per_round,
+            &samples[0],
             &mut rng,
             &mut budget,
-            &mut progress,
+            (stop, false),
         );
-        results.push(r);
-    }
-    // rank the evolved on the finest sample (one evaluation each)
-    rank_on(p, &cands, &mut results, &samples[2], &mut budget);
-    if let Some(top) = results.first().cloned() {
-        let r = evolve(
-            p,
-            &cands[top.cand],
-            top.cand,
-            &[top.x.clone()],
-            &samples,
-            budget.left().saturating_sub(screened.len().min(16) as u64),
-            &mut rng,
-            &mut budget,
-            &mut progress,
-        );
-        let mut again = vec![r];
-        rank_on(p, &cands, &mut again, &samples[2], &mut budget);
-        if again[0].value > top.value {
-            results[0] = again.swap_remove(0);
+        for (f, g) in pool.iter_mut().zip(more) {
+            if g.value > f.value {
+                *f = g;
+            }
         }
+        sort_found(&mut pool);
+        per_round *= 2;
+    }
+    if let Some(cb) = progress.as_mut() {
+        cb(
+            budget.used,
+            pool.first().map_or(f64::NEG_INFINITY, |f| f.value),
+        );
+    }
+    // racing with DE: short runs on the best 16 C (and the design's own), a third of what
+    // is left; longer runs on the best 4 of them, another third; the best gets the rest
+    let mut chosen: Vec<Found> = pool.iter().take(16).cloned().collect();
+    let own = screened
+        .iter()
+        .find(|f| cands[f.cand].transmission == p.design.transmission);
+    if let Some(o) = own
+        && !chosen.iter().any(|f| f.cand == o.cand)
+    {
+        chosen.push(o.clone());
+    }
+    let mut results = chosen.clone();
+    if !p.free.is_empty() {
+        let third = budget.left() / 3;
+        results = race(
+            p,
+            &cands,
+            &chosen,
+            &samples,
+            third,
+            &mut rng,
+            &mut budget,
+            &mut progress,
+        );
+        rank_on(p, &cands, &mut results, &samples[2], &mut budget);
+        let mut keep: Vec<Found> = results.iter().take(4).cloned().collect();
+        if let Some(o) = own
+            && !keep.iter().any(|f| f.cand == o.cand)
+            && let Some(r) = results.iter().find(|f| f.cand == o.cand)
+        {
+            keep.push(r.clone());
+        }
+        let second = race(
+            p,
+            &cands,
+            &keep,
+            &samples,
+            third,
+            &mut rng,
+            &mut budget,
+            &mut progress,
+        );
+        merge_better(&mut results, second, p, &cands, &samples[2], &mut budget);
+        if let Some(top) = results.first().cloned() {
+            let allow = budget.left().saturating_sub(screened.len().min(16) as u64);
+            let last = race(
+                p,
+                &cands,
+                &[top],
+                &samples,
+                allow,
+                &mut rng,
+                &mut budget,
+                &mut progress,
+            );
+            merge_better(&mut results, last, p, &cands, &samples[2], &mut budget);
+        }
+    } else {
+        rank_on(p, &cands, &mut results, &samples[2], &mut budget);
     }
     // the rest of the screened C, on the finest sample, while the budget lasts
     let mut rest: Vec<Found> = screened
         .into_iter()
-        .skip(few)
+        .filter(|f| !results.iter().any(|c| c.cand == f.cand))
         .take(budget.left() as usize)
         .collect();
     rank_on(p, &cands, &mut rest, &samples[2], &mut budget);
@@ -427,8 +493,70 @@ pub fn search(
     })
 }
 
-/// Re-evaluates `list` on `sample` (as far as the budget goes; the rest keep their value
-/// and go last) and sorts it, best first.
+/// DE runs on each of `list` (seeded with its point), `allow` evaluations among them.
+#[allow(clippy::too_many_arguments)]
+fn race(
+    p: &Problem,
+    cands: &[Cand],
+    list: &[Found],
+    samples: &[Sample],
+    allow: u64,
+    rng: &mut Rng,
+    budget: &mut Budget,
+    progress: &mut Option<Progress<'_>>,
+) -> Vec<Found> {
+    let share = allow / list.len().max(1) as u64;
+    list.iter()
+        .map(|f| {
+            let r = evolve(
+                p,
+                &cands[f.cand],
+                f.cand,
+                std::slice::from_ref(&f.x),
+                samples,
+                share,
+                rng,
+                budget,
+                progress,
+            );
+            // a run the budget starved keeps the point it started from
+            if r.value > f64::NEG_INFINITY {
+                r
+            } else {
+                f.clone()
+            }
+        })
+        .collect()
+}
+
+/// Ranks `new` on the finest sample and puts each in `list` in place of the entry of its C
+/// when better there; `list` is sorted again.
+fn merge_better(
+    list: &mut Vec<Found>,
+    mut new: Vec<Found>,
+    p: &Problem,
+    cands: &[Cand],
+    sample: &Sample,
+    budget: &mut Budget,
+) {
+    rank_on(p, cands, &mut new, sample, budget);
+    for n in new {
+        match list.iter_mut().find(|f| f.cand == n.cand) {
+            Some(f) if n.value > f.value => *f = n,
+            Some(_) => {}
+            None => list.push(n),
+        }
+    }
+    sort_found(list);
+}
+
+/// Best first; ties by candidate.
+fn sort_found(list: &mut [Found]) {
+    list.sort_by(|a, b| b.value.total_cmp(&a.value).then(a.cand.cmp(&b.cand)));
+}
+
+/// Re-evaluates `list` on `sample` (as far as the budget goes; the rest keep the value of
+/// their last sample) and sorts it, best first.
 fn rank_on(p: &Problem, cands: &[Cand], list: &mut [Found], sample: &Sample, budget: &mut Budget) {
     let n = (list.len() as u64).min(budget.left()) as usize;
     let values: Vec<f64> = {
@@ -446,9 +574,6 @@ fn rank_on(p: &Problem, cands: &[Cand], list: &mut [Found], sample: &Sample, bud
     budget.used += n as u64;
     for (f, v) in list.iter_mut().zip(values) {
         f.value = v;
-    }
-    for f in list[n..].iter_mut() {
-        f.value = f64::NEG_INFINITY;
     }
     list.sort_by(|a, b| b.value.total_cmp(&a.value).then(a.cand.cmp(&b.cand)));
 }
@@ -475,7 +600,13 @@ pub fn random_search(
         .collect();
     let [x, y, phi] = p.region;
     let (n, f) = LEVELS[2];
-    let sample = Sample::grid(x, y, phi, n, if p.dof == 3 && phi[1] > phi[0] { f } else { 1 });
+    let sample = Sample::grid(
+        x,
+        y,
+        phi,
+        n,
+        if p.dof == 3 && phi[1] > phi[0] { f } else { 1 },
+    );
     let mut best = Found {
         cand: 0,
         x: random_point(p, &mut rng),
@@ -497,7 +628,11 @@ pub fn random_search(
         let values: Vec<f64> = draws.iter().map(one).collect();
         for ((c, x), v) in draws.into_iter().zip(values) {
             if v > best.value {
-                best = Found { cand: c, x, value: v };
+                best = Found {
+                    cand: c,
+                    x,
+                    value: v,
+                };
             }
         }
         done += block as u64;

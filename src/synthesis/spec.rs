@@ -3,7 +3,7 @@
 //! (`synthesis.region.x`, `synthesis.anchors[3].y`, ...) and says what to change.
 
 use crate::design::limits::{MAX_ACTUATORS, MAX_COORDINATE, MAX_PHI_RANGE};
-use crate::design::{Design, Platform, PerActuator};
+use crate::design::{Design, PerActuator, Platform};
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 
@@ -36,7 +36,10 @@ impl Box2 {
 
     /// The point of the box nearest `p`.
     pub fn clamp(&self, p: [f64; 2]) -> [f64; 2] {
-        [p[0].clamp(self.x[0], self.x[1]), p[1].clamp(self.y[0], self.y[1])]
+        [
+            p[0].clamp(self.x[0], self.x[1]),
+            p[1].clamp(self.y[0], self.y[1]),
+        ]
     }
 }
 
