@@ -123,7 +123,7 @@ fn check_design(d: &Design) {
         assert_eq!(contacts.free_at(x, y, phi), report.is_free());
         let _ = contacts.pairs(w.x[0], w.y[1], phi);
     }
-    if d.synthesis.is_some() && d.to_json().len() % 16 == 0 {
+    if d.synthesis.is_some() && d.to_json().len().is_multiple_of(16) {
         // one in about 16 accepted sections (the search enumerates up to thousands of C),
         // with a few evaluations and boxes: the search and the certificate take any accepted
         // section without panicking

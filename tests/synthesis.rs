@@ -415,6 +415,9 @@ fn a_range_of_actuators_gives_a_pareto_front() {
     assert_eq!(front.last().unwrap().objective, out.objective);
 }
 
+/// An edit of a design.
+type Edit = Box<dyn Fn(&mut Design)>;
+
 fn s(d: &mut Design) -> &mut Synthesis {
     d.synthesis.as_mut().unwrap()
 }
@@ -428,7 +431,7 @@ fn bad_sections_are_refused_naming_the_field() {
         f(&mut d);
         d.validate().unwrap_err().field_name().map(str::to_string)
     };
-    let cases: Vec<(&str, Box<dyn Fn(&mut Design)>)> = vec![
+    let cases: Vec<(&str, Edit)> = vec![
         (
             "synthesis.region.x",
             Box::new(|d| s(d).region.x = [0.5, 1.5]),

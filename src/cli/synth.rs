@@ -144,6 +144,8 @@ pub(super) fn bench(io: &mut Io<'_>) -> Outcome {
         .collect();
     let mut best = f64::INFINITY;
     let mut check = 0.0;
+    let cpu0 = cpu_seconds();
+    let t0 = Instant::now();
     for _ in 0..5 {
         let t = Instant::now();
         for _ in 0..20 {
@@ -153,11 +155,16 @@ pub(super) fn bench(io: &mut Io<'_>) -> Outcome {
         }
         best = best.min(t.elapsed().as_secs_f64() / 20_000.0);
     }
+    let wall = t0.elapsed().as_secs_f64();
+    let cpu = cpu_seconds().zip(cpu0).map(|(b, a)| b - a);
     writeln!(
         io.stdout,
         "synthesis: {:.0} design evaluations/s (8 cables, 4 actuators, forces, 16 x 16 \
-         sample, one thread, best of 5) [checksum {:.3}]",
+         sample, one thread, best of 5; {} per CPU-second: {:.0} % of a core was ours) \
+         [checksum {:.3}]",
         1.0 / best,
+        cpu.map_or("n/a".to_string(), |c| format!("{:.0}", 1e5 / c.max(1e-9))),
+        cpu.map_or(f64::NAN, |c| 100.0 * c / wall),
         check / 1e5
     )?;
     let opts = Options::default();
@@ -203,4 +210,17 @@ pub(super) fn bench(io: &mut Io<'_>) -> Outcome {
         rc.lower_bound.unwrap_or(f64::NAN)
     )?;
     Ok(())
+}
+
+/// This process's CPU time (user + system), seconds, from /proc/self/stat (Linux, 100 ticks
+/// a second); `None` elsewhere.
+fn cpu_seconds() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let after = text.rsplit_once(')')?.1;
+    let f: Vec<&str> = after.split_whitespace().collect();
+    let (u, s) = (
+        f.get(11)?.parse::<f64>().ok()?,
+        f.get(12)?.parse::<f64>().ok()?,
+    );
+    Some((u + s) / 100.0)
 }

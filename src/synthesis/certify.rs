@@ -69,6 +69,9 @@ pub struct Certificate {
     pub evaluated: usize,
 }
 
+/// [lo, hi] per coordinate x, y, phi.
+type Ranges = [[f64; 2]; 3];
+
 /// A box of poses: [lo, hi] per coordinate x, y, phi.
 #[derive(Debug, Clone, Copy)]
 struct PoseBox {
@@ -99,6 +102,7 @@ impl Ord for PoseBox {
 }
 
 /// What one box gives: its centre's value and its proven bound (-inf when none).
+#[allow(clippy::needless_range_loop)]
 fn bound_box(p: &Problem, g: &Geometry, c: &Cand, r: &[[f64; 2]; 3]) -> (f64, f64) {
     let mid = |q: usize| 0.5 * (r[q][0] + r[q][1]);
     let half = |q: usize| 0.5 * (r[q][1] - r[q][0]);
@@ -122,7 +126,7 @@ fn bound_box(p: &Problem, g: &Geometry, c: &Cand, r: &[[f64; 2]; 3]) -> (f64, f6
         let d0 = (g.anchors[j][0] - x0 - rbx).hypot(g.anchors[j][1] - y0 - rby);
         let dj = dp + nb * hf;
         let sj = dj / d0;
-        if !(sj < 1.0) {
+        if sj.is_nan() || sj >= 1.0 {
             return (value, f64::NEG_INFINITY);
         }
         let du = (2.0 * (1.0 - (1.0 - sj * sj).sqrt())).sqrt();
@@ -163,7 +167,7 @@ fn bound_box(p: &Problem, g: &Geometry, c: &Cand, r: &[[f64; 2]; 3]) -> (f64, f6
             let mut turn = 0.0f64;
             for i in 0..m {
                 let n = norm(&cols[i]);
-                if !(eps[i] < n) {
+                if eps[i].is_nan() || eps[i] >= n {
                     return (value, f64::NEG_INFINITY);
                 }
                 turn = turn.max((eps[i] / n).asin());
@@ -175,7 +179,7 @@ fn bound_box(p: &Problem, g: &Geometry, c: &Cand, r: &[[f64; 2]; 3]) -> (f64, f6
 
 /// Splits a box in two across its widest side (phi measured by the platform's largest |b_j|
 /// plus 1e-3 m, so that an orientation range is split too).
-fn split(p: &Problem, g: &Geometry, r: &[[f64; 2]; 3]) -> Option<([[f64; 2]; 3], [[f64; 2]; 3])> {
+fn split(p: &Problem, g: &Geometry, r: &Ranges) -> Option<(Ranges, Ranges)> {
     let arm = g
         .platform
         .iter()

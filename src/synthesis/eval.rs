@@ -159,6 +159,7 @@ pub const PENALTY: f64 = -1e15;
 
 impl Problem {
     /// The problem of a design with a validated `synthesis` section.
+    #[allow(clippy::needless_range_loop)]
     pub fn new(design: &Design, s: &Synthesis) -> Problem {
         let k = design.cable_count();
         let platform = match &s.platform {
@@ -273,10 +274,15 @@ impl Problem {
     pub fn spacing_violation(&self, g: &Geometry) -> f64 {
         let mut v = 0.0f64;
         if self.spacing > 0.0 {
+            let s2 = self.spacing * self.spacing;
             for i in 0..self.k {
                 for j in i + 1..self.k {
                     let (a, b) = (g.anchors[i], g.anchors[j]);
-                    v = v.max(self.spacing - (a[0] - b[0]).hypot(a[1] - b[1]));
+                    let (dx, dy) = (a[0] - b[0], a[1] - b[1]);
+                    let d2 = dx * dx + dy * dy;
+                    if d2 < s2 {
+                        v = v.max(self.spacing - d2.sqrt());
+                    }
                 }
             }
         }
@@ -362,6 +368,7 @@ impl Problem {
     }
 
     /// The columns of A at a pose (moment row over L); `false` when a cable has zero length.
+    #[allow(clippy::needless_range_loop)]
     pub fn columns(
         &self,
         g: &Geometry,
@@ -460,6 +467,7 @@ fn dexterity3(cols: &[[f64; 3]]) -> f64 {
 /// The point-platform capacity kernel: for each chunk of [`LANES`] poses the unit vectors of
 /// the k cables, the columns of A and [`margin_2d`]; the minimum over the sample.
 #[inline(always)]
+#[allow(clippy::needless_range_loop)]
 fn point_kernel(
     anchors: &[[f64; 2]],
     drive: &[Vec<usize>],

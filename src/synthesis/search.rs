@@ -327,45 +327,23 @@ fn trial(p: &Problem, pop: &[Vec<f64>], i: usize, best: usize, f: f64, rng: &mut
         .collect()
 }
 
-/// The whole search (see the module docs).
-pub fn search(
+/// Screening: a quarter of the budget; every C (a seeded subset when there are more C than
+/// evaluations) scored by two anchor sets (the design's own C first, with its own anchors),
+/// then successive halving: the best quarter gets twice the anchor sets, until eight remain.
+/// The screened (best first) and the remaining pool.
+fn screening(
     p: &Problem,
-    s: &Synthesis,
-    evaluations: u64,
-    seed: u64,
-    mut progress: Option<Progress<'_>>,
-) -> Result<SearchOutcome> {
-    let mut rng = Rng::new(seed);
-    let matrices = candidates(&p.design, s, &mut rng)?;
-    let cands: Vec<Cand> = matrices.into_iter().map(|c| Cand::new(p, c)).collect();
-    let mut alive: Vec<usize> = (0..cands.len())
-        .filter(|&i| !hopeless(p, &cands[i]))
-        .collect();
-    let pruned = cands.len() - alive.len();
-    if alive.is_empty() {
-        alive = (0..cands.len()).collect();
-    }
-    // the design's own C first, so that its own anchors are screened with it
-    if let Some(own) = alive
-        .iter()
-        .position(|&i| cands[i].transmission == p.design.transmission)
-    {
-        alive[..=own].rotate_right(1);
-    }
-    let [x, y, phi] = p.region;
-    let nphi = |n: usize| if p.dof == 3 && phi[1] > phi[0] { n } else { 1 };
-    let samples: Vec<Sample> = LEVELS
-        .iter()
-        .map(|&(n, f)| Sample::grid(x, y, phi, n, nphi(f)))
-        .collect();
-    let mut budget = Budget {
-        used: 0,
-        total: evaluations,
-    };
+    cands: &[Cand],
+    alive: &[usize],
+    sample: &Sample,
+    rng: &mut Rng,
+    budget: &mut Budget,
+) -> (Vec<Found>, Vec<Found>) {
+    let evaluations = budget.total;
     // screening: a quarter of the budget, at most 8 anchor sets per C, at least one
     let quarter = (evaluations / 4).max(1);
     let per = (quarter / alive.len() as u64).clamp(1, 8) as usize;
-    let mut order = alive.clone();
+    let mut order = alive.to_vec();
     if (alive.len() as u64) > quarter {
         // more C than a quarter of the budget: a seeded random subset (own C kept first)
         for i in (2..order.len()).rev() {
@@ -377,12 +355,12 @@ pub fn search(
     let stop = quarter.min(budget.total);
     let mut screened = screen(
         p,
-        &cands,
+        cands,
         &order,
         per.min(2),
-        &samples[0],
-        &mut rng,
-        &mut budget,
+        sample,
+        rng,
+        budget,
         (stop, true),
     );
     sort_found(&mut screened);
@@ -394,12 +372,12 @@ pub fn search(
         let ids: Vec<usize> = pool.iter().map(|f| f.cand).collect();
         let more = screen(
             p,
-            &cands,
+            cands,
             &ids,
             per_round,
-            &samples[0],
-            &mut rng,
-            &mut budget,
+            sample,
+            rng,
+            budget,
             (stop, false),
         );
         for (f, g) in pool.iter_mut().zip(more) {
@@ -410,6 +388,52 @@ pub fn search(
         sort_found(&mut pool);
         per_round *= 2;
     }
+    (screened, pool)
+}
+
+/// The candidates compiled, those the necessary conditions keep (all when none is kept; the
+/// design's own C first, so that its own anchors are screened with it) and how many were
+/// discarded.
+fn prepare(p: &Problem, s: &Synthesis, rng: &mut Rng) -> Result<(Vec<Cand>, Vec<usize>, usize)> {
+    let matrices = candidates(&p.design, s, rng)?;
+    let cands: Vec<Cand> = matrices.into_iter().map(|c| Cand::new(p, c)).collect();
+    let mut alive: Vec<usize> = (0..cands.len())
+        .filter(|&i| !hopeless(p, &cands[i]))
+        .collect();
+    let pruned = cands.len() - alive.len();
+    if alive.is_empty() {
+        alive = (0..cands.len()).collect();
+    }
+    if let Some(own) = alive
+        .iter()
+        .position(|&i| cands[i].transmission == p.design.transmission)
+    {
+        alive[..=own].rotate_right(1);
+    }
+    Ok((cands, alive, pruned))
+}
+
+/// The whole search (see the module docs).
+pub fn search(
+    p: &Problem,
+    s: &Synthesis,
+    evaluations: u64,
+    seed: u64,
+    mut progress: Option<Progress<'_>>,
+) -> Result<SearchOutcome> {
+    let mut rng = Rng::new(seed);
+    let (cands, alive, pruned) = prepare(p, s, &mut rng)?;
+    let [x, y, phi] = p.region;
+    let nphi = |n: usize| if p.dof == 3 && phi[1] > phi[0] { n } else { 1 };
+    let samples: Vec<Sample> = LEVELS
+        .iter()
+        .map(|&(n, f)| Sample::grid(x, y, phi, n, nphi(f)))
+        .collect();
+    let mut budget = Budget {
+        used: 0,
+        total: evaluations,
+    };
+    let (screened, pool) = screening(p, &cands, &alive, &samples[0], &mut rng, &mut budget);
     if let Some(cb) = progress.as_mut() {
         cb(
             budget.used,
