@@ -496,3 +496,79 @@ fn bad_sections_are_refused_naming_the_field() {
     assert_eq!(Design::from_json(&text).unwrap(), base);
     assert!(text.contains("\"synthesis\"") && base.platform == Platform::Point);
 }
+
+fn cdpr(args: &[&str], stdin: &str) -> (i32, String, String) {
+    let args: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+    let (mut out, mut err) = (Vec::new(), Vec::new());
+    let code = cdpr::cli::run(&args, &mut stdin.as_bytes(), &mut out, &mut err);
+    (
+        code,
+        String::from_utf8(out).unwrap(),
+        String::from_utf8(err).unwrap(),
+    )
+}
+
+/// `cdpr synth`: the JSON the issue fixes, reproducible for a seed; refusals exit 2 with
+/// one line naming the field or argument.
+#[test]
+fn the_command_prints_the_fixed_json_and_refuses_bad_input() {
+    let text = presets::synth_3b().to_json();
+    let args = [
+        "synth",
+        "-",
+        "--evaluations",
+        "3000",
+        "--seed",
+        "4",
+        "--top",
+        "3",
+        "--quiet",
+    ];
+    let (code, out, err) = cdpr(&args, &text);
+    assert_eq!((code, err.as_str()), (0, ""));
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for key in [
+        "design",
+        "objective",
+        "certificate",
+        "evaluations",
+        "seconds",
+        "top",
+    ] {
+        assert!(v.get(key).is_some(), "{key} missing: {out}");
+    }
+    let c = &v["certificate"];
+    for key in [
+        "certified",
+        "lower_bound",
+        "boxes_proved",
+        "boxes_failed",
+        "boxes_undecided",
+        "failed",
+    ] {
+        assert!(c.get(key).is_some(), "certificate.{key} missing");
+    }
+    assert!(v["evaluations"].as_u64().unwrap() <= 3000);
+    assert_eq!(v["top"].as_array().unwrap().len(), 3);
+    // the design printed is a design file with its section, and the run repeats
+    let d = Design::from_json(&v["design"].to_string()).unwrap();
+    assert!(d.synthesis.is_some());
+    let (_, again, _) = cdpr(&args, &text);
+    let w: serde_json::Value = serde_json::from_str(&again).unwrap();
+    assert_eq!(v["design"], w["design"]);
+    assert_eq!(v["objective"], w["objective"]);
+    // refusals
+    let mut bad = presets::synth_3b();
+    s(&mut bad).region.x = [0.5, 2.0];
+    let (code, out, err) = cdpr(&["synth", "-"], &bad.to_json());
+    assert_eq!(code, 2);
+    assert!(
+        out.is_empty() && err.starts_with("cdpr: synthesis.region.x:"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1);
+    let (code, _, err) = cdpr(&["synth", "-"], &presets::payload_3b().to_json());
+    assert!(code == 2 && err.contains("synthesis: is missing"), "{err}");
+    let (code, _, err) = cdpr(&["synth", "-", "--evaluations", "0"], &text);
+    assert!(code == 2 && err.contains("--evaluations"), "{err}");
+}
