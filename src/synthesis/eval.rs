@@ -475,9 +475,6 @@ fn point_kernel(
     sample: &Sample,
     zero2: f64,
 ) -> f64 {
-    let k = anchors.len();
-    let mut ux = [Real::ZERO; MAX_CABLES];
-    let mut uy = [Real::ZERO; MAX_CABLES];
     let mut cx = [Real::ZERO; MAX_ACTUATORS];
     let mut cy = [Real::ZERO; MAX_ACTUATORS];
     let mut s = Scratch2::<Real>::new();
@@ -485,20 +482,18 @@ fn point_kernel(
     let ninf = Real::splat(f64::NEG_INFINITY);
     for (px, py) in sample.xs.iter().zip(&sample.ys) {
         let mut bad = Mask::splat(false);
-        for j in 0..k {
-            let dx = Real::splat(anchors[j][0]) - *px;
-            let dy = Real::splat(anchors[j][1]) - *py;
-            let l2 = dx * dx + dy * dy;
-            bad |= l2.le(Real::splat(zero2));
-            let inv = Real::splat(1.0) / l2.sqrt();
-            ux[j] = dx * inv;
-            uy[j] = dy * inv;
-        }
+        // each cable's unit vector summed straight into its actuators' columns (computed
+        // again for a cable on several actuators: the same bits)
         for (i, cables) in drive.iter().enumerate() {
             let (mut ax, mut ay) = (Real::ZERO, Real::ZERO);
             for &j in cables {
-                ax += ux[j];
-                ay += uy[j];
+                let dx = Real::splat(anchors[j][0]) - *px;
+                let dy = Real::splat(anchors[j][1]) - *py;
+                let l2 = dx * dx + dy * dy;
+                bad |= l2.le(Real::splat(zero2));
+                let inv = Real::splat(1.0) / l2.sqrt();
+                ax += dx * inv;
+                ay += dy * inv;
             }
             cx[i] = ax;
             cy[i] = ay;

@@ -4,13 +4,16 @@
 //!    of actuators (`"any"`, at most [`MAX_CANDIDATES`] of them, a seeded random subset
 //!    beyond), the design's C (`"fixed"`) or the list given. [`super::prune::hopeless`]
 //!    discards those that cannot meet the requirement at the region's centre.
-//! 2. Screening (a quarter of the budget): each surviving C is scored by its best of a few
-//!    random anchor sets (the first C also by the design's own anchors) on a coarse sample
-//!    (4 x 4 positions, 3 orientations).
-//! 3. Differential evolution (DE/rand-to-best/1/bin, F dithered in [0.5, 0.8], CR 0.9,
-//!    restarts from random populations keeping the best when the population has collapsed
-//!    or stalled) on the best few C, on a sample that is refined (8 x 8, then 16 x 16 and 5
-//!    orientations) as the search narrows; the best C gets the rest of the budget.
+//! 2. Screening (at most a quarter of the budget): each surviving C scored by the better of
+//!    two random anchor sets (the design's own C also by its own anchors) on a coarse sample
+//!    (4 x 4 positions, 3 orientations), then successive halving (the best quarter gets twice
+//!    the anchor sets) until eight C remain.
+//! 3. Racing with differential evolution (DE/rand-to-best/1/bin, F dithered in [0.5, 0.8],
+//!    CR 0.9, restarts from random populations keeping the best when the population has
+//!    collapsed or stalled): short runs on the eight and the design's own C, longer runs on
+//!    the best four and the own C, then the best gets the rest; each run refines its sample
+//!    (8 x 8, then 16 x 16 and 5 orientations) as it narrows. C are compared on the finest
+//!    sample.
 //!
 //! The budget counts every evaluation of a design on a sample and is never exceeded.
 //! Determinism: every random number is drawn on the calling thread in a fixed order; only
@@ -440,8 +443,9 @@ pub fn search(
             pool.first().map_or(f64::NEG_INFINITY, |f| f.value),
         );
     }
-    // racing with DE: short runs on the best 16 C (and the design's own), a third of what
-    // is left; longer runs on the best 4 of them, another third; the best gets the rest
+    // racing with DE: short runs on the screening's best (eight) and the design's own C, a
+    // third of what is left; longer runs on the best 4 of them, another third; the best gets
+    // the rest
     let mut chosen: Vec<Found> = pool.iter().take(16).cloned().collect();
     let own = screened
         .iter()
