@@ -555,6 +555,7 @@ pub fn import(
         trajectory: trajectories
             .map(|t| read_trajectory(t, trajectory, &body))
             .transpose()?,
+        synthesis: None,
     };
     design.validate()?;
     Ok(Imported { design, warnings })

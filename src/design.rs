@@ -283,6 +283,9 @@ pub struct Design {
     /// A path of the platform over time (issue 16, [`crate::motion`]); none: no motion.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub trajectory: Option<crate::motion::Trajectory>,
+    /// The requirement a design is synthesised for (issue 17, [`crate::synthesis`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub synthesis: Option<crate::synthesis::Synthesis>,
 }
 
 fn check_coordinate(field: String, v: f64) -> Result<()> {
@@ -434,6 +437,9 @@ impl Design {
             for (a, v) in com.iter().enumerate() {
                 check_coordinate(format!("forces.mass.com[{a}]"), *v)?;
             }
+        }
+        if let Some(s) = &self.synthesis {
+            crate::synthesis::validate(self, s)?;
         }
         Ok(())
     }

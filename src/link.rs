@@ -53,7 +53,7 @@
 //!
 //! `v3.` then v1's blob of the whole state as compact JSON (the design file as
 //! [`Design::to_json`] writes it, and the view): written only for designs with a field that
-//! v2 cannot hold (`forces.mass`, `forces.gravity`, `trajectory`), so that every section of the
+//! v2 cannot hold (`forces.mass`, `forces.gravity`, `trajectory`, `synthesis`), so that every section of the
 //! design file, and any added later, travels without another format.
 
 //! # Hostile input
@@ -576,6 +576,7 @@ mod v1 {
             characteristic_length,
             forces: None,
             trajectory: None,
+            synthesis: None,
         })
     }
 
@@ -918,7 +919,7 @@ mod v3 {
             .forces
             .as_ref()
             .is_some_and(|f| f.mass.is_some() || f.gravity.is_some());
-        moving || d.trajectory.is_some()
+        moving || d.trajectory.is_some() || d.synthesis.is_some()
     }
 
     pub fn encode(state: &LinkState) -> String {

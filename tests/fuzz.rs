@@ -126,6 +126,19 @@ fn check_design(d: &Design) {
         assert_eq!(contacts.free_at(x, y, phi), report.is_free());
         let _ = contacts.pairs(w.x[0], w.y[1], phi);
     }
+    if d.synthesis.is_some() && d.to_json().len().is_multiple_of(16) {
+        // one in about 16 accepted sections (the search enumerates up to thousands of C),
+        // with a few evaluations and boxes: the search and the certificate take any accepted
+        // section without panicking
+        let opts = cdpr::synthesis::Options {
+            evaluations: Some(20),
+            max_boxes: 50,
+            ..Default::default()
+        };
+        if let Ok(out) = cdpr::synthesis::synthesize(d, &opts, None) {
+            assert!(out.evaluations <= 20);
+        }
+    }
     check_motion(d);
 }
 
@@ -451,7 +464,7 @@ fn mutate_value(rng: &mut Rng, v: &mut serde_json::Value) {
 }
 
 /// Tokens spliced into design files: extreme numbers, wrong types, the new fields.
-const DESIGN_TOKENS: [&[u8]; 37] = [
+const DESIGN_TOKENS: [&[u8]; 43] = [
     b"\"mass\":{\"mass\":5,\"inertia\":0.1,\"com\":[0.01,0]},\"gravity\":[0,-9.81],",
     b"\"mass\":{\"mass\":-1}",
     b",\"trajectory\":{\"interpolation\":\"cubic\",\"time_step\":0.1,\"points\":[{\"t\":0,\"pose\":[0.3,0.3]},{\"t\":1,\"pose\":[0.6,0.6],\"velocity\":[0.1,0]}]}",
@@ -459,6 +472,12 @@ const DESIGN_TOKENS: [&[u8]; 37] = [
     b"\"time_step\":1e-9",
     b"{\"t\":0.5,\"pose\":[0.4,0.5,0.1],\"acceleration\":[1,1,1]},",
     b"\"velocity\":[0,0]",
+    b"\"actuators\":[3,5]",
+    b"\"transmission\":\"fixed\"",
+    b"\"objective\":\"gdi\"",
+    b"\"objective\":\"wcw\"",
+    b"\"budget\":{\"evaluations\":0}",
+    b"\"region\":{\"x\":[0.4,0.6],\"y\":[0.4,0.6],\"phi_range\":[0.1,-0.1]}",
     b",\"layer\":1",
     b",\"layer\":65",
     b",\"phi_range\":[-0.5,0.5],\"nphi\":3",
@@ -499,6 +518,11 @@ fn fuzz_design_parser() {
         .map(|p| p.design.to_json().into_bytes())
         .chain(v2_designs().iter().map(|d| d.to_json().into_bytes()))
         .chain(motion_designs().iter().map(|d| d.to_json().into_bytes()))
+        .chain(
+            presets::requirements()
+                .iter()
+                .map(|p| p.design.to_json().into_bytes()),
+        )
         .collect();
     assert!(
         corpus

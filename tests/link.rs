@@ -39,7 +39,9 @@ fn needs_v2(d: &Design) -> bool {
 /// Whether a design uses a field that only link v3 holds (issue 16's sections).
 fn needs_v3(d: &Design) -> bool {
     let f = d.forces.as_ref();
-    f.is_some_and(|f| f.mass.is_some() || f.gravity.is_some()) || d.trajectory.is_some()
+    f.is_some_and(|f| f.mass.is_some() || f.gravity.is_some())
+        || d.trajectory.is_some()
+        || d.synthesis.is_some()
 }
 
 /// The version a link of `state` must have: v1 unless a design in it needs v2 or v3.
@@ -361,6 +363,7 @@ prop_compose! {
             characteristic_length: if rigid { char_length.or(Some(0.1)) } else { char_length },
             forces: None,
             trajectory: None,
+            synthesis: None,
         }
     }
 }
@@ -803,4 +806,14 @@ fn command_line_link_and_unlink() {
         "{err}"
     );
     assert_eq!(err.lines().count(), 1);
+}
+
+/// The synthesis requirement (synth3b) travels in a v3 link and comes back whole.
+#[test]
+fn a_synthesis_requirement_travels_in_a_v3_link() {
+    let d = presets::get("synth3b").expect("the synthesis preset");
+    assert!(d.synthesis.is_some());
+    let text = link::encode(&LinkState::of(d.clone()));
+    assert!(text.starts_with("v3."), "{text}");
+    assert_eq!(link::decode(&text).unwrap().design, d);
 }

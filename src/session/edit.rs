@@ -92,6 +92,8 @@ pub struct Kept {
     pub gravity: Option<[f64; 2]>,
     /// `trajectory`.
     pub trajectory: Option<crate::motion::Trajectory>,
+    /// `synthesis`.
+    pub synthesis: Option<crate::synthesis::Synthesis>,
 }
 
 fn no_forces() -> ForcesEdit {
@@ -166,6 +168,7 @@ impl Edit {
                 mass: d.forces.as_ref().and_then(|f| f.mass.clone()),
                 gravity: d.forces.as_ref().and_then(|f| f.gravity),
                 trajectory: d.trajectory.clone(),
+                synthesis: d.synthesis.clone(),
             },
         }
     }
@@ -231,6 +234,7 @@ impl Edit {
             characteristic_length: self.characteristic_length,
             forces,
             trajectory: self.kept.trajectory.clone(),
+            synthesis: self.kept.synthesis.clone(),
         };
         design.validate().map_err(|e| Error::Invalid(vec![e]))?;
         Ok(design)

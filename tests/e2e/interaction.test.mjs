@@ -42,6 +42,7 @@ async function settleMs(page) {
   }));
 }
 
+/** Opens preset `id` on an `n` x `n` grid; the grid it has (a design's caps may refuse it). */
 async function preset(page, id, n) {
   await page.selectOption('#preset', id);
   await settled(page);
@@ -50,6 +51,8 @@ async function preset(page, id, n) {
     await page.press(f, 'Enter');
     await settled(page);
   }
+  const w = await page.evaluate(() => JSON.parse(window.cdprApp.designJson()).workspace);
+  return `${w.nx}x${w.ny}`;
 }
 
 /** Drags cable 1's anchor `steps` times by `dx / steps` CSS px; the frames, then the pointer up. */
@@ -154,7 +157,7 @@ for (const id of PRESETS) {
   test(`performance (printed, not asserted): ${id}, frames by mouse and keyboard at 512² and 1024², and the time to the whole grid`, async () => {
     const { page, close } = await open(env.browser, env.app.url);
     for (const n of [512, 1024]) {
-      await preset(page, id, n);
+      const grid = await preset(page, id, n);
       const m = await mouseDrag(page, 30, 20);
       const mouseSettle = await settleMs(page);
       const mouseStatus = await status(page);
@@ -162,9 +165,9 @@ for (const id of PRESETS) {
       const k = await keyDrag(page, 20);
       const keySettle = await settleMs(page);
       await settled(page);
-      log(`PERF ${id} ${n}x${n} mouse: frame ${stats(m.frames)}; input to frame ${stats(m.input)}; ` +
+      log(`PERF ${id} ${grid} mouse: frame ${stats(m.frames)}; input to frame ${stats(m.input)}; ` +
         `${m.previews}/${m.frames.length} previews; whole grid ${mouseSettle.toFixed(0)} ms after the release (${mouseStatus.replace(/ in .*/, '')})`);
-      log(`PERF ${id} ${n}x${n} keys:  frame ${stats(k.frames)}; input to frame ${stats(k.input)}; ` +
+      log(`PERF ${id} ${grid} keys:  frame ${stats(k.frames)}; input to frame ${stats(k.input)}; ` +
         `${k.previews}/${k.frames.length} previews; whole grid ${keySettle.toFixed(0)} ms after the last key (150 ms of it the pause)`);
     }
     await close();
