@@ -440,6 +440,14 @@ function importText(text) {
   notice("Design file opened.", "info");
 }
 
+// Each frame of a drag or key-move: [compute + draw ms, input event to drawn ms, a preview?],
+// the last 1,000, for the end-to-end tests' figures (window.cdprFrameLog).
+function logFrame() {
+  const log = (window.cdprFrameLog ||= []);
+  log.push([window.cdprLastFrameMs, window.cdprInputMs, app.previewing]);
+  if (log.length > 1000) log.shift();
+}
+
 // ---------------------------------------------------------------- wiring
 
 function wire() {
@@ -572,6 +580,7 @@ function wire() {
         if (dragging) settleLater();
         // from the pointer's event to this frame's maps drawn (the end-to-end tests print it)
         window.cdprInputMs = performance.now() - at;
+        logFrame();
       });
     }
   });
@@ -606,6 +615,7 @@ function wire() {
       settleLater();
       window.cdprInputMs = performance.now() - ev.timeStamp;
       window.cdprStopAt = ev.timeStamp;
+      logFrame();
     }
   });
 

@@ -51,50 +51,50 @@ async function preset(page, id, n) {
     await page.press(f, 'Enter');
     await settled(page);
   }
+  // a grid over the design's caps (rigid4x's 21 orientations) is refused: keep the last valid
   const w = await page.evaluate(() => JSON.parse(window.cdprApp.designJson()).workspace);
+  for (const [f, v] of [['#ws-nx', w.nx], ['#ws-ny', w.ny]]) {
+    await page.fill(f, String(v));
+    await page.press(f, 'Enter');
+    await settled(page);
+  }
   return `${w.nx}x${w.ny}`;
 }
 
-/** Drags cable 1's anchor `steps` times by `dx / steps` CSS px; the frames, then the pointer up. */
-async function mouseDrag(page, dx, steps) {
+/** The page's frame log (see app.js logFrame) from now on. */
+async function frameLog(page, run) {
+  await page.evaluate(() => (window.cdprFrameLog = []));
+  await run();
+  const log = await page.evaluate(() => window.cdprFrameLog);
+  return { frames: log.map((f) => f[0]), input: log.map((f) => f[1]), previews: log.filter((f) => f[2]).length };
+}
+
+/** A continuous drag as a hand makes one: `steps` pointer moves with nothing waited for
+ * between them (the page coalesces them into its animation frames), then the release. */
+async function handDrag(page, dx, steps) {
   await page.$eval('#robot', (e) => e.scrollIntoView({ block: 'center' }));
   await settled(page);
   const box = await (await page.$('#robot')).boundingBox();
   const [ax, ay] = await page.evaluate(() => window.cdprApp.anchorPx(0));
-  const frames = [];
-  const input = [];
-  let previews = 0;
   await page.mouse.move(box.x + ax, box.y + ay);
   await page.mouse.down();
-  for (let k = 1; k <= steps; k++) {
-    await page.mouse.move(box.x + ax + (dx * k) / steps, box.y + ay);
-    await settle(page);
-    const f = await page.evaluate(() => [window.cdprLastFrameMs, window.cdprInputMs, window.cdprPreview]);
-    frames.push(f[0]);
-    input.push(f[1]);
-    if (f[2]) previews++;
-  }
+  const out = await frameLog(page, async () => {
+    for (let k = 1; k <= steps; k++) {
+      await page.mouse.move(box.x + ax + (dx * k) / steps, box.y + ay + 3 * Math.sin(k / 3));
+    }
+  });
   await page.mouse.up();
-  return { frames, input, previews };
+  return out;
 }
 
-/** Picks cable 1's anchor with N and moves it by `steps` arrow keys; the frames, then the last key. */
-async function keyDrag(page, steps) {
+/** Keys held down as a hand does: `steps` arrow presses, nothing waited for between them. */
+async function handKeys(page, steps) {
   await page.focus('#robot');
   await page.keyboard.press('n');
   await settled(page);
-  const frames = [];
-  const input = [];
-  let previews = 0;
-  for (let k = 0; k < steps; k++) {
-    await page.keyboard.press(k % 2 ? 'ArrowUp' : 'ArrowRight');
-    await settle(page);
-    const f = await page.evaluate(() => [window.cdprLastFrameMs, window.cdprInputMs, window.cdprPreview]);
-    frames.push(f[0]);
-    input.push(f[1]);
-    if (f[2]) previews++;
-  }
-  return { frames, input, previews };
+  return frameLog(page, async () => {
+    for (let k = 0; k < steps; k++) await page.keyboard.press(k % 2 ? 'ArrowUp' : 'ArrowRight');
+  });
 }
 
 const stats = (xs) => `median ${median(xs).toFixed(1)} ms, p90 ${percentile(xs, 0.9).toFixed(1)} ms`;
@@ -158,11 +158,11 @@ for (const id of PRESETS) {
     const { page, close } = await open(env.browser, env.app.url);
     for (const n of [512, 1024]) {
       const grid = await preset(page, id, n);
-      const m = await mouseDrag(page, 30, 20);
+      const m = await handDrag(page, 40, 60);
       const mouseSettle = await settleMs(page);
       const mouseStatus = await status(page);
       await settled(page);
-      const k = await keyDrag(page, 20);
+      const k = await handKeys(page, 40);
       const keySettle = await settleMs(page);
       await settled(page);
       log(`PERF ${id} ${grid} mouse: frame ${stats(m.frames)}; input to frame ${stats(m.input)}; ` +
