@@ -141,7 +141,7 @@ function renderTransmission(s) {
         dataset: { actuator: i, cable: j, field: `transmission[${i}][${j}]` },
         style: { "--c": colour },
         "aria-pressed": v ? "true" : "false",
-        "aria-label": `actuator ${i + 1} drives cable ${j + 1}`,
+        "aria-label": `${v ? 1 : 0}: actuator ${i + 1} drives cable ${j + 1}`, // the name starts with the 0/1 shown
       }));
     });
     parts.push(el("button", {

@@ -152,7 +152,7 @@ class ExplorePanel {
       el("thead", {}, el("tr", {},
         el("th", { text: "#" }), el("th", { text: "C (actuator of each cable)" }),
         el("th", { text: "GDI" }), el("th", { text: "GSI" }), el("th", { text: "GSM" }), el("th", { text: "WCW" }),
-        el("th", { text: "" }))),
+        el("td", {}))), // above the Open / Compare buttons: not a header
       this.tbody);
     r.append(
       el("div", { className: "ex-head" },

@@ -28,12 +28,13 @@ const READY_TIMEOUT = 30_000;
 
 export const log = (...a) => console.log('   ', ...a);
 
-/** Serves dist/ and launches Chromium: `{browser, app: {url, close}, close()}`. */
-export async function start() {
+/** Serves dist/ (under `prefix`, '/' by default: see serveDir) and launches Chromium:
+ * `{browser, app: {url, close, setRoot}, close()}`. */
+export async function start({ prefix = '/' } = {}) {
   if (!fs.existsSync(path.join(DIST, 'index.html'))) {
     throw new Error(`${DIST}/index.html missing: run trunk build --release`);
   }
-  const app = await serveDir(DIST);
+  const app = await serveDir(DIST, { prefix });
   const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: CHROMIUM_ARGS });
   log(`serving ${DIST} at ${app.url}; chromium ${browser.version()}`);
   return { browser, app, close: async () => { await browser.close(); await app.close(); } };

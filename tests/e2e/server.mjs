@@ -11,6 +11,7 @@ const TYPES = {
   '.css': 'text/css; charset=utf-8',
   '.wasm': 'application/wasm',
   '.json': 'application/json',
+  '.webmanifest': 'application/manifest+json',
   '.svg': 'image/svg+xml',
   '.png': 'image/png',
   '.ico': 'image/x-icon',
@@ -32,12 +33,24 @@ function listen(handler) {
   });
 }
 
-/** Serves the files under `root`; `/` is `index.html`. Paths outside `root` are refused. */
-export function serveDir(root) {
-  const base = path.resolve(root);
-  return listen((req, res) => {
+/** Serves the files under `root`; `/` is `index.html`. Paths outside `root` are refused.
+ * With `prefix` (e.g. '/cdpr/', as a project page at https://USER.github.io/cdpr/) the files
+ * are served under that path alone (its url ends with it), the path without its last slash
+ * redirects to it as GitHub Pages does, and everything else is 404. `setRoot(dir)` serves
+ * another folder from then on, on the same origin (a new release of the site). */
+export async function serveDir(root, { prefix = '/' } = {}) {
+  let base = path.resolve(root);
+  const served = await listen((req, res) => {
     const url = new URL(req.url, 'http://x');
-    let file = path.join(base, decodeURIComponent(url.pathname));
+    if (prefix !== '/' && url.pathname === prefix.slice(0, -1)) {
+      res.writeHead(301, { location: prefix + url.search }).end();
+      return;
+    }
+    if (!url.pathname.startsWith(prefix)) {
+      res.writeHead(404, { 'content-type': 'text/plain' }).end('not found');
+      return;
+    }
+    let file = path.join(base, decodeURIComponent(url.pathname.slice(prefix.length - 1)));
     if (!file.startsWith(base)) {
       res.writeHead(403).end();
       return;
@@ -55,6 +68,13 @@ export function serveDir(root) {
       res.end(body);
     });
   });
+  return {
+    ...served,
+    url: served.url.replace(/\/$/, prefix),
+    setRoot: (dir) => {
+      base = path.resolve(dir);
+    },
+  };
 }
 
 /** Serves one HTML page at every path (the host page of the embed check, on another origin). */
