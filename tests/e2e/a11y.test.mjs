@@ -182,6 +182,32 @@ test('keyboard probe on a map: arrows move a cursor cell by cell, the live regio
   await close();
 });
 
+test('in compare mode the probe reads the compared design on its own maps, and their labels name it', async () => {
+  const { page, errors, close } = await open(env.browser, env.app.url);
+  await page.click('#pair-fig5');
+  await settle(page);
+  await page.focus('#map2-dexterity');
+  await page.keyboard.press('ArrowLeft');
+  await page.keyboard.press('ArrowLeft');
+  const got = await page.evaluate(() => {
+    const c = document.getElementById('map2-dexterity');
+    const [px, py] = [Number(c.dataset.probePx), Number(c.dataset.probePy)];
+    return {
+      text: document.getElementById('hover').textContent,
+      want: window.cdprApp.hover(1, px, py),
+      label: c.getAttribute('aria-label'),
+      name: document.getElementById('g2-name').textContent.trim(),
+      gdi: document.getElementById('g2-gdi').textContent.trim(),
+    };
+  });
+  log(`compared design's map: "${got.label}"; probe: ${got.text}`);
+  assert.equal(got.text, got.want);
+  assert.match(got.text, /^bottom: x = /);
+  assert.equal(got.label, `Dexterity map, 1/κ(J), of ${got.name} (compared design): GDI ${got.gdi}`);
+  assert.deepEqual(errors, [], errors.join('\n'));
+  await close();
+});
+
 test('each map canvas is labelled with what it shows, its design and its current global value', async () => {
   const { page, errors, close } = await open(env.browser, env.app.url);
   for (const id of ['fig3a', 'fig4b']) {
