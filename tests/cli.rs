@@ -504,24 +504,22 @@ proptest! {
     }
 }
 
-/// A stdout that refuses every write.
-struct Broken;
+/// A stdout that refuses every write with `kind`.
+struct Broken(std::io::ErrorKind);
 
 impl std::io::Write for Broken {
     fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {
-        Err(std::io::Error::new(
-            std::io::ErrorKind::BrokenPipe,
-            "closed",
-        ))
+        Err(std::io::Error::new(self.0, "refused"))
     }
     fn flush(&mut self) -> std::io::Result<()> {
         Ok(())
     }
 }
 
-/// Output that cannot be written is status 1 (not 2: the input was fine), with one line.
+/// Output that cannot be written is status 1 (not 2: the input was fine), with one line; a
+/// broken pipe (the reader closed it, as `| head` does) is status 0 and says nothing.
 #[test]
-fn unwritable_output_is_status_1() {
+fn unwritable_output_is_status_1_and_a_closed_pipe_is_quiet() {
     for args in [
         vec!["presets"],
         vec!["preset", "fig3a"],
@@ -529,11 +527,73 @@ fn unwritable_output_is_status_1() {
     ] {
         let args: Vec<String> = args.iter().map(|s| s.to_string()).collect();
         let mut err = Vec::new();
-        let code = cdpr::cli::run(&args, &mut &b""[..], &mut Broken, &mut err);
+        let mut out = Broken(std::io::ErrorKind::Other);
+        let code = cdpr::cli::run(&args, &mut &b""[..], &mut out, &mut err);
         let err = String::from_utf8(err).unwrap();
         assert_eq!(code, 1, "{args:?}");
         assert!(err.contains("cannot write the output") && err.matches('\n').count() == 1);
+        let mut err = Vec::new();
+        let mut out = Broken(std::io::ErrorKind::BrokenPipe);
+        let code = cdpr::cli::run(&args, &mut &b""[..], &mut out, &mut err);
+        assert_eq!((code, err.as_slice()), (0, &b""[..]), "{args:?}");
     }
+}
+
+/// `cdpr ARGS` as a process (the built binary) with the design on standard input, whose
+/// standard output is read for `keep` bytes and then closed: (exit status, what was read,
+/// standard error).
+fn spawn_and_close_early(args: &[&str], design: &str, keep: usize) -> (i32, Vec<u8>, String) {
+    use std::io::{Read, Write};
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cdpr"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the built cdpr runs");
+    let mut stdin = child.stdin.take().unwrap();
+    stdin.write_all(design.as_bytes()).unwrap();
+    drop(stdin);
+    let mut stdout = child.stdout.take().unwrap();
+    let mut head = vec![0; keep];
+    stdout.read_exact(&mut head).unwrap();
+    drop(stdout); // the reader goes away, as `head` does
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    let status = child.wait().unwrap();
+    (status.code().unwrap_or(-1), head, err)
+}
+
+/// `cdpr eval --maps | head -c 100` and `cdpr explore ... | head -c 100`: exit 0 and no error
+/// on standard error. Both answers are far longer than a pipe's buffer (64 KiB on Linux): the
+/// maps of fig3a's 101 x 101 grid are ~350 kB, explore's 966 candidates one line each ~140 kB,
+/// so the command is still writing when the reader leaves and its next write meets the closed
+/// pipe.
+#[test]
+fn a_reader_closing_the_pipe_early_is_a_quiet_success() {
+    let fig3a = preset_json("fig3a");
+    let (code, head, err) = spawn_and_close_early(&["eval", "-", "--maps"], &fig3a, 100);
+    assert!(
+        head.starts_with(b"{\"name\":"),
+        "{}",
+        String::from_utf8_lossy(&head)
+    );
+    assert_eq!((code, err.as_str()), (0, ""));
+    let args = ["explore", "-", "--actuators", "3", "--nx", "8", "--ny", "8"];
+    let (code, head, err) = spawn_and_close_early(&args, &fig3a, 100);
+    assert!(head.starts_with(b"[\n  {\"index\":"));
+    // the one line explore always writes (the count and the estimate), and nothing else
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.starts_with("explore: 966 candidates, about ") && err.matches('\n').count() == 1,
+        "{err}"
+    );
 }
 
 // ---------------------------------------------------------------- help, clap's errors

@@ -5,7 +5,8 @@
 //! - 0: done, the answer is on standard output (JSON for `eval`, `pose`, `preset`).
 //! - 2: bad input (an argument, the design file, a pose): exactly one line on standard error
 //!   that names the field or argument and says what to change.
-//! - 1: the output could not be written.
+//! - 1: the output could not be written (a reader that closes the pipe early, as `| head`
+//!   does, is not a failure: the command stops quietly with 0).
 //!
 //! The arguments are declared and parsed with `clap` (`args`): every subcommand answers
 //! `--help`, and `cdpr help CMD` prints the same. Each subcommand lives in its own file with
@@ -102,6 +103,8 @@ pub fn run_with(
         Ok(Parsed::Help(text)) => io.stdout.write_all(text.as_bytes()).map_err(Failure::from),
         Err(line) => Err(usage(line)),
     };
+    // what is still buffered is part of the answer: a failure to write it is the command's
+    let outcome = outcome.and_then(|()| io.stdout.flush().map_err(Failure::from));
     report(io.stderr, outcome)
 }
 
@@ -156,9 +159,13 @@ fn dispatch(command: Command, io: &mut Io<'_>) -> Outcome {
 }
 
 /// Maps an outcome to the exit status, writing the one line for bad input.
+///
+/// A broken pipe is success: the reader (`| head`) has what it wanted and closed the pipe, so
+/// the command stops writing and says nothing (as `cat` and `grep` do).
 fn report(stderr: &mut dyn Write, outcome: Outcome) -> i32 {
     match outcome {
         Ok(()) => 0,
+        Err(Failure::Output(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => 0,
         Err(Failure::Input(e)) => {
             let _ = writeln!(stderr, "cdpr: {}", one_line(&e.to_string()));
             2
