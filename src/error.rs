@@ -37,6 +37,12 @@ pub enum Error {
     /// A bad command-line or link argument.
     #[error("{0}")]
     Usage(String),
+    /// A fault of the program, not of its input (a band from a worker that does not fit the
+    /// grid, a drawing backend that fails, an edit of a field the page should not send): the
+    /// message says so and asks for a report; it never tells the user to change their input.
+    /// The command line exits with [`Error::INTERNAL_STATUS`] for it.
+    #[error("internal fault of cdpr (a bug, not a mistake in the input; please report it): {0}")]
+    Internal(String),
     /// An edit that is not a valid design yet: every problem found, the first one first.
     #[error("{}", invalid_message(.0))]
     Invalid(Vec<Error>),
@@ -54,6 +60,24 @@ fn invalid_message(problems: &[Error]) -> String {
 }
 
 impl Error {
+    /// The command line's exit status for an [`Error::Internal`] (`EX_SOFTWARE` of BSD's
+    /// sysexits.h), apart from 2 (bad input) and 1 (the output could not be written).
+    pub const INTERNAL_STATUS: i32 = 70;
+
+    /// An internal fault: `what` says what went wrong inside the program.
+    pub fn internal(what: impl Into<String>) -> Self {
+        Error::Internal(what.into())
+    }
+
+    /// Whether this is a fault of the program ([`Error::Internal`]) rather than of its input.
+    pub fn is_internal(&self) -> bool {
+        match self {
+            Error::Internal(_) => true,
+            Error::Invalid(list) => list.iter().any(Error::is_internal),
+            _ => false,
+        }
+    }
+
     /// An error about one field of the design file.
     pub fn field(field: impl Into<String>, message: impl Into<String>) -> Self {
         Error::Field {

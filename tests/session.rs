@@ -677,8 +677,9 @@ fn the_forces_fields_are_edited_as_text_and_marked_with_the_cores_message() {
     assert_eq!(s.design().forces.as_ref().unwrap().load.at, None);
     assert_eq!(s.design().forces.as_ref().unwrap().load.moment, None);
     assert!(
-        s.set_field("forces.load.shear", "1").is_err(),
-        "an unknown field"
+        s.set_field("forces.load.shear", "1")
+            .is_err_and(|e| e.is_internal()),
+        "an unknown field: the page's fault"
     );
     assert!(
         s.set_field("forces.tension.min[9]", "1").is_err(),
@@ -1037,7 +1038,16 @@ fn with_workers_edits_wait_for_the_job_out_and_the_latest_wins() {
     let job = s.take_job().unwrap();
     let mut b = run(&job);
     b.pop();
-    assert!(s.finish_job(job.generation, b, 1.0).is_err());
+    // a fault of the program (the page's workers), never the user's: its own kind, whose
+    // message asks for a report and names no field to change
+    let e = s.finish_job(job.generation, b, 1.0).unwrap_err();
+    assert!(e.is_internal() && e.field_name().is_none(), "{e:?}");
+    assert!(
+        e.to_string().starts_with("internal fault of cdpr")
+            && e.to_string().contains("please report it")
+            && e.to_string().contains("do not cover the grid"),
+        "{e}"
+    );
     // back to one thread: the pending design is computed at once
     s.set_field("cables[0].base[0]", "0.22").unwrap();
     s.set_workers(0).unwrap();

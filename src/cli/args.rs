@@ -26,8 +26,9 @@ cdpr eval DESIGN.json [--nx N --ny N] [--maps] [--over wcw|grid]
        cdpr help [COMMAND]";
 
 const AFTER: &str = "DESIGN.json may be - to read the design from standard input.
-Exit status: 0 done, 2 bad input (one line on standard error naming the field or argument),
-1 the output could not be written.";
+Exit status: 0 done (also when the reader closes the pipe early, as `| head` does), 2 bad
+input (one line on standard error naming the field or argument), 1 the output could not be
+written, 70 an internal fault of cdpr (a bug to report, not a mistake in the input).";
 
 /// Kinetostatic analysis of planar cable-driven parallel robots with a transmission matrix.
 #[derive(Debug, Parser)]

@@ -7,6 +7,7 @@
 
 use super::args::{BenchExploreArgs, ExploreArgs, SelectionArgs};
 use super::{Failure, Io, Outcome, progress, read_design, usage, with_grid_flags, write_json};
+use crate::error::Error;
 use crate::explore::{
     Candidate, Enumeration, Explorer, Filter, Index, Options, Pareto, ParetoUse, Selection,
 };
@@ -149,7 +150,7 @@ pub(super) fn write_candidates(
     writeln!(out, "[")?;
     for (i, c) in list.iter().enumerate() {
         let line = serde_json::to_string(&CandidateOut::of(c, forces))
-            .map_err(|e| Failure::Output(std::io::Error::other(e)))?;
+            .map_err(|e| Failure::Input(Error::internal(format!("cannot write JSON: {e}"))))?;
         writeln!(out, "  {line}{}", if i + 1 < list.len() { "," } else { "" })?;
     }
     writeln!(out, "]")?;

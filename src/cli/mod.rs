@@ -7,6 +7,9 @@
 //!   that names the field or argument and says what to change.
 //! - 1: the output could not be written (a reader that closes the pipe early, as `| head`
 //!   does, is not a failure: the command stops quietly with 0).
+//! - 70 ([`Error::INTERNAL_STATUS`]): an internal fault of the program
+//!   ([`Error::Internal`]): a bug to report, not a mistake in the input; one line on standard
+//!   error that says so.
 //!
 //! The arguments are declared and parsed with `clap` (`args`): every subcommand answers
 //! `--help`, and `cdpr help CMD` prints the same. Each subcommand lives in its own file with
@@ -46,7 +49,8 @@ pub struct Io<'a> {
 /// Why a subcommand stopped early.
 #[derive(Debug)]
 pub enum Failure {
-    /// Bad input: exit status 2 and the error's message on one line.
+    /// Bad input: exit status 2 and the error's message on one line ([`Error::INTERNAL_STATUS`]
+    /// for an [`Error::Internal`]).
     Input(Error),
     /// Writing the answer failed: exit status 1.
     Output(std::io::Error),
@@ -168,7 +172,11 @@ fn report(stderr: &mut dyn Write, outcome: Outcome) -> i32 {
         Err(Failure::Output(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => 0,
         Err(Failure::Input(e)) => {
             let _ = writeln!(stderr, "cdpr: {}", one_line(&e.to_string()));
-            2
+            if e.is_internal() {
+                Error::INTERNAL_STATUS
+            } else {
+                2
+            }
         }
         Err(Failure::Output(e)) => {
             let _ = writeln!(
@@ -314,7 +322,7 @@ pub fn write_json<T: serde::Serialize + ?Sized>(
     } else {
         serde_json::to_string_pretty(value)
     }
-    .map_err(|e| Failure::Output(std::io::Error::other(e)))?;
+    .map_err(|e| Failure::Input(Error::internal(format!("cannot write JSON: {e}"))))?;
     out.write_all(text.as_bytes())?;
     out.write_all(b"\n")?;
     Ok(())
@@ -323,6 +331,29 @@ pub fn write_json<T: serde::Serialize + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// An internal fault is status 70 with one line that says it is the program's; bad input
+    /// stays 2, a closed pipe 0, any other failed write 1.
+    #[test]
+    fn each_kind_of_failure_has_its_own_status() {
+        let status = |o: Outcome| {
+            let mut err = Vec::new();
+            let code = report(&mut err, o);
+            (code, String::from_utf8(err).unwrap())
+        };
+        let (code, err) = status(Err(Failure::Input(Error::internal("a band is short"))));
+        assert_eq!(code, 70);
+        assert_eq!(
+            err,
+            "cdpr: internal fault of cdpr (a bug, not a mistake in the input; please report \
+             it): a band is short\n"
+        );
+        assert_eq!(status(Err(usage("--nx: no"))).0, 2);
+        let pipe = std::io::Error::from(std::io::ErrorKind::BrokenPipe);
+        assert_eq!(status(Err(Failure::Output(pipe))), (0, String::new()));
+        let full = std::io::Error::other("disk full");
+        assert_eq!(status(Err(Failure::Output(full))).0, 1);
+    }
 
     #[test]
     fn the_grid_cap_gets_the_flags_wording_only_from_the_flags() {

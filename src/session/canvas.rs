@@ -59,7 +59,7 @@ pub fn scale_of(ratio: f64) -> f64 {
 }
 
 fn drawing<E: std::fmt::Debug>(e: E) -> Error {
-    Error::Usage(format!("drawing failed: {e:?}"))
+    Error::internal(format!("drawing failed: {e:?}"))
 }
 
 /// Draws with `f` on `s`, then presents.

@@ -214,7 +214,7 @@ impl Edit {
     /// Sets one field from its text (kept as typed, whatever it holds).
     pub fn set_field(&mut self, field: &str, text: &str) -> Result<(), Error> {
         let bad = || {
-            Error::Usage(format!(
+            Error::internal(format!(
                 "the page sent an edit of an unknown field \"{}\"",
                 short(field)
             ))
@@ -285,7 +285,13 @@ impl Edit {
             .transmission
             .get_mut(i)
             .and_then(|r| r.get_mut(j))
-            .ok_or_else(|| Error::Usage(format!("there is no cell ({}, {}) in C", i + 1, j + 1)))?;
+            .ok_or_else(|| {
+                Error::internal(format!(
+                    "the page toggled cell ({}, {}), not in C",
+                    i + 1,
+                    j + 1
+                ))
+            })?;
         *c ^= 1;
         Ok(())
     }
@@ -318,7 +324,10 @@ impl Edit {
     /// Removes cable j and its column of C.
     pub fn remove_cable(&mut self, j: usize) -> Result<(), Error> {
         if j >= self.cables.len() {
-            return Err(Error::Usage(format!("there is no cable {}", j + 1)));
+            return Err(Error::internal(format!(
+                "the page removed cable {}, which is not there",
+                j + 1
+            )));
         }
         if self.cables.len() == 1 {
             return Err(Error::field(
@@ -354,7 +363,10 @@ impl Edit {
     /// Removes actuator i (its row of C and its E S).
     pub fn remove_actuator(&mut self, i: usize) -> Result<(), Error> {
         if i >= self.transmission.len() {
-            return Err(Error::Usage(format!("there is no actuator {}", i + 1)));
+            return Err(Error::internal(format!(
+                "the page removed actuator {}, which is not there",
+                i + 1
+            )));
         }
         if self.transmission.len() == 1 {
             return Err(Error::field(

@@ -192,7 +192,7 @@ impl ExploreRun {
     /// Adds a chunk as a worker sends it ([`evaluate_json`]); returns the number received.
     pub fn push_json(&mut self, chunk: &str) -> Result<usize> {
         let list: Vec<Candidate> = serde_json::from_str(chunk).map_err(|e| {
-            Error::Usage(format!("explore: a chunk from the worker is damaged: {e}"))
+            Error::internal(format!("explore: a chunk from the worker is damaged: {e}"))
         })?;
         Ok(self.push(list))
     }
@@ -323,7 +323,7 @@ pub fn evaluate_json(ex: &explore::Explorer, start: f64, end: f64) -> Result<Str
         candidate_index(end, "end")?,
     );
     let list = ex.evaluate_range(s..e);
-    serde_json::to_string(&list).map_err(|e| Error::Usage(format!("internal: {e}")))
+    serde_json::to_string(&list).map_err(|e| Error::internal(format!("explore: {e}")))
 }
 
 /// What [`ExploreRun::plot`] gives to draw.
@@ -490,7 +490,7 @@ impl ExploreRun {
             axis_label(yi),
         )
         .and_then(|_| root.present())
-        .map_err(|e| Error::Usage(format!("drawing failed: {e:?}")))?;
+        .map_err(|e| Error::internal(format!("drawing failed: {e:?}")))?;
         Ok((layout, plot.front.len()))
     }
 }

@@ -261,7 +261,7 @@ impl Session {
 
 /// The message of an unknown forces field.
 pub(crate) fn unknown(field: &str) -> Error {
-    Error::Usage(format!(
+    Error::internal(format!(
         "the page sent an edit of an unknown field \"{}\"",
         short(field)
     ))

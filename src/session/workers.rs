@@ -283,7 +283,7 @@ fn row_from(v: &[f64]) -> Result<Accumulator> {
 }
 
 fn internal(what: &str) -> Error {
-    Error::Usage(format!("internal: {what} (reload the page)"))
+    Error::internal(format!("{what} (reloading the page may help)"))
 }
 
 /// The maps of `grid` from bands covering its rows in order, and their rows' sums merged in

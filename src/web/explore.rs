@@ -7,7 +7,7 @@
 //!   run before it starts, filters and ranks the candidates, draws the scatter plot.
 
 use super::view::{area, set_pixels};
-use super::{js_error, now, to_js};
+use super::{internal_js_error, now, to_js};
 use crate::explore::Explorer;
 use crate::render::scatter::ScatterLayout;
 use crate::session::{ExploreRun, PlotSpec, RunSpec, Selection, evaluate_json};
@@ -16,7 +16,8 @@ use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
 fn from_js<T: DeserializeOwned>(v: JsValue, what: &str) -> Result<T, JsValue> {
-    serde_wasm_bindgen::from_value(v).map_err(|e| js_error(&format!("explore: {what}: {e}")))
+    serde_wasm_bindgen::from_value(v)
+        .map_err(|e| internal_js_error(&format!("explore: {what}: {e}")))
 }
 
 /// The explorer of one design (worker side).

@@ -40,6 +40,12 @@ pub(crate) fn js_error(message: &str) -> JsValue {
     error_value(&Error::Usage(message.into()))
 }
 
+/// A JS `Error` for a fault of the program (the page or this module), not of the user's input
+/// ([`Error::Internal`]).
+pub(crate) fn internal_js_error(what: &str) -> JsValue {
+    error_value(&Error::internal(what))
+}
+
 /// The core's error as a JS `Error` carrying its data ([`ErrorData`]).
 fn error_value(e: &Error) -> JsValue {
     let v = js_sys::Error::new(&e.to_string());
@@ -57,7 +63,7 @@ impl From<Error> for JsValue {
 
 fn to_js<T: Serialize + ?Sized>(v: &T) -> Result<JsValue, JsValue> {
     v.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .map_err(|e| js_error(&format!("internal: {e}")))
+        .map_err(|e| internal_js_error(&e.to_string()))
 }
 
 fn now() -> f64 {
@@ -300,7 +306,7 @@ impl DesignHandle {
     #[wasm_bindgen(constructor)]
     pub fn new(object: JsValue) -> Result<DesignHandle, JsValue> {
         let text = js_sys::JSON::stringify(&object)
-            .map_err(|_| js_error("design: the object cannot be turned into JSON"))?;
+            .map_err(|_| internal_js_error("design: the object cannot be turned into JSON"))?;
         DesignHandle::from_json(&String::from(text))
     }
     /// A design from design-file text.

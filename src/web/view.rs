@@ -2,7 +2,7 @@
 //! its sizes, a plotters area over it, and an offscreen canvas of one pixel a map cell that is
 //! scaled into the plot.
 
-use super::js_error;
+use super::internal_js_error;
 use crate::error::Error;
 use crate::render::chart::Rect;
 use crate::session::canvas::Surface;
@@ -13,23 +13,24 @@ use wasm_bindgen::{Clamped, JsCast, JsValue};
 use web_sys::{CanvasRenderingContext2d as Ctx, HtmlCanvasElement as Canvas, ImageData};
 
 fn page_error(what: &str) -> impl Fn(JsValue) -> Error + '_ {
-    move |e| Error::Usage(format!("{what}: {e:?}"))
+    move |e| Error::internal(format!("{what}: {e:?}"))
 }
 
 fn context(c: &Canvas) -> Result<Ctx, JsValue> {
     (c.get_context("2d")?.and_then(|c| c.dyn_into::<Ctx>().ok()))
-        .ok_or_else(|| js_error("canvas: this browser gives no 2D context"))
+        .ok_or_else(|| internal_js_error("canvas: this browser gives no 2D context"))
 }
 
 fn document() -> Result<web_sys::Document, JsValue> {
-    (web_sys::window().and_then(|w| w.document())).ok_or_else(|| js_error("page: no document"))
+    (web_sys::window().and_then(|w| w.document()))
+        .ok_or_else(|| internal_js_error("page: no document"))
 }
 
 /// The page's canvas `#id`.
 pub(crate) fn canvas_by_id(id: &str) -> Result<Canvas, JsValue> {
     (document()?.get_element_by_id(id))
         .and_then(|e| e.dyn_into::<Canvas>().ok())
-        .ok_or_else(|| js_error(&format!("page: the canvas #{id} is missing")))
+        .ok_or_else(|| internal_js_error(&format!("page: the canvas #{id} is missing")))
 }
 
 /// A canvas of the page, with its 2D context and the offscreen canvas of the map cells.
@@ -43,7 +44,7 @@ pub(crate) struct WebCanvas {
 impl WebCanvas {
     pub(crate) fn new(canvas: Canvas) -> Result<WebCanvas, JsValue> {
         let cells = (document()?.create_element("canvas")?.dyn_into::<Canvas>())
-            .map_err(|_| js_error("page: cannot make a canvas"))?;
+            .map_err(|_| internal_js_error("page: cannot make a canvas"))?;
         let (ctx, cells_ctx) = (context(&canvas)?, context(&cells)?);
         Ok(WebCanvas {
             canvas,
@@ -61,7 +62,7 @@ impl WebCanvas {
 /// A plotters area over `c`.
 pub(crate) fn area(c: &Canvas) -> crate::Result<DrawingArea<CanvasBackend, Shift>> {
     let b = CanvasBackend::with_canvas_object(c.clone());
-    let b = b.ok_or_else(|| Error::Usage("canvas: cannot draw on this canvas".into()))?;
+    let b = b.ok_or_else(|| Error::internal("canvas: cannot draw on this canvas"))?;
     Ok(b.into_drawing_area())
 }
 

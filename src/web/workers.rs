@@ -2,7 +2,7 @@
 //! ([`GridWorker`]) and the [`App`] calls that take its bands back (the logic, and
 //! `setWorkers`, `takeJob`, `jobPending`: [`crate::session::workers`]).
 
-use super::{App, js_error, set};
+use super::{App, internal_js_error, set};
 use crate::session::workers::{self, Band};
 use js_sys::{Float32Array, Float64Array, Object, Reflect, Uint8Array};
 use wasm_bindgen::prelude::*;
@@ -54,7 +54,7 @@ fn spans<'a, T>(maps: &[&'a [T]]) -> Vec<(&'a [T], [u32; 2])> {
 fn array<T: JsCast>(o: &JsValue, key: &str) -> Result<T, JsValue> {
     let v = Reflect::get(o, &key.into())?;
     v.dyn_into::<T>()
-        .map_err(|_| js_error(&format!("internal: a band lacks its {key} array")))
+        .map_err(|_| internal_js_error(&format!("a band lacks its {key} array")))
 }
 
 #[wasm_bindgen]
