@@ -2,12 +2,23 @@
 //! after Khodadadi, Hosseini, Khalilpour, Taghirad and Cardou, "Kinematic analysis of planar
 //! cable-driven robots with parallelogram links" (CCToMM M3 2021).
 //!
+//! The modules in layers, each importing only from the layers above it in this list (no
+//! import circles among them):
+//!
+//! 1. formats: [`error`], [`design`], [`lanes`];
+//! 2. the maths at one pose: [`closure`], [`forces`], [`robot`], [`statics`];
+//! 3. over many poses: [`grid`] (maps, global indices, the force maps in [`grid::forces`]),
+//!    [`orientation`], [`explore`], [`interference`] (the test at a pose, and the sweep over
+//!    a grid's rows; its [`interference::usable_boundary`] borrows the contour of
+//!    [`render`], the one reference to a lower layer left);
+//! 4. front ends: [`presets`], [`link`], [`report`], [`render`], [`session`], `cli`, `web`.
+//!
 //! - [`design`]: the design file ([`Design`]), its validation and caps.
 //! - [`robot`]: a compiled design ([`Robot`]): indices and matrices at one pose.
 //! - [`closure`]: exact wrench-closure tests.
 //! - [`forces`]: tension bounds, capacity margin, wrench feasibility, tension distribution.
 //! - [`statics`]: the force analysis at one pose ([`statics::pose_forces`]).
-//! - [`grid`]: maps over the workspace grid and the global indices.
+//! - [`grid`]: maps over the workspace grid (the force maps too) and the global indices.
 //! - [`interference`]: cables touching each other or crossing the platform at a pose, and the
 //!   interference-free map.
 //! - [`orientation`]: orientation workspaces of a rigid platform over a range of phi.

@@ -19,7 +19,7 @@
 //!
 //! [`Workspace::phi_samples`]: crate::design::Workspace::phi_samples
 
-use crate::forces::ForceRows;
+use crate::grid::ForceRows;
 use crate::grid::{self, Grid, MapRows};
 use crate::robot::Robot;
 use serde::Serialize;

@@ -778,7 +778,7 @@ fn assert_explored(code: i32, err: &str, candidates: u64) {
 }
 
 /// The WFW ratio and the mean capacity margin counted pose by pose in grid order from
-/// [`cdpr::forces::pose_margin`] (the per-pose path: the robot's columns and
+/// [`cdpr::grid::pose_margin`] (the per-pose path: the robot's columns and
 /// `ForceSpec::margin_2d` / `margin_3d`): the reference the explorer must match to the bit.
 fn per_pose_forces(d: &Design) -> (f64, Option<f64>) {
     let robot = Robot::new(d).unwrap();
@@ -786,7 +786,7 @@ fn per_pose_forces(d: &Design) -> (f64, Option<f64>) {
     let (mut feasible, mut sum) = (0usize, 0.0f64);
     for r in 0..g.ny {
         for i in 0..g.nx {
-            let margin = cdpr::forces::pose_margin(&robot, g.x_at(i), g.y_at(r), g.phi);
+            let margin = cdpr::grid::pose_margin(&robot, g.x_at(i), g.y_at(r), g.phi);
             if let Some(v) = margin.filter(|&v| v >= 0.0) {
                 feasible += 1;
                 sum += v;

@@ -1342,7 +1342,7 @@ fn force_grids(r: &Robot) -> [Grid; 3] {
     ]
 }
 
-/// Every cell of the force maps against [`forces::pose_margin`] at its pose: the margin's f32
+/// Every cell of the force maps against [`grid::pose_margin`] at its pose: the margin's f32
 /// bits (NaN exactly where undefined) and feasibility. Returns (feasible, undefined) counts.
 fn assert_force_maps_per_pose(id: &str, r: &Robot, g: &Grid, maps: &Maps) -> (usize, usize) {
     assert_eq!(maps.wrench_feasible.len(), g.poses(), "{id}");
@@ -1351,7 +1351,7 @@ fn assert_force_maps_per_pose(id: &str, r: &Robot, g: &Grid, maps: &Maps) -> (us
     for row in 0..g.ny {
         for col in 0..g.nx {
             let q = row * g.nx + col;
-            let want = forces::pose_margin(r, g.x_at(col), g.y_at(row), g.phi);
+            let want = grid::pose_margin(r, g.x_at(col), g.y_at(row), g.phi);
             let got = maps.capacity_margin[q];
             match want {
                 Some(s) => assert_eq!(got.to_bits(), (s as f32).to_bits(), "{id} {g:?} {q}"),
@@ -1419,7 +1419,7 @@ fn recount(r: &Robot, g: &Grid) -> (usize, f64) {
     let (mut n, mut sum) = (0, 0.0);
     for row in 0..g.ny {
         for col in 0..g.nx {
-            let s = forces::pose_margin(r, g.x_at(col), g.y_at(row), g.phi);
+            let s = grid::pose_margin(r, g.x_at(col), g.y_at(row), g.phi);
             if forces::wrench_feasible(s) {
                 n += 1;
                 sum += s.unwrap();
@@ -1456,7 +1456,7 @@ fn the_per_pose_margin_is_the_margin_of_the_analysed_columns() {
             } else {
                 0.0
             };
-            let got = forces::pose_margin(&r, x, y, phi).unwrap();
+            let got = grid::pose_margin(&r, x, y, phi).unwrap();
             let want = if spec.dof == 2 {
                 spec.margin_2d(&columns2(&d, x, y))
             } else {

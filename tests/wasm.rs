@@ -288,7 +288,7 @@ fn a_wrench_closure_map_shows_both_colours_where_the_core_says() {
 
 /// In the browser's WebAssembly too, every build of the lane kernel here (SIMD and portable,
 /// 8 lanes whose masks are all-ones u64s on wasm32, 16 bytes natively) gives each preset the
-/// bits of the per-pose path (`Robot::indices_at`, `forces::pose_margin`) at every cell, on a grid reaching outside the
+/// bits of the per-pose path (`Robot::indices_at`, `grid::pose_margin`) at every cell, on a grid reaching outside the
 /// anchors (poses without wrench closure) and on one whose cell centres fall on the corners
 /// of the unit square (the anchors of the paper's designs: cables of zero length, indices
 /// undefined).
@@ -320,7 +320,7 @@ fn the_lane_kernels_give_the_per_pose_bits_in_webassembly() {
                     cells::assert_cell_bits(&maps, q, &li, &at);
                     if r.forces().is_some() {
                         let (x, y) = (g.x_at(col), g.y_at(row));
-                        let margin = cdpr::forces::pose_margin(&r, x, y, g.phi);
+                        let margin = cdpr::grid::pose_margin(&r, x, y, g.phi);
                         let m = margin.map_or(f32::NAN, |v| v as f32).to_bits();
                         assert_eq!(maps.capacity_margin[q].to_bits(), m, "{at}");
                         let ok = cdpr::forces::wrench_feasible(margin) as u8;

@@ -11,9 +11,11 @@
 //! - [`capacity_margin_2d`], [`capacity_margin_3d`]: hyperplane shifting, O(m^2) / O(m^3),
 //!   no allocation; [`wrench_feasible`].
 //! - [`tensions`], [`tension_margin`]: an exact active-set QP.
-//! - [`pose_margin`], [`ForceSums`], [`ForceRows`]: the force maps of a grid
-//!   ([`crate::grid::Maps::wrench_feasible`], [`crate::grid::Maps::capacity_margin`]), the
-//!   point-platform lane kernel computing the 2-D margin from its columns (same bits).
+//! - [`ForceSums`]: the sums over a set of poses (WFW ratio, mean capacity margin). The force
+//!   maps of a grid, which run this module's maths over poses, are the grid's
+//!   ([`crate::grid::forces`]: [`crate::grid::Maps::wrench_feasible`],
+//!   [`crate::grid::Maps::capacity_margin`], [`crate::grid::pose_margin`]): this module knows
+//!   nothing of grids.
 //! - [`wrench_polygon_2d`], [`wrench_slice_3d`], [`tension_polygon`]: the pictures of the page.
 //!
 //! # Tolerances
@@ -33,19 +35,16 @@
 //! The same ANGLE_TOL and ZERO_COLUMN as the wrench-closure tests of [`crate::closure`].
 
 mod lanes;
-mod maps;
 mod margin;
 mod qp;
 mod sets;
+mod sums;
 
-pub(crate) use lanes::{Bounds2, Scratch2, margin_2d};
-#[cfg(test)]
-pub(crate) use maps::ForcePoses;
-pub(crate) use maps::{ForceBand, LaneColumns, new_maps, rows};
-pub use maps::{ForceRows, ForceSums, pose_margin};
+pub(crate) use lanes::{Bounds2, Scratch2, feasible, margin_2d};
 pub use margin::{capacity_margin_2d, capacity_margin_3d, wrench_feasible};
 pub use qp::{FEASIBILITY_TOL, tension_margin, tensions};
 pub use sets::{TensionPolygon, tension_polygon, wrench_polygon_2d, wrench_slice_3d};
+pub use sums::ForceSums;
 
 pub use crate::closure::{ANGLE_TOL, ZERO_COLUMN};
 

@@ -104,13 +104,13 @@ impl Slot {
         let acc = if g.nx == self.maps.grid.nx && g.ny == self.maps.grid.ny {
             self.maps.grid = g;
             let m = &mut self.maps;
-            (m.wrench_feasible, m.capacity_margin) = crate::forces::new_maps(&robot, &g);
+            (m.wrench_feasible, m.capacity_margin) = crate::grid::forces::new_maps(&robot, &g);
             let rows = grid::MapRows {
                 dexterity: &mut m.dexterity,
                 stiffness_index: &mut m.stiffness_index,
                 stiffness_magnitude: &mut m.stiffness_magnitude,
                 wrench_closure: &mut m.wrench_closure,
-                forces: crate::forces::rows(&mut m.wrench_feasible, &mut m.capacity_margin),
+                forces: crate::grid::forces::rows(&mut m.wrench_feasible, &mut m.capacity_margin),
             };
             grid::evaluate_rows(&robot, &g, 0..g.ny, Some(rows))
         } else {

@@ -135,7 +135,7 @@ pub fn evaluate_band(robot: &Robot, rows: Range<usize>) -> Band {
         stiffness_index: &mut si,
         stiffness_magnitude: &mut sm,
         wrench_closure: &mut wc,
-        forces: crate::forces::rows(&mut wf, &mut cm),
+        forces: crate::grid::forces::rows(&mut wf, &mut cm),
     };
     let acc = grid::row_sums(robot, &g, rows.clone(), Some(out));
     Band {

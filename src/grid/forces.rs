@@ -1,59 +1,23 @@
 //! The force maps of a grid (wrench-feasible poses and the capacity margin) and their sums,
-//! computed by the grid's kernels beside the paper's four maps when the design has forces:
+//! computed by the grid's kernels beside the paper's four maps when the design has forces. The
+//! maths at one pose is [`crate::forces`]'s (which knows nothing of grids); this module runs it
+//! over the poses of a band:
 //!
 //! - the point-platform lane kernel hands [`ForceLanes::chunk`] the columns of A it has just
-//!   built ([`super::lanes::margin_2d`] over [`Real`], the bits of
-//!   [`super::capacity_margin_2d`]);
+//!   built (the forces' lane margin over [`Real`], the bits of
+//!   [`crate::forces::capacity_margin_2d`]);
 //! - the per-pose path (rigid platforms) calls [`ForcePoses::pose`], which builds the columns
-//!   again and calls [`super::capacity_margin_3d`] (or the 2-D margin).
+//!   again and calls [`crate::forces::capacity_margin_3d`] (or the 2-D margin).
 //!
 //! Either way a map cell holds, as f32, the bits of [`pose_margin`] at that pose.
 
-use super::lanes::{Bounds2, Scratch2, feasible, margin_2d};
-use super::{ForceSpec, Required, capacity_margin_3d, wrench_feasible};
-use crate::grid::Grid;
+use super::Grid;
+use crate::forces::{
+    Bounds2, ForceSpec, ForceSums, Required, Scratch2, capacity_margin_3d, feasible, margin_2d,
+    wrench_feasible,
+};
 use crate::lanes::{LANES, Mask, Real};
 use crate::robot::{Robot, Scratch};
-
-/// Sums of the force maps over a set of poses, mergeable across row bands. All zero for a
-/// design without forces.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct ForceSums {
-    /// Poses evaluated with forces (0: the design has none).
-    pub poses: usize,
-    /// Wrench-feasible poses among them.
-    pub feasible: usize,
-    /// Sum of the capacity margin (N) over the wrench-feasible poses.
-    pub margin_sum: f64,
-}
-
-impl ForceSums {
-    /// Adds another band's sums.
-    pub fn merge(&mut self, o: &ForceSums) {
-        self.poses += o.poses;
-        self.feasible += o.feasible;
-        self.margin_sum += o.margin_sum;
-    }
-
-    /// Wrench-feasible poses / poses; `None` without forces.
-    pub fn wfw(&self) -> Option<f64> {
-        (self.poses > 0).then(|| self.feasible as f64 / self.poses as f64)
-    }
-
-    /// Mean capacity margin (N) over the wrench-feasible poses; `None` when there are none.
-    pub fn capacity(&self) -> Option<f64> {
-        (self.feasible > 0).then(|| self.margin_sum / self.feasible as f64)
-    }
-
-    #[inline]
-    fn add(&mut self, margin: Option<f64>) {
-        self.poses += 1;
-        if let Some(s) = margin.filter(|_| wrench_feasible(margin)) {
-            self.feasible += 1;
-            self.margin_sum += s;
-        }
-    }
-}
 
 /// Mutable views of the rows of the force maps a band writes.
 pub struct ForceRows<'a> {

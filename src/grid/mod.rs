@@ -13,9 +13,21 @@
 //! closure) and E S = 1 N. That is the default ([`AverageOver::Wcw`]); [`AverageOver::Grid`]
 //! averages over every pose of the grid instead. Poses where an index is undefined are left
 //! out of that index's average and counted in [`GlobalIndices::undefined`].
+//!
+//! # Layers
+//!
+//! The grid runs the maths of one pose ([`crate::robot`], [`crate::closure`],
+//! [`crate::forces`]) over the poses of a grid; nothing below imports it. The force maps'
+//! part of the kernels is [`forces`].
 
+pub mod forces;
+
+#[cfg(test)]
+use self::forces::ForcePoses;
+use self::forces::{ForceBand, LaneColumns};
+pub use self::forces::{ForceRows, pose_margin};
 use crate::design::Platform;
-use crate::forces::{self, ForceBand, ForceRows, ForceSums, LaneColumns};
+use crate::forces::ForceSums;
 use crate::lanes::{Float, Kernel, LANES, Mask, Real};
 use crate::robot::{Indices, PointLanes, RigidLanes, Robot};
 use serde::{Deserialize, Serialize};
@@ -437,7 +449,7 @@ pub(crate) fn evaluate_rows_general(
     let mut s = crate::robot::Scratch::new();
     let (cos, sin) = (grid.phi.cos(), grid.phi.sin());
     let xs: Vec<f64> = (0..grid.nx).map(|i| grid.x_at(i)).collect();
-    let mut forces = forces::ForcePoses::new(robot, grid);
+    let mut forces = ForcePoses::new(robot, grid);
     for (band_row, r) in rows.enumerate() {
         let y = grid.y_at(r);
         for (i, &x) in xs.iter().enumerate() {
