@@ -19,8 +19,7 @@
 //!
 //! [`Workspace::phi_samples`]: crate::design::Workspace::phi_samples
 
-use crate::grid::ForceRows;
-use crate::grid::{self, Grid, MapRows};
+use crate::grid::{self, Grid, Maps};
 use crate::robot::Robot;
 use serde::Serialize;
 use std::ops::Range;
@@ -127,47 +126,11 @@ pub struct OrientationGlobal {
     pub wrench_feasible: Option<Ratios>,
 }
 
-/// One band of single-phi maps, reused for every sample.
-struct Band {
-    dexterity: Vec<f32>,
-    stiffness_index: Vec<f32>,
-    stiffness_magnitude: Vec<f32>,
-    wrench_closure: Vec<u8>,
-    /// Empty when wrench feasibility is not computed.
-    wrench_feasible: Vec<u8>,
-    capacity_margin: Vec<f32>,
-}
-
-impl Band {
-    fn new(n: usize, forces: bool) -> Band {
-        let f = if forces { n } else { 0 };
-        Band {
-            dexterity: vec![0.0; n],
-            stiffness_index: vec![0.0; n],
-            stiffness_magnitude: vec![0.0; n],
-            wrench_closure: vec![0; n],
-            wrench_feasible: vec![0; f],
-            capacity_margin: vec![0.0; f],
-        }
-    }
-}
-
 /// The band at one orientation (`grid.phi`) by the grid's kernel: wrench closure into
 /// `band.wrench_closure` and, when the band has room for them (a design with forces, asked
 /// for), wrench feasibility into `band.wrench_feasible` (the grid's force maps, issue 9).
-fn band_at(robot: &Robot, grid: &Grid, rows: Range<usize>, b: &mut Band) {
-    let forces = (!b.wrench_feasible.is_empty()).then_some(ForceRows {
-        wrench_feasible: &mut b.wrench_feasible,
-        capacity_margin: &mut b.capacity_margin,
-    });
-    let out = MapRows {
-        dexterity: &mut b.dexterity,
-        stiffness_index: &mut b.stiffness_index,
-        stiffness_magnitude: &mut b.stiffness_magnitude,
-        wrench_closure: &mut b.wrench_closure,
-        forces,
-    };
-    grid::evaluate_rows(robot, grid, rows, Some(out));
+fn band_at(robot: &Robot, grid: &Grid, rows: Range<usize>, b: &mut Maps) {
+    grid::evaluate_rows(robot, grid, rows, Some(b.rows_mut()));
 }
 
 /// Counts rows `rows` of `grid` over the orientations `phis` (`grid.phi` is ignored): for each
@@ -192,7 +155,8 @@ pub fn orientation_rows(
     if let Some(f) = feasible.as_mut() {
         f.fill(0);
     }
-    let mut band = Band::new(n, feasible.is_some());
+    // one band of single-phi maps, reused for every sample
+    let mut band = Maps::empty(grid.rows(rows.clone()), feasible.is_some());
     for &phi in phis {
         let g = Grid { phi, ..*grid };
         band_at(robot, &g, rows.clone(), &mut band);

@@ -8,7 +8,7 @@
 use super::args::EvalArgs;
 use super::{Io, Outcome, read_design, with_grid_flags, write_json};
 use crate::design::Platform;
-use crate::grid::{self, AverageOver, Grid, Maps};
+use crate::grid::{self, GlobalIndices, Grid, Maps};
 use crate::robot::Robot;
 use serde::Serialize;
 
@@ -21,42 +21,20 @@ struct GridOut {
     phi: f64,
 }
 
+/// The global indices as they serialise ([`GlobalIndices`]), then the workspaces' indices.
 #[derive(Serialize)]
-struct Undefined {
-    dexterity: usize,
-    stiffness_index: usize,
-    stiffness_magnitude: usize,
-}
-
-#[derive(Serialize)]
-struct GlobalOut {
-    gdi: Option<f64>,
-    gsi: Option<f64>,
-    gsm: Option<f64>,
-    wcw: f64,
-    averaged_over: AverageOver,
-    averaged_poses: usize,
-    wrench_closure_poses: usize,
-    undefined: Undefined,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    wfw: Option<f64>,
-    /// Present (possibly null) exactly when `wfw` is.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    capacity: Option<Option<f64>>,
+struct GlobalOut<'a> {
+    #[serde(flatten)]
+    indices: &'a GlobalIndices,
     #[serde(flatten)]
     workspaces: workspaces::GlobalOut,
 }
 
+/// The grid's maps as they serialise ([`Maps`]), then the workspaces' maps.
 #[derive(Serialize)]
-struct MapsOut {
-    dexterity: Vec<Option<f32>>,
-    stiffness_index: Vec<Option<f32>>,
-    stiffness_magnitude: Vec<Option<f32>>,
-    wrench_closure: Vec<u8>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    wrench_feasible: Option<Vec<u8>>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    capacity_margin: Option<Vec<Option<f32>>>,
+struct MapsOut<'a> {
+    #[serde(flatten)]
+    maps: &'a Maps,
     #[serde(flatten)]
     workspaces: workspaces::MapsOut,
 }
@@ -71,18 +49,14 @@ struct EvalOut<'a> {
     characteristic_length: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     note: Option<&'static str>,
-    global: GlobalOut,
+    global: GlobalOut<'a>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    maps: Option<MapsOut>,
+    maps: Option<MapsOut<'a>>,
 }
 
 /// The note printed beside the characteristic length of a rigid platform.
 pub const RIGID_NOTE: &str = "rotation scaled by L: the indices use the moment row of A divided \
                               by L (N m -> N), so K is in N/m throughout";
-
-fn optional(v: &[f32]) -> Vec<Option<f32>> {
-    v.iter().map(|&x| (!x.is_nan()).then_some(x)).collect()
-}
 
 /// `cdpr eval`.
 pub fn run(a: &EvalArgs, io: &mut Io<'_>) -> Outcome {
@@ -103,7 +77,6 @@ pub fn run(a: &EvalArgs, io: &mut Io<'_>) -> Outcome {
     let gi = acc.global(over);
     let (extra_global, extra_maps) = workspaces::evaluate(&robot, &g, maps.is_some())?;
     let rigid = design.platform == Platform::Rigid;
-    let forces = robot.forces().is_some();
     let out = EvalOut {
         name: &design.name,
         platform: design.platform,
@@ -118,32 +91,11 @@ pub fn run(a: &EvalArgs, io: &mut Io<'_>) -> Outcome {
         characteristic_length: rigid.then(|| robot.characteristic_length()),
         note: rigid.then_some(RIGID_NOTE),
         global: GlobalOut {
-            gdi: gi.gdi,
-            gsi: gi.gsi,
-            gsm: gi.gsm,
-            wcw: gi.wcw,
-            averaged_over: gi.averaged_over,
-            averaged_poses: match over {
-                AverageOver::Wcw => gi.wrench_closure_poses,
-                AverageOver::Grid => gi.poses,
-            },
-            wrench_closure_poses: gi.wrench_closure_poses,
-            undefined: Undefined {
-                dexterity: gi.undefined[0],
-                stiffness_index: gi.undefined[1],
-                stiffness_magnitude: gi.undefined[2],
-            },
-            wfw: gi.wfw,
-            capacity: gi.wfw.map(|_| gi.capacity),
+            indices: &gi,
             workspaces: extra_global,
         },
-        maps: maps.as_ref().map(|m: &Maps| MapsOut {
-            dexterity: optional(&m.dexterity),
-            stiffness_index: optional(&m.stiffness_index),
-            stiffness_magnitude: optional(&m.stiffness_magnitude),
-            wrench_closure: m.wrench_closure.clone(),
-            wrench_feasible: forces.then(|| m.wrench_feasible.clone()),
-            capacity_margin: forces.then(|| optional(&m.capacity_margin)),
+        maps: maps.as_ref().map(|m| MapsOut {
+            maps: m,
             workspaces: extra_maps.unwrap_or_default(),
         }),
     };

@@ -66,46 +66,6 @@ fn flag_of(sel: &Selection, i: Index) -> String {
     }
 }
 
-/// A candidate as written, with the force analysis's `wfw` and `capacity` (null where
-/// undefined) when the run has forces, without them otherwise (the output of a design without
-/// forces reads as it always has).
-#[derive(Serialize)]
-struct CandidateOut<'a> {
-    index: u64,
-    transmission: &'a [Vec<u8>],
-    global: GlobalOut,
-}
-
-#[derive(Serialize)]
-struct GlobalOut {
-    gdi: Option<f64>,
-    gsi: Option<f64>,
-    gsm: Option<f64>,
-    wcw: f64,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    wfw: Option<Option<f64>>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    capacity: Option<Option<f64>>,
-}
-
-impl<'a> CandidateOut<'a> {
-    fn of(c: &'a Candidate, forces: bool) -> Self {
-        let g = &c.global;
-        CandidateOut {
-            index: c.index,
-            transmission: &c.transmission,
-            global: GlobalOut {
-                gdi: g.gdi,
-                gsi: g.gsi,
-                gsm: g.gsm,
-                wcw: g.wcw,
-                wfw: forces.then_some(g.wfw),
-                capacity: forces.then_some(g.capacity),
-            },
-        }
-    }
-}
-
 /// Writes candidates as a JSON array with one candidate per line, or as CSV; with `forces`
 /// (the design has a `forces` section) with the columns `wfw` and `capacity` after `wcw`.
 pub(super) fn write_candidates(
@@ -149,7 +109,7 @@ pub(super) fn write_candidates(
     }
     writeln!(out, "[")?;
     for (i, c) in list.iter().enumerate() {
-        let line = serde_json::to_string(&CandidateOut::of(c, forces))
+        let line = serde_json::to_string(c)
             .map_err(|e| Failure::Input(Error::internal(format!("cannot write JSON: {e}"))))?;
         writeln!(out, "  {line}{}", if i + 1 < list.len() { "," } else { "" })?;
     }

@@ -421,14 +421,10 @@ impl Explorer {
             ),
         }
         let g = acc.global(self.over);
-        let mut global = Global::from(&g);
-        if let Some(wfw) = g.wfw {
-            global = global.with_forces(wfw, g.capacity);
-        }
         Some(Candidate {
             index,
             transmission: transmission_of(&a, m),
-            global,
+            global: Global::from(&g),
         })
     }
 

@@ -42,8 +42,8 @@
 //! and the Pareto step use like the others; they are `None` for a design without forces (and
 //! then absent from the JSON). The explorer computes them per candidate from the candidate's
 //! columns (the capacity margin of [`crate::forces`] at each pose, summed pose by pose in grid
-//! order: the bits of the per-pose path) and fills them through one call,
-//! [`Global::with_forces`]. The base design's tension bounds must fit candidates of m
+//! order: the bits of the per-pose path) into the grid's sums, whose [`GlobalIndices`] give
+//! the candidate's [`Global`] (`Global::from`). The base design's tension bounds must fit candidates of m
 //! actuators: one number for all, or a list of m ([`Explorer::new`] refuses other lists).
 //!
 //! With `allow_unused`, a pose where a left-out cable has zero length still counts (the cable

@@ -9,12 +9,14 @@ use crate::error::{Error, Result};
 use crate::grid::GlobalIndices;
 use serde::{Deserialize, Serialize};
 
-/// The global indices of a candidate, as written in the output.
+/// The global indices of a candidate: the part of [`GlobalIndices`] the explorer keeps for
+/// each candidate (`Global::from`), and its JSON in `cdpr explore`, `cdpr merge` and the
+/// page's worker chunks.
 ///
 /// `wfw` and `capacity` are the force analysis's (issue 9), `None` for a design without a
-/// `forces` section, and then left out of the JSON (which reads as before); they are filled in
-/// one place, [`Global::with_forces`].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// `forces` section, and then left out of the JSON (which reads as before); with forces both
+/// are written, `capacity` `null` when no pose is wrench-feasible.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 pub struct Global {
     /// GDI (eq. 12); null when no pose of the averaging set has it.
     pub gdi: Option<f64>,
@@ -35,8 +37,7 @@ pub struct Global {
 
 impl Global {
     /// The same with the force analysis's global indices: the WFW ratio and the mean capacity
-    /// margin (N, `None` when no pose is wrench-feasible). The one place where an evaluation
-    /// of a design with a `forces` section fills them.
+    /// margin (N, `None` when no pose is wrench-feasible).
     pub fn with_forces(self, wfw: f64, capacity: Option<f64>) -> Global {
         Global {
             wfw: Some(wfw),
@@ -53,9 +54,26 @@ impl From<&GlobalIndices> for Global {
             gsi: g.gsi,
             gsm: g.gsm,
             wcw: g.wcw,
-            wfw: None,
-            capacity: None,
+            wfw: g.wfw,
+            capacity: g.capacity,
         }
+    }
+}
+
+impl Serialize for Global {
+    /// `{gdi, gsi, gsm, wcw}` (`null` where undefined), then with forces `wfw` and `capacity`.
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut m = s.serialize_struct("Global", if self.wfw.is_some() { 6 } else { 4 })?;
+        m.serialize_field("gdi", &self.gdi)?;
+        m.serialize_field("gsi", &self.gsi)?;
+        m.serialize_field("gsm", &self.gsm)?;
+        m.serialize_field("wcw", &self.wcw)?;
+        if let Some(wfw) = self.wfw {
+            m.serialize_field("wfw", &wfw)?;
+            m.serialize_field("capacity", &self.capacity)?;
+        }
+        m.end()
     }
 }
 

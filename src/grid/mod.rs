@@ -123,6 +123,22 @@ impl Grid {
         self.y[0] + (r as f64 + 0.5) * (self.y[1] - self.y[0]) / self.ny as f64
     }
 
+    /// The grid of rows `rows` of this one (a band): the same columns, the rectangle between
+    /// those rows' edges. Its cells are the band's; the kernels evaluate a band on the whole
+    /// grid's row ordinates ([`Grid::y_at`] of the rows), so its own `y_at` is only for
+    /// showing.
+    pub fn rows(&self, rows: Range<usize>) -> Grid {
+        let dy = (self.y[1] - self.y[0]) / self.ny as f64;
+        Grid {
+            y: [
+                self.y[0] + rows.start as f64 * dy,
+                self.y[0] + rows.end as f64 * dy,
+            ],
+            ny: rows.len(),
+            ..*self
+        }
+    }
+
     /// The cell holding (x, y), if inside.
     pub fn cell_of(&self, x: f64, y: f64) -> Option<(usize, usize)> {
         let fx = (x - self.x[0]) / (self.x[1] - self.x[0]);
@@ -226,7 +242,14 @@ impl Accumulator {
 }
 
 /// GDI, GSI, GSM and the WCW ratio (Table 1).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+///
+/// The one shape of the global indices: the explorer keeps a part of them per candidate
+/// ([`crate::explore::Global`], `From`), the page prints them ([`crate::report::GlobalView`]),
+/// and their `Serialize` is the `global` of `cdpr eval`: `gdi`, `gsi`, `gsm` (`null` where
+/// undefined), `wcw`, `averaged_over`, `averaged_poses`, `wrench_closure_poses`, `undefined`
+/// (`{dexterity, stiffness_index, stiffness_magnitude}`) and, with forces, `wfw` and
+/// `capacity` (`null` when no pose is wrench-feasible).
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GlobalIndices {
     /// Mean of 1/kappa(J) (eq. 12); `None` when no pose of the set has it defined.
     pub gdi: Option<f64>,
@@ -245,16 +268,62 @@ pub struct GlobalIndices {
     /// Poses of that set left out of GDI, GSI, GSM because the index is undefined there.
     pub undefined: [usize; 3],
     /// Wrench-feasible poses / grid poses; `None` without forces.
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub wfw: Option<f64>,
     /// Mean capacity margin (N) over the wrench-feasible poses; `None` without forces or
     /// when there are none.
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub capacity: Option<f64>,
+}
+
+impl GlobalIndices {
+    /// The poses GDI, GSI and GSM average over: the wrench-closure poses or the grid's.
+    pub fn averaged_poses(&self) -> usize {
+        match self.averaged_over {
+            AverageOver::Wcw => self.wrench_closure_poses,
+            AverageOver::Grid => self.poses,
+        }
+    }
+}
+
+impl Serialize for GlobalIndices {
+    /// The `global` of `cdpr eval` (see the type's docs); `poses` is the answer's own field.
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        #[derive(Serialize)]
+        struct Undefined {
+            dexterity: usize,
+            stiffness_index: usize,
+            stiffness_magnitude: usize,
+        }
+        let [dexterity, stiffness_index, stiffness_magnitude] = self.undefined;
+        let mut m = s.serialize_struct("GlobalIndices", if self.wfw.is_some() { 10 } else { 8 })?;
+        m.serialize_field("gdi", &self.gdi)?;
+        m.serialize_field("gsi", &self.gsi)?;
+        m.serialize_field("gsm", &self.gsm)?;
+        m.serialize_field("wcw", &self.wcw)?;
+        m.serialize_field("averaged_over", &self.averaged_over)?;
+        m.serialize_field("averaged_poses", &self.averaged_poses())?;
+        m.serialize_field("wrench_closure_poses", &self.wrench_closure_poses)?;
+        let undefined = Undefined {
+            dexterity,
+            stiffness_index,
+            stiffness_magnitude,
+        };
+        m.serialize_field("undefined", &undefined)?;
+        if let Some(wfw) = self.wfw {
+            m.serialize_field("wfw", &wfw)?;
+            m.serialize_field("capacity", &self.capacity)?;
+        }
+        m.end()
+    }
 }
 
 /// The four maps, row-major with x fastest, y from y_min. NaN marks an undefined value in the
 /// f32 maps; use [`Maps::get`] for an `Option`.
+///
+/// The one shape of the maps: the grid's kernels write them through [`Maps::rows_mut`], a
+/// band of rows is a `Maps` of [`Grid::rows`], and the command line writes them by their
+/// `Serialize` (each map by its field name, `null` where undefined, the force maps only when
+/// the design has forces; the grid is not written).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Maps {
     /// The grid the maps were taken on.
@@ -342,16 +411,40 @@ impl std::str::FromStr for MapKind {
 }
 
 impl Maps {
-    fn new(grid: Grid) -> Maps {
+    /// The maps of `grid` with nothing evaluated yet (undefined, no wrench closure), with the
+    /// force maps when `forces` (else they are empty).
+    pub fn empty(grid: Grid, forces: bool) -> Maps {
         let n = grid.poses();
+        let nf = if forces { n } else { 0 };
         Maps {
             grid,
             dexterity: vec![f32::NAN; n],
             stiffness_index: vec![f32::NAN; n],
             stiffness_magnitude: vec![f32::NAN; n],
             wrench_closure: vec![0; n],
-            wrench_feasible: Vec::new(),
-            capacity_margin: Vec::new(),
+            wrench_feasible: vec![0; nf],
+            capacity_margin: vec![f32::NAN; nf],
+        }
+    }
+
+    /// The maps of rows `rows` of `robot`'s `grid` (a band, on [`Grid::rows`]), empty.
+    pub fn band(robot: &Robot, grid: &Grid, rows: Range<usize>) -> Maps {
+        Maps::empty(grid.rows(rows), robot.forces().is_some())
+    }
+
+    /// Whether the maps have the force maps (the design has a `forces` section).
+    pub fn has_forces(&self) -> bool {
+        !self.wrench_feasible.is_empty()
+    }
+
+    /// All the maps' cells, as the grid's kernels write them ([`evaluate_rows`]).
+    pub fn rows_mut(&mut self) -> MapRows<'_> {
+        MapRows {
+            dexterity: &mut self.dexterity,
+            stiffness_index: &mut self.stiffness_index,
+            stiffness_magnitude: &mut self.stiffness_magnitude,
+            wrench_closure: &mut self.wrench_closure,
+            forces: forces::rows(&mut self.wrench_feasible, &mut self.capacity_margin),
         }
     }
 
@@ -381,7 +474,34 @@ impl Maps {
     }
 }
 
-/// Mutable views of the rows a band writes.
+impl Serialize for Maps {
+    /// `{dexterity, stiffness_index, stiffness_magnitude, wrench_closure}` and, with forces,
+    /// `wrench_feasible` and `capacity_margin`: row-major, x fastest, `null` where undefined;
+    /// the f32 values as f32 (about 7 significant digits).
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        /// An f32 map with `null` for NaN.
+        struct Nullable<'a>(&'a [f32]);
+        impl Serialize for Nullable<'_> {
+            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                s.collect_seq(self.0.iter().map(|&v| (!v.is_nan()).then_some(v)))
+            }
+        }
+        let forces = self.has_forces();
+        let mut m = s.serialize_struct("Maps", if forces { 6 } else { 4 })?;
+        m.serialize_field("dexterity", &Nullable(&self.dexterity))?;
+        m.serialize_field("stiffness_index", &Nullable(&self.stiffness_index))?;
+        m.serialize_field("stiffness_magnitude", &Nullable(&self.stiffness_magnitude))?;
+        m.serialize_field("wrench_closure", &self.wrench_closure)?;
+        if forces {
+            m.serialize_field("wrench_feasible", &self.wrench_feasible)?;
+            m.serialize_field("capacity_margin", &Nullable(&self.capacity_margin))?;
+        }
+        m.end()
+    }
+}
+
+/// Mutable views of the rows a band writes: [`Maps::rows_mut`].
 pub struct MapRows<'a> {
     /// dexterity rows
     pub dexterity: &'a mut [f32],
@@ -687,16 +807,8 @@ fn evaluate_by(
     grid: &Grid,
     kernel: impl FnOnce(&Robot, &Grid, Range<usize>, Option<MapRows<'_>>) -> Accumulator,
 ) -> (Maps, Accumulator) {
-    let mut maps = Maps::new(*grid);
-    (maps.wrench_feasible, maps.capacity_margin) = forces::new_maps(robot, grid);
-    let rows = MapRows {
-        dexterity: &mut maps.dexterity,
-        stiffness_index: &mut maps.stiffness_index,
-        stiffness_magnitude: &mut maps.stiffness_magnitude,
-        wrench_closure: &mut maps.wrench_closure,
-        forces: forces::rows(&mut maps.wrench_feasible, &mut maps.capacity_margin),
-    };
-    let acc = kernel(robot, grid, 0..grid.ny, Some(rows));
+    let mut maps = Maps::empty(*grid, robot.forces().is_some());
+    let acc = kernel(robot, grid, 0..grid.ny, Some(maps.rows_mut()));
     (maps, acc)
 }
 

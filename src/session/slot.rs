@@ -105,14 +105,7 @@ impl Slot {
             self.maps.grid = g;
             let m = &mut self.maps;
             (m.wrench_feasible, m.capacity_margin) = crate::grid::forces::new_maps(&robot, &g);
-            let rows = grid::MapRows {
-                dexterity: &mut m.dexterity,
-                stiffness_index: &mut m.stiffness_index,
-                stiffness_magnitude: &mut m.stiffness_magnitude,
-                wrench_closure: &mut m.wrench_closure,
-                forces: crate::grid::forces::rows(&mut m.wrench_feasible, &mut m.capacity_margin),
-            };
-            grid::evaluate_rows(&robot, &g, 0..g.ny, Some(rows))
+            grid::evaluate_rows(&robot, &g, 0..g.ny, Some(m.rows_mut()))
         } else {
             let (maps, acc) = grid::evaluate(&robot, &g);
             self.maps = maps;
