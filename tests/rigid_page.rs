@@ -28,12 +28,12 @@ fn rigid4x_one_layer() -> Session {
 fn a_layer_edit_removes_the_interference_the_robot_view_warns_of() {
     let mut s = rigid4x_one_layer();
     assert_eq!(s.pose(), (0.5, 0.5));
-    assert_eq!(s.cable_warnings(), vec![true; 4]);
+    assert_eq!(s.rigid().cable_warnings(), vec![true; 4]);
     s.set_field("cables[1].layer", "1").unwrap();
     assert_eq!(s.design().cables[1].layer, 1);
-    assert_eq!(s.cable_warnings(), vec![false, false, true, true]);
+    assert_eq!(s.rigid().cable_warnings(), vec![false, false, true, true]);
     s.set_field("cables[3].layer", " 1 ").unwrap();
-    assert_eq!(s.cable_warnings(), vec![false; 4]);
+    assert_eq!(s.rigid().cable_warnings(), vec![false; 4]);
 }
 
 #[test]

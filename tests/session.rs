@@ -692,14 +692,14 @@ fn forces_off_is_the_design_without_its_section_and_undo_brings_it_back() {
     let mut s = fig3a();
     s.import_json(SQUARE_FORCES).unwrap();
     let with = s.design().clone();
-    assert!(s.has_forces());
+    assert!(s.forces().on());
     s.set_forces(false).unwrap();
-    assert!(!s.has_forces());
+    assert!(!s.forces().on());
     let mut without = with.clone();
     without.forces = None;
     assert_eq!(s.design(), &without);
-    assert!(s.forces_at_pose().is_none());
-    assert_eq!(s.forces_text(), "");
+    assert!(s.forces().at_pose().is_none());
+    assert_eq!(s.forces().text(), "");
     assert!(s.undo().unwrap());
     assert_eq!(s.design(), &with);
     assert!(s.redo().unwrap());
@@ -727,7 +727,7 @@ fn the_forces_at_the_pose_of_the_square_are_the_hand_values() {
     let mut s = fig3a();
     s.import_json(SQUARE_FORCES).unwrap();
     s.set_pose(0.5, 0.5).unwrap();
-    let v = s.forces_at_pose().unwrap();
+    let v = s.forces().at_pose().unwrap();
     let r2 = std::f64::consts::SQRT_2;
     // W is the square of half-diagonal 45 N about A mid = 0 (see src/statics.rs)
     let margin = 45.0 - 53.05 / r2;
@@ -746,7 +746,7 @@ fn the_forces_at_the_pose_of_the_square_are_the_hand_values() {
     // m = n + 2: the tension polygon, the chosen point inside it
     let (poly, z) = v.tension_polygon.clone().unwrap();
     assert!(poly.len() >= 3 && z.is_some());
-    let text = s.forces_text();
+    let text = s.forces().text();
     assert!(
         text.starts_with("wrench-feasible: capacity margin"),
         "{text}"
@@ -757,7 +757,7 @@ fn the_forces_at_the_pose_of_the_square_are_the_hand_values() {
     );
     // 100 kg cannot be held: said plainly
     s.set_field("forces.payload", "100").unwrap();
-    let text = s.forces_text();
+    let text = s.forces().text();
     assert!(
         text.contains("NOT wrench-feasible") && text.contains("infeasible"),
         "{text}"

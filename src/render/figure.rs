@@ -224,6 +224,11 @@ fn split_svg(doc: &str) -> (&str, &str) {
 
 /// The 2 x 2 figure of `maps` (of `design`) with the global indices `global`, as SVG.
 pub fn figure_svg(design: &Design, maps: &Maps, global: &GlobalIndices) -> String {
+    figure(design, maps, global).text
+}
+
+/// As [`figure_svg`], with the document's size.
+pub fn figure(design: &Design, maps: &Maps, global: &GlobalIndices) -> super::Svg {
     let fig = FigureLayout::new(&maps.grid);
     let size = (fig.width, fig.height);
     // Pass 1: heading, frames, colour bars, footer. Pass 2: the overlay. The images go
@@ -248,7 +253,11 @@ pub fn figure_svg(design: &Design, maps: &Maps, global: &GlobalIndices) -> Strin
         figure_rgb(*kind, maps, &mut rgb);
         images.push_str(&image_tag(fig.image_rect(q), &rgb, nx, ny));
     }
-    assemble(&frames, &images, &overlay)
+    super::Svg {
+        text: assemble(&frames, &images, &overlay),
+        width: size.0,
+        height: size.1,
+    }
 }
 
 /// One row of the comparison figure: a design, its maps and its global indices.
@@ -377,6 +386,11 @@ pub fn compare_image_rect(rows: &[CompareRow<'_>; 2], r: usize, q: usize) -> Rec
 /// the dashed WCW boundary over both dexterity maps, each row's global indices and their
 /// ratios (a) / (b) as in Table 1.
 pub fn compare_svg(rows: &[CompareRow<'_>; 2]) -> String {
+    compare(rows).text
+}
+
+/// As [`compare_svg`], with the document's size.
+pub fn compare(rows: &[CompareRow<'_>; 2]) -> super::Svg {
     let size = compare_size();
     let mut frames = String::new();
     {
@@ -416,7 +430,11 @@ pub fn compare_svg(rows: &[CompareRow<'_>; 2]) -> String {
             images.push_str(&image_tag(rect, &rgb, nx, ny));
         }
     }
-    assemble(&frames, &images, &overlay)
+    super::Svg {
+        text: assemble(&frames, &images, &overlay),
+        width: size.0,
+        height: size.1,
+    }
 }
 
 /// The SVG `<image>` of a map's cells (`rgb`, `nx` x `ny`) stretched over the plot `r`, its

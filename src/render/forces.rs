@@ -579,6 +579,11 @@ pub fn wfw_boundary(maps: &Maps) -> Vec<[[f64; 2]; 2]> {
 /// The two force maps side by side as SVG (frames and colour bars vector, the cells as PNG
 /// images, the WFW boundary dashed over both), `None` without forces.
 pub fn force_maps_svg(maps: &Maps) -> Option<String> {
+    force_maps(maps).map(|s| s.text)
+}
+
+/// As [`force_maps_svg`], with the document's size.
+pub fn force_maps(maps: &Maps) -> Option<super::Svg> {
     if maps.wrench_feasible.len() != maps.grid.poses() {
         return None;
     }
@@ -616,7 +621,11 @@ pub fn force_maps_svg(maps: &Maps) -> Option<String> {
         out.push_str("</g>\n");
     }
     out.push_str("</svg>\n");
-    Some(out)
+    Some(super::Svg {
+        text: out,
+        width: 2 * pw,
+        height: ph,
+    })
 }
 
 /// What lies between an SVG document's opening tag and its `</svg>`.

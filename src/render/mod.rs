@@ -33,6 +33,31 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 pub use plotters::coord::Shift;
 pub use plotters::drawing::DrawingAreaErrorKind;
 
+/// An SVG document with the size it was drawn at (px), so that documents are stacked without
+/// reading their size back out of the text.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Svg {
+    /// The document.
+    pub text: String,
+    /// Its width, px.
+    pub width: u32,
+    /// Its height, px.
+    pub height: u32,
+}
+
+impl Svg {
+    /// `self` with `below` under it, in one document as wide as the wider.
+    pub fn above(self, below: Svg) -> Svg {
+        let width = self.width.max(below.width);
+        let text = forces::stack_svg(&self.text, self.height, &below.text, below.height, width);
+        Svg {
+            text,
+            width,
+            height: self.height + below.height,
+        }
+    }
+}
+
 /// The error of a drawing call on backend `DB`.
 pub type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 

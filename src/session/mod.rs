@@ -17,22 +17,22 @@ pub mod canvas;
 pub mod edit;
 mod explore;
 pub mod forces;
-mod history;
+pub mod motion;
 pub mod page;
 pub mod panel;
 pub mod rigid;
 mod saved;
 mod slot;
+pub mod synthesis;
 pub mod workers;
 
-pub use edit::{CableEdit, Edit, WorkspaceEdit, num};
+pub use edit::{CableEdit, Edit, ForcesEdit, History, WorkspaceEdit, num};
 pub use explore::{
     Estimate, ExploreRun, Named, Plot, PlotSpec, Row, RunSpec, Sample, Selection, axis_label,
     candidate_index, evaluate_json, options, parse_index,
 };
-pub use forces::ForcesEdit;
-pub use history::History;
-pub use rigid::{OrientationView, RigidMaps};
+pub use forces::ForcesPart;
+pub use rigid::{OrientationView, RigidMaps, RigidPart};
 pub use saved::Opened;
 pub use slot::{Clock, Slot};
 
@@ -284,6 +284,16 @@ impl Session {
         self.selected
     }
 
+    /// The forces of the last valid design at the pose (the forces panel).
+    pub fn forces(&self) -> ForcesPart<'_> {
+        ForcesPart::new(&self.primary, self.pose)
+    }
+
+    /// The rigid-platform and interference views of the last valid design at the pose.
+    pub fn rigid(&self) -> RigidPart<'_> {
+        RigidPart::new(&self.primary, self.pose)
+    }
+
     /// What GDI, GSI and GSM average over.
     pub fn average_over(&self) -> AverageOver {
         self.over
@@ -346,6 +356,15 @@ impl Session {
     /// Removes actuator i (from 0).
     pub fn remove_actuator(&mut self, i: usize) -> Result<()> {
         self.edit.remove_actuator(i)?;
+        self.apply_and_checkpoint()
+    }
+
+    /// Switches the forces section on or off (recorded for undo).
+    pub fn set_forces(&mut self, on: bool) -> Result<()> {
+        self.edit.forces.on = on;
+        let m = self.edit.transmission.len();
+        self.edit.forces.fit(m);
+        self.mark(Redraw::All);
         self.apply_and_checkpoint()
     }
 
@@ -718,7 +737,7 @@ impl Session {
     /// The 2 x 2 figure of the edited design as SVG; in compare mode both designs, a row each,
     /// with the ratios of their global indices.
     pub fn figure_svg(&self) -> String {
-        use crate::render::figure::{CompareRow, compare_svg, figure_svg};
+        use crate::render::figure::{CompareRow, compare, figure};
         fn row(s: &Slot) -> CompareRow<'_> {
             CompareRow {
                 design: &s.design,
@@ -728,9 +747,9 @@ impl Session {
         }
         let p = &self.primary;
         let (doc, rows) = match self.slot(1) {
-            Some(q) => (compare_svg(&[row(p), row(q)]), vec![p, q]),
-            None => (figure_svg(&p.design, &p.maps, &p.global), vec![p]),
+            Some(q) => (compare(&[row(p), row(q)]), vec![p, q]),
+            None => (figure(&p.design, &p.maps, &p.global), vec![p]),
         };
-        forces::with_force_maps(doc, &rows)
+        forces::with_force_maps(doc, &rows).text
     }
 }

@@ -96,7 +96,7 @@ impl<S: Surface> Page<S> {
     fn draw_robot(&mut self) -> Result<()> {
         let s = &self.session;
         let ((x, y), phi) = (s.pose(), s.design().workspace.phi);
-        let (f, warn) = (s.forces_at_pose(), s.cable_warnings());
+        let (f, warn) = (s.forces().at_pose(), s.rigid().cable_warnings());
         (self.robot).draw(s.design(), (x, y, phi), s.selected(), f.as_ref(), &warn)?;
         match (f, self.forces.as_mut()) {
             (Some(v), Some(c)) => draw_forces_on(c, &v),

@@ -191,14 +191,16 @@ reads! {
     [getter, js_name = partnerSource] fn partner_source() -> String;
     [js_name = saveState] fn save_state() -> String;
     [js_name = inspect] fn inspect() -> String;
-    [js_name = forcesText] fn forces_text() -> String;
-    [getter, js_name = hasForces] fn has_forces() -> bool;
     [js_name = figureSvg] fn figure_svg() -> String;
     [js_name = csv] fn csv() -> String;
     [getter, js_name = jobPending] fn job_pending() -> bool;
 }
 
 methods! {
+    /// The text of the forces at the pose ("" without a `forces` section).
+    [js_name = forcesText] fn forces_text(&self) -> String { self.0.session.forces().text() }
+    /// Whether the design has a `forces` section.
+    [getter, js_name = hasForces] fn has_forces(&self) -> bool { self.0.session.forces().on() }
     /// `"wcw"` or `"grid"`.
     [js_name = averageOver] fn average_over(&self) -> String {
         self.0.session.average_over().to_string()
@@ -225,7 +227,7 @@ methods! {
     }
     /// Per cable: whether it interferes or crosses the platform at the pose (drawn in warning).
     [js_name = cableWarnings] fn cable_warnings(&self) -> Vec<u8> {
-        self.0.session.cable_warnings().into_iter().map(u8::from).collect()
+        self.0.session.rigid().cable_warnings().into_iter().map(u8::from).collect()
     }
     /// The share link's fragment text `v1.…` with the given embed flags.
     [js_name = shareLink] fn share_link(&self, enabled: bool, editors: bool, editable: bool)

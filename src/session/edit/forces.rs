@@ -1,5 +1,5 @@
-//! The forces section of an [`super::Edit`] as typed ([`ForcesEdit`]), and the force analysis at
-//! the session's pose ([`super::Session::forces_at_pose`]).
+//! The forces section of an [`super::Edit`] as typed ([`ForcesEdit`]); the force analysis the
+//! page shows is [`crate::session::forces`]'s.
 //!
 //! Field paths are the design file's: `forces.tension.min` (every actuator) or
 //! `forces.tension.min[i]`, `forces.load.force[0]`, `forces.load.at[1]`, `forces.load.moment`,
@@ -8,12 +8,9 @@
 //! `forces.tension.per_actuator` (`true`/`false`) and `forces.payload` (kg: fills
 //! `forces.load.force` with the weight in a vertical plane, [0, -9.81 m]).
 
-use super::edit::{Parser, num, short};
-use super::{Redraw, Session};
+use super::parse::{Parser, num, short};
 use crate::design::{Forces, Load, PerActuator, TensionBounds, Tolerance};
-use crate::error::{Error, Result};
-use crate::forces::ForceSpec;
-use crate::render::forces::ForceView;
+use crate::error::Error;
 use serde::{Deserialize, Serialize};
 
 /// Standard gravity of the payload shortcut, m/s^2 (the issue's 9.81).
@@ -224,68 +221,10 @@ const METRES: &str = "a coordinate in metres";
 const MOMENT: &str = "a moment in newton metres";
 const KG: &str = "a mass in kilograms";
 
-impl Session {
-    /// The force analysis at the pose of the last valid design (tensions, W and the required
-    /// box, the tension polygon); `None` without a `forces` section or where the pose has no
-    /// analysis (a cable of zero length).
-    pub fn forces_at_pose(&self) -> Option<ForceView> {
-        let p = self.primary();
-        let spec = ForceSpec::new(&p.design).ok()??;
-        let (x, y) = self.pose();
-        ForceView::at(&p.robot, &spec, x, y, p.design.workspace.phi)
-    }
-
-    /// The text of the forces at the pose (see [`crate::report::forces_text`]); "" without a
-    /// `forces` section.
-    pub fn forces_text(&self) -> String {
-        self.forces_at_pose()
-            .map_or_else(String::new, |v| crate::report::forces_text(&v))
-    }
-
-    /// Whether the design (the last valid one) has a `forces` section.
-    pub fn has_forces(&self) -> bool {
-        self.design().forces.is_some()
-    }
-
-    /// Switches the forces section on or off (recorded for undo).
-    pub fn set_forces(&mut self, on: bool) -> Result<()> {
-        self.edit.forces.on = on;
-        let m = self.edit.transmission.len();
-        self.edit.forces.fit(m);
-        self.mark(Redraw::All);
-        let r = self.apply();
-        self.checkpoint();
-        r
-    }
-}
-
 /// The message of an unknown forces field.
 pub(crate) fn unknown(field: &str) -> Error {
     Error::internal(format!(
         "the page sent an edit of an unknown field \"{}\"",
         short(field)
     ))
-}
-
-/// The figure `doc` with, under it, a row of the two force maps for each slot that has them
-/// (the figure itself when none has).
-pub(crate) fn with_force_maps(doc: String, slots: &[&super::Slot]) -> String {
-    use crate::render::forces::{force_maps_svg, stack_svg};
-    let size = |d: &str, key: &str| -> u32 {
-        let open = &d[..d.find('>').unwrap_or(0)];
-        let v = open.split(&format!("{key}=\"")).nth(1).unwrap_or("0");
-        v.split('"')
-            .next()
-            .and_then(|t| t.parse().ok())
-            .unwrap_or(0)
-    };
-    let mut out = doc;
-    for s in slots {
-        if let Some(row) = force_maps_svg(&s.maps) {
-            let (w, h) = (size(&out, "width"), size(&out, "height"));
-            let (rw, rh) = (size(&row, "width"), size(&row, "height"));
-            out = stack_svg(&out, h, &row, rh, w.max(rw));
-        }
-    }
-    out
 }

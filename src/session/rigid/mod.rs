@@ -3,7 +3,7 @@
 //! and a slot's issue-10 maps ([`RigidMaps`]): interference-free, usable workspace,
 //! orientation workspaces.
 
-use super::Session;
+use super::Slot;
 use crate::design::Platform;
 use crate::grid::{Grid, Maps};
 use crate::interference::{FreeCount, Interference, Report, interference_map, usable_boundary};
@@ -12,17 +12,30 @@ use crate::render::contour::wcw_boundary;
 use crate::report::{GlobalView, fmt4};
 use crate::robot::Robot;
 
-impl Session {
-    /// Per cable of the last valid design: whether, at the platform's pose (x, y and the
+/// The rigid-platform and interference views of one slot at a pose (from
+/// [`super::Session::rigid`]).
+#[derive(Debug, Clone, Copy)]
+pub struct RigidPart<'a> {
+    slot: &'a Slot,
+    pose: (f64, f64),
+}
+
+impl<'a> RigidPart<'a> {
+    /// The views of `slot` at `pose` (metres).
+    pub fn new(slot: &'a Slot, pose: (f64, f64)) -> Self {
+        RigidPart { slot, pose }
+    }
+
+    /// Per cable of the slot's design: whether, at the platform's pose (x, y and the
     /// workspace's phi), it interferes with another cable or crosses the platform. All false
     /// when the design cannot be compiled for the test.
     pub fn cable_warnings(&self) -> Vec<bool> {
-        let d = self.design();
+        let d = &self.slot.design;
         let k = d.cables.len();
         let Ok(i) = Interference::new(d) else {
             return vec![false; k];
         };
-        let ((x, y), phi) = (self.pose(), d.workspace.phi);
+        let ((x, y), phi) = (self.pose, d.workspace.phi);
         let mut r = Report::new();
         i.at(x, y, phi, &mut r);
         (0..k)

@@ -5,7 +5,15 @@
 //! `axial_stiffness[0]`, `workspace.nx`, ...), the same strings the core's errors name, so the
 //! page marks the input whose `data-field` matches an error.
 
-use super::forces::ForcesEdit;
+pub mod forces;
+mod history;
+mod parse;
+
+pub use forces::ForcesEdit;
+pub use history::History;
+pub use parse::num;
+pub(crate) use parse::{Parser, short};
+
 use crate::design::{AxialStiffness, Cable, Design, Platform, Workspace, limits};
 use crate::error::Error;
 use serde::{Deserialize, Serialize};
@@ -80,30 +88,6 @@ pub struct Edit {
 
 fn no_forces() -> ForcesEdit {
     ForcesEdit::of(None, 0)
-}
-
-/// The text shown for a number: the shortest that reads back as the same f64, except that
-/// floating-point noise such as 0.15000000000000002 (= 0.05 + 0.1) is shown with 12
-/// significant digits.
-pub fn num(v: f64) -> String {
-    if v == 0.0 {
-        return "0".into();
-    }
-    let plain = format!("{v}");
-    if plain.len() <= 12 || !v.is_finite() {
-        return plain;
-    }
-    let digits = (11 - v.abs().log10().floor() as i32).clamp(0, 15) as usize;
-    let r = format!("{v:.digits$}");
-    let r = if r.contains('.') {
-        r.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        r
-    };
-    match r.parse::<f64>() {
-        Ok(p) if (p - v).abs() <= 1e-11 * v.abs() => r,
-        _ => plain,
-    }
 }
 
 /// Radians as degrees rounded to the millionth (the text of the orientation input).
@@ -253,7 +237,7 @@ impl Edit {
         if let Some(rest) = field.strip_prefix("forces.") {
             return match self.forces.set(rest, text) {
                 true => Ok(()),
-                false => Err(super::forces::unknown(field)),
+                false => Err(forces::unknown(field)),
             };
         }
         if let Some(rest) = field.strip_prefix("axial_stiffness[") {
@@ -384,41 +368,6 @@ impl Edit {
 const COORDINATE: &str = "a coordinate in metres";
 const STIFFNESS: &str = "a positive axial stiffness E S in newtons";
 
-/// Reads the numbers of an edit, collecting a problem for every one that does not read.
-#[derive(Default)]
-pub(crate) struct Parser {
-    problems: Vec<Error>,
-}
-
-impl Parser {
-    pub(crate) fn number(&mut self, field: String, text: &str, what: &str) -> f64 {
-        let t = text.trim();
-        if t.is_empty() {
-            self.problems
-                .push(Error::field(field, format!("is empty: type {what}")));
-            return 0.0;
-        }
-        t.parse::<f64>().unwrap_or_else(|_| {
-            let msg = format!("\"{}\" is not a number: type {what}", short(t));
-            self.problems.push(Error::field(field, msg));
-            0.0
-        })
-    }
-
-    fn cells(&mut self, field: &str, text: &str) -> usize {
-        let t = text.trim();
-        t.parse::<usize>().unwrap_or_else(|_| {
-            let msg = format!(
-                "\"{}\" is not a whole number: give between 1 and {} cells",
-                short(t),
-                limits::MAX_GRID_SIDE
-            );
-            self.problems.push(Error::field(field, msg));
-            1
-        })
-    }
-}
-
 /// Degrees to the millionth, as the page shows an angle in radians.
 fn deg(rad: f64) -> String {
     num(deg6(rad))
@@ -475,13 +424,4 @@ impl Parser {
 
 fn index(s: &str) -> Option<usize> {
     s.parse().ok()
-}
-
-/// At most 40 characters of user text, for messages.
-pub(crate) fn short(s: &str) -> String {
-    let mut out: String = s.chars().take(40).collect();
-    if s.chars().count() > 40 {
-        out.push('…');
-    }
-    out
 }
