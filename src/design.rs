@@ -227,6 +227,31 @@ pub struct Forces {
     pub tolerance: Tolerance,
 }
 
+impl Forces {
+    /// The section from its parts as every reader of it finds them: the design file (serde,
+    /// field by field), the share link's v2 table ([`crate::link`]) and the page's inputs
+    /// ([`crate::session::ForcesEdit`]); the readers other than serde assemble it here, and
+    /// all of them leave the checks to one place, [`Design::validate`] (which knows the
+    /// actuators and the platform).
+    pub fn from_parts(
+        (min, max): (PerActuator, PerActuator),
+        force: [f64; 2],
+        at: Option<[f64; 2]>,
+        moment: Option<f64>,
+        tolerance: [f64; 2],
+        tolerance_moment: Option<f64>,
+    ) -> Forces {
+        Forces {
+            tension: TensionBounds { min, max },
+            load: Load { force, at, moment },
+            tolerance: Tolerance {
+                force: tolerance,
+                moment: tolerance_moment,
+            },
+        }
+    }
+}
+
 /// A planar CDPR design, exactly as the design file spells it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

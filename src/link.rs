@@ -702,7 +702,7 @@ mod v1 {
 mod v2 {
     use super::v1::{self, R, Reader, Writer};
     use super::*;
-    use crate::design::{Forces, Load, PerActuator, TensionBounds, Tolerance};
+    use crate::design::{Forces, PerActuator};
 
     // extension flags
     const X_LAYERS: u8 = 1;
@@ -878,13 +878,13 @@ mod v2 {
         let moment = read_one(r, flags, F_LOAD_MOMENT)?;
         let tol_force = read_pair(r, flags, F_TOL_FORCE)?.unwrap_or_default();
         let tol_moment = read_one(r, flags, F_TOL_MOMENT)?;
-        Ok(Forces {
-            tension: TensionBounds { min, max },
-            load: Load { force, at, moment },
-            tolerance: Tolerance {
-                force: tol_force,
-                moment: tol_moment,
-            },
-        })
+        Ok(Forces::from_parts(
+            (min, max),
+            force,
+            at,
+            moment,
+            tol_force,
+            tol_moment,
+        ))
     }
 }

@@ -838,6 +838,11 @@ fn the_force_maps_reach_the_table_the_hover_the_csv_and_the_figure() {
         height > 2 * 380,
         "the four maps' figure and the force row under it: {height}"
     );
+    // exactly the figure's own height and the force row's 380 px (the sizes the drawings
+    // return, not read back out of the SVG)
+    let p = s.primary();
+    let four = cdpr::render::figure::figure(&p.design, &p.maps, &p.global);
+    assert_eq!(height, four.height + 380);
     // without forces: the page's texts as before
     s.set_forces(false).unwrap();
     assert!(s.csv().lines().next().unwrap().ends_with(",wrench_closure"));

@@ -9,7 +9,7 @@
 //! `forces.load.force` with the weight in a vertical plane, [0, -9.81 m]).
 
 use super::parse::{Parser, num, short};
-use crate::design::{Forces, Load, PerActuator, TensionBounds, Tolerance};
+use crate::design::{Forces, PerActuator};
 use crate::error::Error;
 use serde::{Deserialize, Serialize};
 
@@ -118,14 +118,14 @@ impl ForcesEdit {
         };
         let moment = opt(p, "forces.load.moment", &self.moment);
         let dm = opt(p, "forces.tolerance.moment", &self.tolerance_moment);
-        Some(Forces {
-            tension: TensionBounds { min, max },
-            load: Load { force, at, moment },
-            tolerance: Tolerance {
-                force: tolerance,
-                moment: dm,
-            },
-        })
+        Some(Forces::from_parts(
+            (min, max),
+            force,
+            at,
+            moment,
+            tolerance,
+            dm,
+        ))
     }
 
     /// Sets one field of the section (`rest` is the path after `forces.`); false for an

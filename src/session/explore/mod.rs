@@ -363,7 +363,7 @@ impl Sample {
     /// in a browser, the compiled code), then 1, 2, 4, ... at a time until `budget_ms` has
     /// passed on `clock` or the enumeration ends. Only the timed candidates count (the
     /// untimed one alone when it is the whole enumeration).
-    pub fn measure(ex: &explore::Explorer, clock: super::Clock, budget_ms: f64) -> Sample {
+    pub fn measure(ex: &explore::Explorer, clock: super::slot::Clock, budget_ms: f64) -> Sample {
         let total = ex.count();
         let t0 = clock();
         std::hint::black_box(ex.evaluate_range(0..total.min(1)));
@@ -454,7 +454,7 @@ impl ExploreRun {
     /// run on `workers` workers.
     pub fn estimate(
         &self,
-        clock: super::Clock,
+        clock: super::slot::Clock,
         budget_ms: f64,
         workers: usize,
     ) -> Result<Estimate> {

@@ -4,7 +4,7 @@
 //! ([`super::edit::ForcesEdit`]); switching it on or off is an edit
 //! ([`super::Session::set_forces`]).
 
-use super::Slot;
+use super::slot::Slot;
 use crate::forces::ForceSpec;
 use crate::render::Svg;
 use crate::render::forces::{ForceView, force_maps};

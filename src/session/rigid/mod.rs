@@ -3,7 +3,7 @@
 //! and a slot's issue-10 maps ([`RigidMaps`]): interference-free, usable workspace,
 //! orientation workspaces.
 
-use super::Slot;
+use super::slot::Slot;
 use crate::design::Platform;
 use crate::grid::{Grid, Maps};
 use crate::interference::{FreeCount, Interference, Report, interference_map, usable_boundary};
@@ -161,7 +161,7 @@ pub(super) fn table_cells(v: &mut GlobalView, r: &RigidMaps, grid: &Grid) {
 }
 
 /// The ratios a / b of the issue-10 cells.
-pub(super) fn table_ratios(v: &mut GlobalView, a: &super::Slot, b: &super::Slot) {
+pub(super) fn table_ratios(v: &mut GlobalView, a: &Slot, b: &Slot) {
     let ratio = |x: Option<f64>, y: Option<f64>| match (x, y) {
         (Some(x), Some(y)) if y != 0.0 => Some(x / y),
         _ => None,
@@ -179,7 +179,7 @@ pub(super) fn table_ratios(v: &mut GlobalView, a: &super::Slot, b: &super::Slot)
     );
     v.orientation_wfw_total = fmt4(ratio(fa.map(|o| o.total), fb.map(|o| o.total)));
     v.orientation_wfw_maximal = fmt4(ratio(fa.map(|o| o.maximal), fb.map(|o| o.maximal)));
-    let free = |s: &super::Slot| {
+    let free = |s: &Slot| {
         s.rigid
             .has_interference(&s.maps.grid)
             .then(|| s.rigid.free.ratio())
@@ -188,7 +188,7 @@ pub(super) fn table_ratios(v: &mut GlobalView, a: &super::Slot, b: &super::Slot)
 }
 
 /// Appends the issue-10 values at (x, y) of `slot`'s grid to a hover readout.
-pub(super) fn hover_more(out: &mut String, slot: &super::Slot, x: f64, y: f64) {
+pub(super) fn hover_more(out: &mut String, slot: &Slot, x: f64, y: f64) {
     let g = &slot.maps.grid;
     let Some((i, r)) = g.cell_of(x, y).filter(|_| !out.is_empty()) else {
         return;
@@ -211,7 +211,7 @@ pub(super) fn hover_more(out: &mut String, slot: &super::Slot, x: f64, y: f64) {
 /// [`crate::report::csv`] of the slot's maps with an `interference_free` column (0/1) and,
 /// with a phi range, an `orientation_fraction` column (and, with forces too, an
 /// `orientation_fraction_wrench_feasible` column), when they cover the grid.
-pub(super) fn csv(slot: &super::Slot) -> String {
+pub(super) fn csv(slot: &Slot) -> String {
     let g = &slot.maps.grid;
     let base = crate::report::csv(&slot.maps);
     let r = &slot.rigid;
