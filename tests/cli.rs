@@ -588,10 +588,12 @@ fn a_reader_closing_the_pipe_early_is_a_quiet_success() {
     let args = ["explore", "-", "--actuators", "3", "--nx", "8", "--ny", "8"];
     let (code, head, err) = spawn_and_close_early(&args, &fig3a, 100);
     assert!(head.starts_with(b"[\n  {\"index\":"));
-    // the one line explore always writes (the count and the estimate), and nothing else
+    // only the notes explore always writes (the count and the estimate, and the progress of a
+    // run estimated at over 3 s, as on a busy machine): no error about the closed pipe
     assert_eq!(code, 0, "{err}");
+    assert!(err.starts_with("explore: 966 candidates, about "), "{err}");
     assert!(
-        err.starts_with("explore: 966 candidates, about ") && err.matches('\n').count() == 1,
+        err.lines().all(|l| l.starts_with("explore: ")) && !err.contains("cannot write"),
         "{err}"
     );
 }
