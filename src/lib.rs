@@ -7,12 +7,13 @@
 //!
 //! 1. formats: [`error`], [`design`], [`lanes`];
 //! 2. the maths at one pose: [`closure`], [`forces`], [`robot`], [`statics`];
-//! 3. over many poses: [`grid`] (maps, global indices, the force maps in [`grid::forces`]),
+//! 3. over many poses: [`motion`] (over time), [`grid`] (maps, global indices, the force maps in [`grid::forces`]),
 //!    [`orientation`], [`explore`], [`interference`] (the test at a pose, and the sweep over
 //!    a grid's rows; its [`interference::usable_boundary`] borrows the contour of
 //!    [`render`], the one reference to a lower layer left);
-//! 4. front ends: [`presets`], [`link`], [`report`], [`render`], [`session`], `cli`, `web`.
+//! 4. front ends: [`presets`], [`link`], `caspr` (an importer), [`report`], [`render`], [`session`], `cli`, `web`.
 //!
+//! - [`caspr`] (native): CASPR model files as a design ([`caspr::import`]).
 //! - [`design`]: the design file ([`Design`]), its validation and caps.
 //! - [`robot`]: a compiled design ([`Robot`]): indices and matrices at one pose.
 //! - [`closure`]: exact wrench-closure tests.
@@ -21,6 +22,8 @@
 //! - [`grid`]: maps over the workspace grid (the force maps too) and the global indices.
 //! - [`interference`]: cables touching each other or crossing the platform at a pose, and the
 //!   interference-free map.
+//! - [`motion`]: paths over time with dynamics: winch lengths and speeds, tensions, infeasible
+//!   intervals ([`motion::Motion`]).
 //! - [`orientation`]: orientation workspaces of a rigid platform over a range of phi.
 //! - [`lanes`]: the lane type of the SIMD kernels and the kernel builds ([`lanes::Kernel`]).
 //! - [`presets`]: the paper's designs and ours, and the paper's Table 1.
@@ -28,6 +31,8 @@
 //! - [`report`]: the texts shown about a design (summary, hover readout, inspector, CSV).
 #![warn(missing_docs)]
 
+#[cfg(not(target_arch = "wasm32"))]
+pub mod caspr;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 pub mod closure;
@@ -39,6 +44,7 @@ pub mod grid;
 pub mod interference;
 pub mod lanes;
 pub mod link;
+pub mod motion;
 pub mod orientation;
 pub mod presets;
 pub mod render;

@@ -25,6 +25,8 @@ fn assert_field(d: &Design, field: &str, words: &[&str]) {
 
 fn bounds(min: f64, max: f64) -> Forces {
     Forces {
+        mass: None,
+        gravity: None,
         tension: TensionBounds {
             min: PerActuator::Uniform(min),
             max: PerActuator::Uniform(max),
@@ -1331,6 +1333,7 @@ fn force_grids(r: &Robot) -> [Grid; 3] {
             nx: 45,
             ny: 41,
             phi: r.design().workspace.phi,
+            sample_of: None,
         },
         Grid {
             x: [-0.5, 0.5],
@@ -1338,6 +1341,7 @@ fn force_grids(r: &Robot) -> [Grid; 3] {
             nx: 33,
             ny: 1,
             phi: r.design().workspace.phi,
+            sample_of: None,
         },
     ]
 }
