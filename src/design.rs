@@ -5,6 +5,8 @@
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 
+pub mod trajectory;
+
 /// Caps that keep a hostile or mistaken design from freezing the tab or the machine.
 pub mod limits {
     /// Most cables a design may have.
@@ -310,7 +312,7 @@ pub struct Design {
     pub forces: Option<Forces>,
     /// A path of the platform over time (issue 16, [`crate::motion`]); none: no motion.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub trajectory: Option<crate::motion::Trajectory>,
+    pub trajectory: Option<trajectory::Trajectory>,
 }
 
 fn check_coordinate(field: String, v: f64) -> Result<()> {
@@ -400,7 +402,7 @@ impl Design {
             self.validate_mass(f)?;
         }
         if let Some(t) = &self.trajectory {
-            crate::motion::validate(t, self.platform)?;
+            trajectory::validate(t, self.platform)?;
         }
         Ok(())
     }
