@@ -5,6 +5,8 @@
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 
+pub mod trajectory;
+
 /// Caps that keep a hostile or mistaken design from freezing the tab or the machine.
 pub mod limits {
     /// Most cables a design may have.
@@ -255,6 +257,34 @@ pub struct Forces {
     pub gravity: Option<[f64; 2]>,
 }
 
+impl Forces {
+    /// The section from its parts as every reader of it finds them: the design file (serde,
+    /// field by field), the share link's v2 table ([`crate::link`]) and the page's inputs
+    /// ([`crate::session::ForcesEdit`]); the readers other than serde assemble it here, and
+    /// all of them leave the checks to one place, [`Design::validate`] (which knows the
+    /// actuators and the platform).
+    pub fn from_parts(
+        (min, max): (PerActuator, PerActuator),
+        force: [f64; 2],
+        at: Option<[f64; 2]>,
+        moment: Option<f64>,
+        tolerance: [f64; 2],
+        tolerance_moment: Option<f64>,
+    ) -> Forces {
+        Forces {
+            // issue 16's sections: not in the link's v2 table nor on the page's inputs yet
+            mass: None,
+            gravity: None,
+            tension: TensionBounds { min, max },
+            load: Load { force, at, moment },
+            tolerance: Tolerance {
+                force: tolerance,
+                moment: tolerance_moment,
+            },
+        }
+    }
+}
+
 /// A planar CDPR design, exactly as the design file spells it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -282,7 +312,7 @@ pub struct Design {
     pub forces: Option<Forces>,
     /// A path of the platform over time (issue 16, [`crate::motion`]); none: no motion.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub trajectory: Option<crate::motion::Trajectory>,
+    pub trajectory: Option<trajectory::Trajectory>,
     /// The requirement a design is synthesised for (issue 17, [`crate::synthesis`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub synthesis: Option<crate::synthesis::Synthesis>,
@@ -375,7 +405,7 @@ impl Design {
             self.validate_mass(f)?;
         }
         if let Some(t) = &self.trajectory {
-            crate::motion::validate(t, self.platform)?;
+            trajectory::validate(t, self.platform)?;
         }
         Ok(())
     }

@@ -8,7 +8,8 @@
 mod common;
 
 use cdpr::design::{Mass, Platform};
-use cdpr::forces::{ForceSpec, pose_margin};
+use cdpr::forces::ForceSpec;
+use cdpr::grid::pose_margin;
 use cdpr::interference::{Interference, Report};
 use cdpr::motion::{Interpolated, Interpolation, Motion, Scratchpad, Trajectory, Waypoint};
 use cdpr::statics::pose_forces;

@@ -677,8 +677,9 @@ fn the_forces_fields_are_edited_as_text_and_marked_with_the_cores_message() {
     assert_eq!(s.design().forces.as_ref().unwrap().load.at, None);
     assert_eq!(s.design().forces.as_ref().unwrap().load.moment, None);
     assert!(
-        s.set_field("forces.load.shear", "1").is_err(),
-        "an unknown field"
+        s.set_field("forces.load.shear", "1")
+            .is_err_and(|e| e.is_internal()),
+        "an unknown field: the page's fault"
     );
     assert!(
         s.set_field("forces.tension.min[9]", "1").is_err(),
@@ -691,14 +692,14 @@ fn forces_off_is_the_design_without_its_section_and_undo_brings_it_back() {
     let mut s = fig3a();
     s.import_json(SQUARE_FORCES).unwrap();
     let with = s.design().clone();
-    assert!(s.has_forces());
+    assert!(s.forces().on());
     s.set_forces(false).unwrap();
-    assert!(!s.has_forces());
+    assert!(!s.forces().on());
     let mut without = with.clone();
     without.forces = None;
     assert_eq!(s.design(), &without);
-    assert!(s.forces_at_pose().is_none());
-    assert_eq!(s.forces_text(), "");
+    assert!(s.forces().at_pose().is_none());
+    assert_eq!(s.forces().text(), "");
     assert!(s.undo().unwrap());
     assert_eq!(s.design(), &with);
     assert!(s.redo().unwrap());
@@ -726,7 +727,7 @@ fn the_forces_at_the_pose_of_the_square_are_the_hand_values() {
     let mut s = fig3a();
     s.import_json(SQUARE_FORCES).unwrap();
     s.set_pose(0.5, 0.5).unwrap();
-    let v = s.forces_at_pose().unwrap();
+    let v = s.forces().at_pose().unwrap();
     let r2 = std::f64::consts::SQRT_2;
     // W is the square of half-diagonal 45 N about A mid = 0 (see src/statics.rs)
     let margin = 45.0 - 53.05 / r2;
@@ -745,7 +746,7 @@ fn the_forces_at_the_pose_of_the_square_are_the_hand_values() {
     // m = n + 2: the tension polygon, the chosen point inside it
     let (poly, z) = v.tension_polygon.clone().unwrap();
     assert!(poly.len() >= 3 && z.is_some());
-    let text = s.forces_text();
+    let text = s.forces().text();
     assert!(
         text.starts_with("wrench-feasible: capacity margin"),
         "{text}"
@@ -756,7 +757,7 @@ fn the_forces_at_the_pose_of_the_square_are_the_hand_values() {
     );
     // 100 kg cannot be held: said plainly
     s.set_field("forces.payload", "100").unwrap();
-    let text = s.forces_text();
+    let text = s.forces().text();
     assert!(
         text.contains("NOT wrench-feasible") && text.contains("infeasible"),
         "{text}"
@@ -837,6 +838,11 @@ fn the_force_maps_reach_the_table_the_hover_the_csv_and_the_figure() {
         height > 2 * 380,
         "the four maps' figure and the force row under it: {height}"
     );
+    // exactly the figure's own height and the force row's 380 px (the sizes the drawings
+    // return, not read back out of the SVG)
+    let p = s.primary();
+    let four = cdpr::render::figure::figure(&p.design, &p.maps, &p.global);
+    assert_eq!(height, four.height + 380);
     // without forces: the page's texts as before
     s.set_forces(false).unwrap();
     assert!(s.csv().lines().next().unwrap().ends_with(",wrench_closure"));
@@ -1037,7 +1043,16 @@ fn with_workers_edits_wait_for_the_job_out_and_the_latest_wins() {
     let job = s.take_job().unwrap();
     let mut b = run(&job);
     b.pop();
-    assert!(s.finish_job(job.generation, b, 1.0).is_err());
+    // a fault of the program (the page's workers), never the user's: its own kind, whose
+    // message asks for a report and names no field to change
+    let e = s.finish_job(job.generation, b, 1.0).unwrap_err();
+    assert!(e.is_internal() && e.field_name().is_none(), "{e:?}");
+    assert!(
+        e.to_string().starts_with("internal fault of cdpr")
+            && e.to_string().contains("please report it")
+            && e.to_string().contains("do not cover the grid"),
+        "{e}"
+    );
     // back to one thread: the pending design is computed at once
     s.set_field("cables[0].base[0]", "0.22").unwrap();
     s.set_workers(0).unwrap();

@@ -188,7 +188,7 @@ pub fn evaluate_band(robot: &Robot, rows: Range<usize>) -> Band {
         stiffness_index: &mut si,
         stiffness_magnitude: &mut sm,
         wrench_closure: &mut wc,
-        forces: crate::forces::rows(&mut wf, &mut cm),
+        forces: crate::grid::forces::rows(&mut wf, &mut cm),
     };
     let acc = grid::row_sums(robot, &g, rows.clone(), Some(out));
     Band {
@@ -336,7 +336,7 @@ fn row_from(v: &[f64]) -> Result<Accumulator> {
 }
 
 fn internal(what: &str) -> Error {
-    Error::Usage(format!("internal: {what} (reload the page)"))
+    Error::internal(format!("{what} (reloading the page may help)"))
 }
 
 /// The maps of `grid` from bands covering its rows in order, and their rows' sums merged in

@@ -40,6 +40,12 @@ pub(crate) fn js_error(message: &str) -> JsValue {
     error_value(&Error::Usage(message.into()))
 }
 
+/// A JS `Error` for a fault of the program (the page or this module), not of the user's input
+/// ([`Error::Internal`]).
+pub(crate) fn internal_js_error(what: &str) -> JsValue {
+    error_value(&Error::internal(what))
+}
+
 /// The core's error as a JS `Error` carrying its data ([`ErrorData`]).
 fn error_value(e: &Error) -> JsValue {
     let v = js_sys::Error::new(&e.to_string());
@@ -57,7 +63,7 @@ impl From<Error> for JsValue {
 
 fn to_js<T: Serialize + ?Sized>(v: &T) -> Result<JsValue, JsValue> {
     v.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .map_err(|e| js_error(&format!("internal: {e}")))
+        .map_err(|e| internal_js_error(&e.to_string()))
 }
 
 fn now() -> f64 {
@@ -184,14 +190,16 @@ reads! {
     [getter, js_name = partnerSource] fn partner_source() -> String;
     [js_name = saveState] fn save_state() -> String;
     [js_name = inspect] fn inspect() -> String;
-    [js_name = forcesText] fn forces_text() -> String;
-    [getter, js_name = hasForces] fn has_forces() -> bool;
     [js_name = figureSvg] fn figure_svg() -> String;
     [js_name = csv] fn csv() -> String;
     [getter, js_name = jobPending] fn job_pending() -> bool;
 }
 
 methods! {
+    /// The text of the forces at the pose ("" without a `forces` section).
+    [js_name = forcesText] fn forces_text(&self) -> String { self.0.session.forces().text() }
+    /// Whether the design has a `forces` section.
+    [getter, js_name = hasForces] fn has_forces(&self) -> bool { self.0.session.forces().on() }
     /// `"wcw"` or `"grid"`.
     [js_name = averageOver] fn average_over(&self) -> String {
         self.0.session.average_over().to_string()
@@ -218,7 +226,7 @@ methods! {
     }
     /// Per cable: whether it interferes or crosses the platform at the pose (drawn in warning).
     [js_name = cableWarnings] fn cable_warnings(&self) -> Vec<u8> {
-        self.0.session.cable_warnings().into_iter().map(u8::from).collect()
+        self.0.session.rigid().cable_warnings().into_iter().map(u8::from).collect()
     }
     /// The share link's fragment text `v1.…` with the given embed flags.
     [js_name = shareLink] fn share_link(&self, enabled: bool, editors: bool, editable: bool)
@@ -309,7 +317,7 @@ impl DesignHandle {
     #[wasm_bindgen(constructor)]
     pub fn new(object: JsValue) -> Result<DesignHandle, JsValue> {
         let text = js_sys::JSON::stringify(&object)
-            .map_err(|_| js_error("design: the object cannot be turned into JSON"))?;
+            .map_err(|_| internal_js_error("design: the object cannot be turned into JSON"))?;
         DesignHandle::from_json(&String::from(text))
     }
     /// A design from design-file text.

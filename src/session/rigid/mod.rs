@@ -3,7 +3,7 @@
 //! and a slot's issue-10 maps ([`RigidMaps`]): interference-free, usable workspace,
 //! orientation workspaces.
 
-use super::Session;
+use super::slot::Slot;
 use crate::design::Platform;
 use crate::grid::{Grid, Maps};
 use crate::interference::{FreeCount, Interference, Report, interference_map, usable_boundary};
@@ -12,17 +12,30 @@ use crate::render::contour::wcw_boundary;
 use crate::report::{GlobalView, fmt4};
 use crate::robot::Robot;
 
-impl Session {
-    /// Per cable of the last valid design: whether, at the platform's pose (x, y and the
+/// The rigid-platform and interference views of one slot at a pose (from
+/// [`super::Session::rigid`]).
+#[derive(Debug, Clone, Copy)]
+pub struct RigidPart<'a> {
+    slot: &'a Slot,
+    pose: (f64, f64),
+}
+
+impl<'a> RigidPart<'a> {
+    /// The views of `slot` at `pose` (metres).
+    pub fn new(slot: &'a Slot, pose: (f64, f64)) -> Self {
+        RigidPart { slot, pose }
+    }
+
+    /// Per cable of the slot's design: whether, at the platform's pose (x, y and the
     /// workspace's phi), it interferes with another cable or crosses the platform. All false
     /// when the design cannot be compiled for the test.
     pub fn cable_warnings(&self) -> Vec<bool> {
-        let d = self.design();
+        let d = &self.slot.design;
         let k = d.cables.len();
         let Ok(i) = Interference::new(d) else {
             return vec![false; k];
         };
-        let ((x, y), phi) = (self.pose(), d.workspace.phi);
+        let ((x, y), phi) = (self.pose, d.workspace.phi);
         let mut r = Report::new();
         i.at(x, y, phi, &mut r);
         (0..k)
@@ -188,7 +201,7 @@ pub(super) fn table_ratios(v: &mut GlobalView, a: &RigidGlobal, b: &RigidGlobal)
 }
 
 /// Appends the issue-10 values at (x, y) of `slot`'s grid to a hover readout.
-pub(super) fn hover_more(out: &mut String, slot: &super::Slot, x: f64, y: f64) {
+pub(super) fn hover_more(out: &mut String, slot: &Slot, x: f64, y: f64) {
     let g = &slot.maps.grid;
     let Some((i, r)) = g.cell_of(x, y).filter(|_| !out.is_empty()) else {
         return;
@@ -211,7 +224,7 @@ pub(super) fn hover_more(out: &mut String, slot: &super::Slot, x: f64, y: f64) {
 /// [`crate::report::csv`] of the slot's maps with an `interference_free` column (0/1) and,
 /// with a phi range, an `orientation_fraction` column (and, with forces too, an
 /// `orientation_fraction_wrench_feasible` column), when they cover the grid.
-pub(super) fn csv(slot: &super::Slot) -> String {
+pub(super) fn csv(slot: &Slot) -> String {
     let g = &slot.maps.grid;
     let base = crate::report::csv(&slot.maps);
     let r = &slot.rigid;
