@@ -5,6 +5,7 @@
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 
+pub mod synthesis;
 pub mod trajectory;
 
 /// Caps that keep a hostile or mistaken design from freezing the tab or the machine.
@@ -315,7 +316,7 @@ pub struct Design {
     pub trajectory: Option<trajectory::Trajectory>,
     /// The requirement a design is synthesised for (issue 17, [`crate::synthesis`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub synthesis: Option<crate::synthesis::Synthesis>,
+    pub synthesis: Option<synthesis::Synthesis>,
 }
 
 fn check_coordinate(field: String, v: f64) -> Result<()> {
@@ -469,7 +470,7 @@ impl Design {
             }
         }
         if let Some(s) = &self.synthesis {
-            crate::synthesis::validate(self, s)?;
+            synthesis::validate(self, s)?;
         }
         Ok(())
     }

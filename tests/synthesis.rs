@@ -5,7 +5,7 @@
 //! refusals.
 
 use cdpr::design::{Forces, Load, PerActuator, TensionBounds, Tolerance};
-use cdpr::forces::pose_margin;
+use cdpr::grid::pose_margin;
 use cdpr::synthesis::rng::Rng;
 use cdpr::synthesis::spec::{
     Actuators, Box2, Budget, Objective, Region, Require, Synthesis, TransmissionChoice,

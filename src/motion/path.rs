@@ -11,7 +11,7 @@
 //! l̇_j = u_j · d/dt (a_j - p - R b_j) = -u_j · (ṗ + Ṙ b_j) with Ṙ b_j = omega ẑ × (R b_j):
 //! a platform moving towards anchor j shortens cable j. Then the required wrench of
 //! [`crate::forces::ForceSpec::required_moving`] (inertia, weight and load), the capacity
-//! margin (the bits of the static maps, [`crate::forces::pose_margin`], at rest) and the
+//! margin (the bits of the static maps, [`crate::grid::pose_margin`], at rest) and the
 //! tensions of minimum 2-norm (the bits of [`crate::statics::pose_forces`], what `cdpr pose`
 //! prints, for the same required wrench); the wrench closure; the cable interference.
 //!

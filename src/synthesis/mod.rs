@@ -29,7 +29,8 @@ pub mod eval;
 pub mod prune;
 pub mod rng;
 pub mod search;
-pub mod spec;
+/// The design file's `synthesis` section, kept with the design file ([`crate::design::synthesis`]).
+pub use crate::design::synthesis as spec;
 pub mod wcw;
 
 pub use certify::{Certificate, certify};
