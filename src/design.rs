@@ -408,6 +408,9 @@ impl Design {
         if let Some(t) = &self.trajectory {
             trajectory::validate(t, self.platform)?;
         }
+        if let Some(s) = &self.synthesis {
+            synthesis::validate(self, s)?;
+        }
         Ok(())
     }
 
@@ -468,9 +471,6 @@ impl Design {
             for (a, v) in com.iter().enumerate() {
                 check_coordinate(format!("forces.mass.com[{a}]"), *v)?;
             }
-        }
-        if let Some(s) = &self.synthesis {
-            synthesis::validate(self, s)?;
         }
         Ok(())
     }
