@@ -576,6 +576,7 @@ mod v1 {
             characteristic_length,
             forces: None,
             trajectory: None,
+            synthesis: None,
         })
     }
 

@@ -2,7 +2,7 @@
 //! ERRATA.md), rigid-platform designs of ours, two of them carrying a load (issue 9), and the
 //! paper's Table 1.
 //!
-//! Entry points: [`all`], [`get`], [`TABLE1`].
+//! Entry points: [`all`], [`requirements`], [`get`], [`TABLE1`].
 
 use crate::design::{
     AxialStiffness, Cable, Design, Forces, Load, PerActuator, Platform, TensionBounds, Tolerance,
@@ -89,6 +89,7 @@ fn design(
         characteristic_length: None,
         forces: None,
         trajectory: None,
+        synthesis: None,
     }
 }
 
@@ -355,6 +356,58 @@ pub fn payload_3b_move() -> Design {
     d
 }
 
+/// The requirement of issue 17 on Fig. 3b's frame: payload3b's motors (5..80 N per actuator)
+/// and 5 kg load with its +-2 N tolerance, each of the eight anchors free along a frame edge
+/// its Fig. 3b anchor sits on (cables 1, 3 along the top, 4, 6 the right, 5, 7 the bottom,
+/// 2, 8 the left edge), any C with 4 actuators, anchors at least 0.02 m apart, and the
+/// central region [0.3, 0.7] x [0.3, 0.7]. The design itself is payload3b, so that
+/// `cdpr synth` starts from (and compares with) Fig. 3b.
+pub fn synth_3b() -> Design {
+    use crate::synthesis::spec::{
+        Actuators, Box2, Budget, Objective, Region, Require, Synthesis, TransmissionChoice,
+        TransmissionKind,
+    };
+    let mut d = payload_3b();
+    d.name = "Synthesis on Fig. 3b's frame: 5 kg, 4 actuators".to_string();
+    let top = Box2 {
+        x: [0.0, C],
+        y: [D, D],
+    };
+    let bottom = Box2 {
+        x: [0.0, C],
+        y: [0.0, 0.0],
+    };
+    let left = Box2 {
+        x: [0.0, 0.0],
+        y: [0.0, D],
+    };
+    let right = Box2 {
+        x: [C, C],
+        y: [0.0, D],
+    };
+    d.synthesis = Some(Synthesis {
+        region: Region {
+            x: [0.3, 0.7],
+            y: [0.3, 0.7],
+            phi_range: None,
+        },
+        anchors: vec![top, left, top, right, bottom, right, bottom, left],
+        platform: None,
+        actuators: Some(Actuators::Count(4)),
+        transmission: TransmissionChoice::Kind(TransmissionKind::Any),
+        objective: Some(Objective::Capacity),
+        require: Require {
+            interference_free: false,
+            min_anchor_spacing: 0.02,
+        },
+        budget: Some(Budget {
+            evaluations: 200_000,
+        }),
+        seed: 1,
+    });
+    d
+}
+
 /// Every preset, the paper's first.
 pub fn all() -> Vec<Preset> {
     vec![
@@ -397,7 +450,20 @@ pub fn all() -> Vec<Preset> {
     ]
 }
 
-/// A preset by id.
+/// The requirements (designs with a `synthesis` section, issue 17), kept apart from [`all`]
+/// (the designs the page lists and share links carry): `synth3b`.
+pub fn requirements() -> Vec<Preset> {
+    vec![Preset {
+        id: "synth3b",
+        design: synth_3b(),
+    }]
+}
+
+/// A preset (or requirement) by id.
 pub fn get(id: &str) -> Option<Design> {
-    all().into_iter().find(|p| p.id == id).map(|p| p.design)
+    all()
+        .into_iter()
+        .chain(requirements())
+        .find(|p| p.id == id)
+        .map(|p| p.design)
 }

@@ -114,8 +114,13 @@ pub fn run(args: &BenchArgs, io: &mut Io<'_>) -> Outcome {
     }
     if json {
         write_json(io.stdout, &figures, false)?;
-    } else if args.preset.as_deref().is_none_or(|id| id == "rigid8p-load") {
-        write_motion_figure(io, runs)?;
+    } else {
+        if args.preset.as_deref().is_none_or(|id| id == "rigid8p-load") {
+            write_motion_figure(io, runs)?;
+        }
+        if args.preset.as_deref().is_none_or(|id| id == "synth3b") {
+            super::synth::bench(io)?;
+        }
     }
     Ok(())
 }

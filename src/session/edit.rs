@@ -231,6 +231,7 @@ impl Edit {
             characteristic_length: self.characteristic_length,
             forces,
             trajectory: self.kept.trajectory.clone(),
+            synthesis: None,
         };
         design.validate().map_err(|e| Error::Invalid(vec![e]))?;
         Ok(design)
