@@ -377,6 +377,9 @@ impl Design {
         if let Some(t) = &self.trajectory {
             crate::motion::validate(t, self.platform)?;
         }
+        if let Some(s) = &self.synthesis {
+            crate::synthesis::validate(self, s)?;
+        }
         Ok(())
     }
 
@@ -437,9 +440,6 @@ impl Design {
             for (a, v) in com.iter().enumerate() {
                 check_coordinate(format!("forces.mass.com[{a}]"), *v)?;
             }
-        }
-        if let Some(s) = &self.synthesis {
-            crate::synthesis::validate(self, s)?;
         }
         Ok(())
     }
