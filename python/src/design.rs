@@ -18,7 +18,9 @@ use pyo3::types::{PyDict, PyList, PyString, PyTuple};
 /// Also: cdpr.preset(name), Design.from_link(link).
 ///
 /// Methods: evaluate(nx, ny, over) -> Evaluation (global indices and maps), pose(x, y, phi)
-/// -> Pose (A, J, K, indices, forces), to_json(), to_dict(), link(url); and
+/// -> Pose (A, J, K, indices, forces), motion(dt) -> Motion (the trajectory's samples),
+/// synthesise(seed, evaluations, threads, top) -> Synthesis (anchors and C for the synthesis
+/// section), to_json(), to_dict(), link(url); and
 /// cdpr.explore(design, actuators=m, ...) enumerates its transmission matrices.
 ///
 /// A Design is immutable and pickles as its JSON (so it can be sent to worker processes).
@@ -169,6 +171,44 @@ impl Design {
         crate::pose::run(py, &self.inner, x, y, phi)
     }
 
+    /// motion(dt=None) -> Motion
+    ///
+    /// The design's trajectory evaluated at every sample (every dt seconds, default the
+    /// trajectory's time_step, and at its end): what `cdpr motion DESIGN.json --dt DT`
+    /// prints, by the same functions, with the GIL released. The samples are arrays, one row
+    /// a sample: t, pose, velocity, acceleration, lengths, actuator_lengths, actuator_speeds,
+    /// tensions, tension_margin, capacity_margin (float64, NaN where the command prints null),
+    /// wrench_feasible, wrench_closure, infeasible_samples (bool); .summary (dict) and
+    /// .infeasible ([t0, t1] intervals) as in the command's JSON. A design without a
+    /// trajectory section, or a dt that is not positive or gives more than 10^6 samples,
+    /// raises DesignError naming the field ("trajectory", "dt").
+    #[pyo3(signature = (dt = None))]
+    fn motion(&self, py: Python<'_>, dt: Option<f64>) -> PyResult<crate::motion::Motion> {
+        crate::motion::run(py, &self.inner, dt)
+    }
+
+    /// synthesise(seed=None, evaluations=None, threads=None, top=None) -> Synthesis
+    ///
+    /// The anchors and transmission matrix that meet the design's synthesis section
+    /// (region, anchor boxes, actuators, objective), with a certificate over the whole
+    /// region: what `cdpr synth DESIGN.json --seed S --evaluations N --threads T --top K`
+    /// prints, by the same function, with the GIL released. seed and evaluations default to
+    /// the section's seed and budget.evaluations, threads to every core (the result does not
+    /// depend on it), top to 5. .design is the Design found; .objective, .certificate,
+    /// .evaluations, .top, .pareto as in the command's JSON. A design without a synthesis
+    /// section, or an argument out of range, raises DesignError naming the field.
+    #[pyo3(signature = (seed = None, evaluations = None, threads = None, top = None))]
+    fn synthesise(
+        &self,
+        py: Python<'_>,
+        seed: Option<u64>,
+        evaluations: Option<i64>,
+        threads: Option<i64>,
+        top: Option<i64>,
+    ) -> PyResult<crate::synth::Synthesis> {
+        crate::synth::run(py, &self.inner, seed, evaluations, threads, top)
+    }
+
     /// The design's name.
     #[getter]
     fn name(&self) -> &str {
@@ -232,7 +272,11 @@ pub fn preset(py: Python<'_>, name: &str) -> PyResult<Design> {
     match builtin::get(name) {
         Some(inner) => Ok(Design { inner }),
         None => {
-            let ids: Vec<&str> = builtin::all().iter().map(|p| p.id).collect();
+            let ids: Vec<&str> = builtin::all()
+                .iter()
+                .chain(&builtin::requirements())
+                .map(|p| p.id)
+                .collect();
             Err(arg_error(
                 py,
                 "name",

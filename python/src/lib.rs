@@ -2,13 +2,16 @@
 //!
 //! Thin wrappers: every call goes to the library functions the `cdpr` command calls, on the
 //! same types ([`cdpr::Design`], [`cdpr::Robot`], [`cdpr::grid::evaluate`],
-//! [`cdpr::GlobalIndices`], [`cdpr::link`], [`cdpr::explore`], [`cdpr::statics`]); this crate
+//! [`cdpr::GlobalIndices`], [`cdpr::link`], [`cdpr::explore`], [`cdpr::statics`], [`cdpr::motion`],
+//! [`cdpr::synthesis`]); this crate
 //! only converts between them and Python (numpy arrays for maps and matrices, dicts laid out
 //! as the command's JSON for the rest) and releases the GIL while the core computes.
 //!
 //! - [`design`]: `Design` (the model: a dict, a path or the JSON text), `preset`, `presets`.
 //! - [`evaluate`]: `Design.evaluate` and its `Evaluation` (the maps as 2-D float64 arrays).
 //! - [`pose`]: `Design.pose` and its `Pose` (A, J, K, the indices, the forces).
+//! - [`motion`]: `Design.motion` and its `Motion` (the samples of the trajectory as arrays).
+//! - [`synth`]: `Design.synthesise` and its `Synthesis` (the design found, its certificate).
 //! - [`explore`]: `explore`, `merge`, `candidates` (sharded enumerations of C).
 //!
 //! Errors of the core become `cdpr.DesignError` (python/pkg/cdpr/_support.py), with the message
@@ -20,7 +23,9 @@ mod convert;
 mod design;
 mod evaluate;
 mod explore;
+mod motion;
 mod pose;
+mod synth;
 
 /// `cdpr.DesignError(message, field, cable, actuator)` for a core error: the message as the
 /// command prints it (one line), the field (design-file path) and the cable and actuator it
@@ -71,6 +76,8 @@ fn _cdpr(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<design::Design>()?;
     m.add_class::<evaluate::Evaluation>()?;
     m.add_class::<pose::Pose>()?;
+    m.add_class::<motion::Motion>()?;
+    m.add_class::<synth::Synthesis>()?;
     m.add_function(wrap_pyfunction!(design::preset, m)?)?;
     m.add_function(wrap_pyfunction!(design::presets, m)?)?;
     m.add_function(wrap_pyfunction!(explore::explore, m)?)?;

@@ -9,6 +9,7 @@ import numpy.typing as npt
 __version__: str
 
 FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
 #: A design file: a dict (its JSON's structure), the JSON text, a path, or a Design.
 Model = Union["Design", Mapping[str, Any], str, "os.PathLike[str]"]
 #: A candidate of explore/merge: {"index": int, "transmission": [[0/1]], "global": {...}}.
@@ -46,6 +47,14 @@ class Design:
         maps: bool = True,
     ) -> Evaluation: ...
     def pose(self, x: float, y: float, phi: Optional[float] = None) -> Pose: ...
+    def motion(self, dt: Optional[float] = None) -> Motion: ...
+    def synthesise(
+        self,
+        seed: Optional[int] = None,
+        evaluations: Optional[int] = None,
+        threads: Optional[int] = None,
+        top: Optional[int] = None,
+    ) -> Synthesis: ...
     @property
     def name(self) -> str: ...
     @property
@@ -102,6 +111,43 @@ class Pose:
     platform_crossing: List[int]
     characteristic_length: Optional[float]
     note: Optional[str]
+
+class Motion:
+    """A trajectory's samples, one row a sample (see help(cdpr.Motion)); = `cdpr motion`."""
+
+    name: str
+    platform: str
+    t: FloatArray  # (n,)
+    pose: FloatArray  # (n, dof): dof 2 (point) or 3 (rigid)
+    velocity: FloatArray  # (n, dof)
+    acceleration: FloatArray  # (n, dof)
+    lengths: FloatArray  # (n, k)
+    actuator_lengths: FloatArray  # (n, m)
+    actuator_speeds: FloatArray  # (n, m)
+    tensions: FloatArray  # (n, m), NaN rows where none hold the wrench
+    tension_margin: FloatArray  # (n,), NaN where undefined
+    capacity_margin: FloatArray  # (n,), NaN where undefined
+    wrench_feasible: Optional[BoolArray]  # (n,); None without a forces section
+    wrench_closure: BoolArray  # (n,)
+    infeasible_samples: BoolArray  # (n,)
+    interference: List[List[Tuple[int, int]]]
+    platform_crossing: List[List[int]]
+    summary: Dict[str, Any]
+    infeasible: List[List[float]]  # [t0, t1] intervals
+    def __len__(self) -> int: ...
+
+class Synthesis:
+    """The design found for a synthesis section (see help(cdpr.Synthesis)); = `cdpr synth`."""
+
+    design: Design
+    objective: float
+    certificate: Dict[str, Any]
+    evaluations: int
+    candidates: int
+    pruned: int
+    top: List[Dict[str, Any]]
+    pareto: Optional[List[Dict[str, Any]]]
+    seconds: float
 
 def preset(name: str) -> Design: ...
 def presets() -> List[Dict[str, Any]]: ...
