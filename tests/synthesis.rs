@@ -31,6 +31,8 @@ fn fixed_section(d: &Design, region: Region, objective: Objective) -> Synthesis 
 
 fn forces(tmin: f64, tmax: f64, load: [f64; 2], tol: [f64; 2], moment: Option<f64>) -> Forces {
     Forces {
+        mass: None,
+        gravity: None,
         tension: TensionBounds {
             min: PerActuator::Uniform(tmin),
             max: PerActuator::Uniform(tmax),
@@ -41,8 +43,6 @@ fn forces(tmin: f64, tmax: f64, load: [f64; 2], tol: [f64; 2], moment: Option<f6
             moment: None,
         },
         tolerance: Tolerance { force: tol, moment },
-        mass: None,
-        gravity: None,
     }
 }
 
