@@ -338,8 +338,19 @@ impl DesignHandle {
     }
     /// Global indices over the design's grid, averaged over the wrench-closure poses.
     pub fn global(&self) -> Result<JsValue, JsValue> {
+        /// `cdpr eval`'s `global` with its `poses` beside it, as this call always gave.
+        #[derive(Serialize)]
+        struct WithPoses<'a> {
+            poses: usize,
+            #[serde(flatten)]
+            global: &'a grid::GlobalIndices,
+        }
         let g = grid::Grid::of(&self.0);
-        to_js(&grid::global_indices(&self.0, &g, AverageOver::Wcw))
+        let global = grid::global_indices(&self.0, &g, AverageOver::Wcw);
+        to_js(&WithPoses {
+            poses: global.poses,
+            global: &global,
+        })
     }
     /// `{dexterity, stiffness_index, stiffness_magnitude, wrench_closure}` at a pose.
     #[wasm_bindgen(js_name = indicesAt)]
