@@ -433,7 +433,9 @@ impl Session {
         let generation = self.generation();
         // during an interaction, the cells the plots show, on this thread; else the whole
         // grid, here or on the workers
-        let cells = self.preview.cells();
+        // (a grid no finer than the plots is computed whole, routed as any edit)
+        let (nx, ny) = (d.workspace.nx, d.workspace.ny);
+        let cells = (self.preview.cells()).filter(|&(w, h)| w < nx || h < ny);
         match cells {
             Some(_) => self.primary.deferred = false,
             None => self.route(d.workspace.nx * d.workspace.ny),
