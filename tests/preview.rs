@@ -276,13 +276,19 @@ fn a_path_measured_slower_stops_being_chosen() {
     let picks: Vec<bool> = (0..2 * RETRY_EVERY).map(|_| o.choose(true)).collect();
     let to_workers = picks.iter().filter(|&&w| w).count();
     assert_eq!(to_workers, 2, "the slower path only as a retry: {picks:?}");
+    o.here = 10.0;
+    assert!(
+        (0..2 * RETRY_EVERY).all(|_| !o.choose(true)),
+        "within a frame: no retry"
+    );
+    o.here = 30.0;
     o.here = 50.0;
     assert!(
         (0..RETRY_EVERY - 1).all(|_| o.choose(false)),
         "now the workers are faster"
     );
 
-    // through a session: the workers' frames measured at 40 ms, this thread's at 12 ms
+    // through a session: the workers' frames measured at 40 ms, this thread's at 20 ms
     let mut s = session("fig3a", 160);
     s.set_workers(1).unwrap();
     let mut edit = 0;
@@ -308,18 +314,18 @@ fn a_path_measured_slower_stops_being_chosen() {
         true
     };
     assert!(
-        step(&mut s, 12.0, 40.0),
+        step(&mut s, 20.0, 40.0),
         "unknown speeds: the prior, the workers"
     );
     assert_eq!(s.outcomes(160 * 160).workers, 40.0);
     assert!(
-        !step(&mut s, 12.0, 40.0),
+        !step(&mut s, 20.0, 40.0),
         "workers slower than a frame, here untimed: here"
     );
     let o = s.outcomes(160 * 160);
-    assert_eq!((o.here, o.workers), (12.0, 40.0));
+    assert_eq!((o.here, o.workers), (20.0, 40.0));
     let sent = (0..RETRY_EVERY)
-        .filter(|_| step(&mut s, 12.0, 40.0))
+        .filter(|_| step(&mut s, 20.0, 40.0))
         .count();
     assert_eq!(sent, 1, "the slower path is only retried");
     // this thread turns slow (another tab, a busy machine): the workers take over

@@ -58,13 +58,17 @@ impl Default for Outcomes {
 impl Outcomes {
     /// Whether the workers are chosen, given `prior` (the choice before any frame was
     /// timed): the faster path once both are timed, but the slower one every
-    /// [`RETRY_EVERY`]-th choice; with one path timed and slower than a frame, the other;
+    /// [`RETRY_EVERY`]-th choice while the faster misses a frame; with one path timed and slower than a frame, the other;
     /// else `prior`. Counts the choice.
     pub fn choose(&mut self, prior: bool) -> bool {
         self.choices += 1;
         let (h, w) = (self.here, self.workers);
         match (h.is_nan(), w.is_nan()) {
-            (false, false) => (w < h) != self.choices.is_multiple_of(RETRY_EVERY),
+            // a retry only while the faster path misses a frame: below one, nothing to gain
+            (false, false) => {
+                let retry = h.min(w) > FRAME_MS && self.choices.is_multiple_of(RETRY_EVERY);
+                (w < h) != retry
+            }
             (false, true) => prior || h > FRAME_MS,
             (true, false) => prior && w <= FRAME_MS,
             (true, true) => prior,
