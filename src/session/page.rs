@@ -144,7 +144,10 @@ impl<S: Surface> Page<S> {
         }
         self.draw_ms = (self.clock)() - t0;
         self.total_ms = self.draw_ms + self.session.primary().compute_ms;
-        self.session.frame_time(self.total_ms);
+        // a layout's redraw (every frame drawn anew) says nothing of either path's speed
+        if !frames {
+            self.session.frame_time(self.total_ms);
+        }
         (self.on_frame)(self.total_ms);
         Ok(())
     }
