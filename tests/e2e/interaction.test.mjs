@@ -69,18 +69,24 @@ async function frameLog(page, run) {
   return { frames: log.map((f) => f[0]), input: log.map((f) => f[1]), previews: log.filter((f) => f[2]).length };
 }
 
-/** A continuous drag as a hand makes one: `steps` pointer moves with nothing waited for
- * between them (the page coalesces them into its animation frames), then the release. */
-async function handDrag(page, dx, steps) {
+/** Presses the pointer on cable 1's base anchor (scrolled into view); its page position. */
+async function grabAnchor(page) {
   await page.$eval('#robot', (e) => e.scrollIntoView({ block: 'center' }));
   await settled(page);
   const box = await (await page.$('#robot')).boundingBox();
   const [ax, ay] = await page.evaluate(() => window.cdprApp.anchorPx(0));
   await page.mouse.move(box.x + ax, box.y + ay);
   await page.mouse.down();
+  return [box.x + ax, box.y + ay];
+}
+
+/** A continuous drag as a hand makes one: `steps` pointer moves with nothing waited for
+ * between them (the page coalesces them into its animation frames), then the release. */
+async function handDrag(page, dx, steps) {
+  const [x0, y0] = await grabAnchor(page);
   const out = await frameLog(page, async () => {
     for (let k = 1; k <= steps; k++) {
-      await page.mouse.move(box.x + ax + (dx * k) / steps, box.y + ay + 3 * Math.sin(k / 3));
+      await page.mouse.move(x0 + (dx * k) / steps, y0 + 3 * Math.sin(k / 3));
     }
   });
   await page.mouse.up();
@@ -102,13 +108,8 @@ const stats = (xs) => `median ${median(xs).toFixed(1)} ms, p90 ${percentile(xs, 
 test('a drag shows a preview on the plots\' cells, the table updating; the release brings the whole grid and the CLI\'s globals', async () => {
   const { page, errors, close } = await open(env.browser, env.app.url);
   await preset(page, 'fig3a', 700);
-  await page.$eval('#robot', (e) => e.scrollIntoView({ block: 'center' }));
-  await settled(page);
-  const box = await (await page.$('#robot')).boundingBox();
-  const [ax, ay] = await page.evaluate(() => window.cdprApp.anchorPx(0));
-  await page.mouse.move(box.x + ax, box.y + ay);
-  await page.mouse.down();
-  await page.mouse.move(box.x + ax + 8, box.y + ay + 3);
+  const [x0, y0] = await grabAnchor(page);
+  await page.mouse.move(x0 + 8, y0 + 3);
   await settle(page);
   const during = await status(page);
   log(`during the drag: ${during}`);
