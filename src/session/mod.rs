@@ -37,6 +37,7 @@ pub use preview::{PREVIEW_MS, Preview};
 pub use rigid::{OrientationView, RigidGlobal, RigidMaps, RigidPart};
 pub use saved::Opened;
 pub use slot::{Clock, Slot};
+pub use synthesis::{PageResult, SynthState};
 
 use crate::design::Design;
 use crate::error::{Error, Result};
@@ -179,6 +180,8 @@ pub struct Session {
     pool: workers::Pool,
     /// A drag or key-move in progress: the maps computed on the cells the plots show.
     preview: Preview,
+    /// The Synthesis panel's run and result ([`synthesis::SynthState`]).
+    synth: synthesis::SynthState,
 }
 
 impl Session {
@@ -210,6 +213,7 @@ impl Session {
             redraw: Redraw::All,
             pool: workers::Pool::default(),
             preview: Preview::default(),
+            synth: synthesis::SynthState::default(),
         })
     }
 

@@ -98,6 +98,7 @@ impl<S: Surface> Page<S> {
         let ((x, y), phi) = (s.pose(), s.design().workspace.phi);
         let (f, warn) = (s.forces().at_pose(), s.rigid().cable_warnings());
         (self.robot).draw(s.design(), (x, y, phi), s.selected(), f.as_ref(), &warn)?;
+        super::synthesis::draw::draw_robot(&self.robot, s)?;
         match (f, self.forces.as_mut()) {
             (Some(v), Some(c)) => draw_forces_on(c, &v),
             _ => Ok(()),
@@ -139,6 +140,9 @@ impl<S: Surface> Page<S> {
                 if p.shown(s.source()) {
                     let at = (frames, s.generation);
                     c.draw_cells_of(p, s.source(), cells, norm, Some(pose), at)?;
+                    if row == 0 {
+                        super::synthesis::draw::draw_map(c, &s.maps.grid, &self.session)?;
+                    }
                 }
             }
         }

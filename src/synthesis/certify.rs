@@ -39,7 +39,7 @@
 
 use super::eval::{Cand, Geometry, Problem};
 use crate::design::limits::MAX_ACTUATORS;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
@@ -47,7 +47,7 @@ use std::collections::BinaryHeap;
 pub const MAX_LISTED: usize = 2000;
 
 /// The outcome of [`certify`].
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Certificate {
     /// Every box of the region proved (bound >= 0, no failed or undecided box).
     pub certified: bool,

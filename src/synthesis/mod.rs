@@ -39,7 +39,7 @@ pub use spec::{Objective, Synthesis, validate};
 use crate::design::Design;
 use crate::error::{Error, Result};
 use eval::{Problem, Sample};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Box centres a certificate may evaluate by default.
 pub const DEFAULT_BOXES: usize = 200_000;
@@ -73,7 +73,7 @@ impl Default for Options {
 }
 
 /// One of the best designs: its C, anchors and objective.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TopDesign {
     /// C.
     pub transmission: Vec<Vec<u8>>,
@@ -122,12 +122,46 @@ pub struct Synthesized {
 /// Progress: evaluations so far, the budget, the best objective so far.
 pub type Report<'a> = &'a mut dyn FnMut(u64, u64, f64);
 
+/// What a live report hears after each generation of the search ([`synthesize_live`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Live {
+    /// Evaluations so far.
+    pub evaluations: u64,
+    /// The budget.
+    pub budget: u64,
+    /// The best objective of the current run (what [`Report`] hears).
+    pub best: f64,
+    /// The best design met so far over the whole search (its objective on the sample it was
+    /// evaluated on), once there is one.
+    pub design: Option<TopDesign>,
+}
+
+/// A live report: see [`Live`].
+pub type LiveReport<'a> = &'a mut dyn FnMut(&Live);
+
 /// Synthesises the design of a design file with a `synthesis` section (see the module
 /// docs); `progress` hears from the search after each generation.
 pub fn synthesize(
     design: &Design,
     opts: &Options,
-    mut progress: Option<Report<'_>>,
+    progress: Option<Report<'_>>,
+) -> Result<Synthesized> {
+    match progress {
+        Some(r) => synthesize_live(
+            design,
+            opts,
+            Some(&mut |l: &Live| r(l.evaluations, l.budget, l.best)),
+        ),
+        None => synthesize_live(design, opts, None),
+    }
+}
+
+/// As [`synthesize`], `progress` also handed the best design met so far (for a live view;
+/// the search and its result are the same with or without it).
+pub fn synthesize_live(
+    design: &Design,
+    opts: &Options,
+    mut progress: Option<LiveReport<'_>>,
 ) -> Result<Synthesized> {
     design.validate()?;
     let Some(s) = &design.synthesis else {
@@ -150,6 +184,12 @@ pub fn synthesize(
     let mut all: Vec<(TopDesign, usize, eval::Cand, eval::Geometry)> = Vec::new();
     let (mut used, mut ncand, mut pruned) = (0u64, 0usize, 0usize);
     let mut pareto = Vec::new();
+    let mut live = Live {
+        evaluations: 0,
+        budget: total,
+        best: f64::NEG_INFINITY,
+        design: None,
+    };
     for (q, m) in (lo..=hi).enumerate() {
         let mut sm = s.clone();
         if hi > lo {
@@ -158,10 +198,15 @@ pub fn synthesize(
         // an even share of what is left for the counts not yet searched
         let share = (total - used) / (counts - q as u64);
         let base = used;
-        let mut cb = |u: u64, best: f64| {
-            if let Some(r) = progress.as_mut() {
-                r(base + u, total, best);
+        let mut cb = |u: u64, best: f64, at: Option<(&eval::Cand, &[f64])>| {
+            let Some(r) = progress.as_mut() else { return };
+            if let Some((c, x)) = at
+                && live.design.as_ref().is_none_or(|d| best > d.objective)
+            {
+                live.design = Some(top_of(&p, &p.geometry(x), c, best));
             }
+            (live.evaluations, live.budget, live.best) = (base + u, total, best);
+            r(&live);
         };
         let seed_m = seed ^ (m as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ lo as u64;
         let out = search::search(&p, &sm, share.max(1), seed_m, Some(&mut cb))?;

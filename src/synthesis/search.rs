@@ -58,8 +58,9 @@ pub struct SearchOutcome {
     pub evaluations: u64,
 }
 
-/// Progress reports: evaluations so far and the best objective so far.
-pub type Progress<'a> = &'a mut dyn FnMut(u64, f64);
+/// Progress reports: evaluations so far, the best objective so far, and the design it is of
+/// (its C and free coordinates) when there is one.
+pub type Progress<'a> = &'a mut dyn FnMut(u64, f64, Option<(&Cand, &[f64])>);
 
 /// Evaluates `xs` with `cand` on `sample`, in parallel natively; results in index order.
 fn evaluate_all(p: &Problem, cand: &Cand, sample: &Sample, xs: &[Vec<f64>]) -> Vec<f64> {
@@ -273,7 +274,7 @@ fn evolve(
         best = best_of(&val);
         stall = if val[best] > before { 0 } else { stall + 1 };
         if let Some(cb) = progress.as_mut() {
-            cb(budget.used, val[best]);
+            cb(budget.used, val[best], Some((cand, &pop[best])));
         }
     }
     Found {
@@ -438,9 +439,11 @@ pub fn search(
     };
     let (screened, pool) = screening(p, &cands, &alive, &samples[0], &mut rng, &mut budget);
     if let Some(cb) = progress.as_mut() {
+        let first = pool.first();
         cb(
             budget.used,
-            pool.first().map_or(f64::NEG_INFINITY, |f| f.value),
+            first.map_or(f64::NEG_INFINITY, |f| f.value),
+            first.map(|f| (&cands[f.cand], &f.x[..])),
         );
     }
     // racing with DE: short runs on the screening's best (eight) and the design's own C, a

@@ -1,5 +1,409 @@
-//! Room for the page's synthesis feature (the issue after motion): searching anchors and
-//! transmissions for a goal, its panel's state and methods as a type owned here, composed by
-//! [`super::Session`] beside the explorer ([`super::explore`], whose enumeration and ranking
-//! it can reuse through [`crate::explore`]). Its search over designs belongs in the kernel's
-//! layer over many poses, its command in `src/cli/`, and its link version in [`crate::link`].
+//! The page's Synthesis panel (issue 17): the design's `synthesis` section edited as part of
+//! the session's edit model (undo, autosave, share link), a run's live progress and its
+//! result (the top designs, the certificate), and loading a top design into the editor.
+//!
+//! - [`SynthState`]: what the panel holds beside the edit (from [`Session::synth`]);
+//! - [`default_requirement`]: the section "Set up a synthesis" creates from a design;
+//! - [`PageResult`], [`run`]: a run as the page's worker does it and hands back;
+//! - [`draw`]: the overlays on the maps (region, certificate) and on the robot view (anchor
+//!   boxes, the best design so far).
+//!
+//! The [`Session`] methods (`setup_synthesis`, `set_synthesis_field`, `set_synthesis_region`,
+//! `synthesis_job`, `synthesis_progress`, `synthesis_done`, `synthesis_cancel`,
+//! `load_top_design`) are defined here.
+
+pub mod draw;
+
+use super::edit::short;
+use super::{Redraw, Session, num};
+use crate::design::Design;
+use crate::error::{Error, Result};
+use crate::synthesis::spec::{
+    Actuators, Box2, Budget, Objective, Region, Require, Synthesis, TransmissionChoice,
+    TransmissionKind,
+};
+use crate::synthesis::{Certificate, Live, LiveReport, Options, TopDesign, synthesize_live};
+use serde::{Deserialize, Serialize};
+
+/// What the page shows of a finished run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PageResult {
+    /// The design found (a complete design file, its `synthesis` section kept).
+    pub design: Design,
+    /// Its objective on the search's finest sample.
+    pub objective: f64,
+    /// The proof over the whole region.
+    pub certificate: Certificate,
+    /// The best designs, one per C, best first.
+    pub top: Vec<TopDesign>,
+    /// Designs evaluated.
+    pub evaluations: u64,
+    /// Seconds the run took (the front end's clock).
+    pub seconds: f64,
+}
+
+/// Runs the synthesis of `design` (its `synthesis` section) as `cdpr synth --evaluations N
+/// --seed S` does (same options, same result), timed by `clock` (ms), `progress` hearing
+/// the live report.
+pub fn run(
+    design: &Design,
+    evaluations: Option<u64>,
+    seed: Option<u64>,
+    clock: fn() -> f64,
+    progress: Option<LiveReport<'_>>,
+) -> Result<PageResult> {
+    let opts = Options {
+        seed,
+        evaluations,
+        ..Options::default()
+    };
+    let t0 = clock();
+    let out = synthesize_live(design, &opts, progress)?;
+    Ok(PageResult {
+        design: out.design,
+        objective: out.objective,
+        certificate: out.certificate,
+        top: out.top,
+        evaluations: out.evaluations,
+        seconds: (clock() - t0) / 1e3,
+    })
+}
+
+/// The panel's state beside the edit: a run's live report and its result.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SynthState {
+    /// The last live report of the run in progress.
+    pub live: Option<Live>,
+    /// Whether a run is in progress.
+    pub running: bool,
+    /// The last run's result.
+    pub result: Option<PageResult>,
+}
+
+fn mm(v: f64) -> f64 {
+    (v * 1000.0).round() / 1000.0
+}
+
+/// The requirement "Set up a synthesis" creates for `d`: the middle 40 % of the workspace
+/// along x and y, each anchor free along the edge of the anchors' bounding frame it sits on
+/// (at a corner, the first cable there along the top or bottom edge, the next along the side;
+/// an anchor inside the frame stays where it is), the design's actuators, any C, the default
+/// objective and budget, seed 1.
+pub fn default_requirement(d: &Design) -> Synthesis {
+    let w = &d.workspace;
+    let mid = |r: [f64; 2]| {
+        let (c, h) = (0.5 * (r[0] + r[1]), 0.2 * (r[1] - r[0]));
+        [mm(c - h), mm(c + h)]
+    };
+    let bases: Vec<[f64; 2]> = d.cables.iter().map(|c| c.base).collect();
+    let lo = |a: usize| bases.iter().map(|b| b[a]).fold(f64::INFINITY, f64::min);
+    let hi = |a: usize| bases.iter().map(|b| b[a]).fold(f64::NEG_INFINITY, f64::max);
+    let (x, y) = ([lo(0), hi(0)], [lo(1), hi(1)]);
+    let mut seen: Vec<[f64; 2]> = Vec::new();
+    let anchors = bases
+        .iter()
+        .map(|&b| {
+            let on_x = b[1] == y[0] || b[1] == y[1]; // on the bottom or top edge
+            let on_y = b[0] == x[0] || b[0] == x[1]; // on a side
+            let earlier = seen.iter().filter(|&&s| s == b).count();
+            seen.push(b);
+            let along_x = on_x && (!on_y || earlier % 2 == 0);
+            if along_x && x[1] > x[0] {
+                Box2 { x, y: [b[1]; 2] }
+            } else if on_y && y[1] > y[0] {
+                Box2 { x: [b[0]; 2], y }
+            } else {
+                Box2::point(b)
+            }
+        })
+        .collect();
+    Synthesis {
+        region: Region {
+            x: mid(w.x),
+            y: mid(w.y),
+            phi_range: None,
+        },
+        anchors,
+        platform: None,
+        actuators: Some(Actuators::Count(d.actuator_count())),
+        transmission: TransmissionChoice::Kind(TransmissionKind::Any),
+        objective: None,
+        require: Require::default(),
+        budget: Some(Budget {
+            evaluations: crate::synthesis::spec::DEFAULT_EVALUATIONS,
+        }),
+        seed: 1,
+    }
+}
+
+fn parse_f64(field: &str, text: &str) -> Result<f64> {
+    let t = text.trim();
+    match t.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(Error::field(
+            field,
+            format!(
+                "\"{}\" is not a number: give metres (or radians for φ)",
+                short(t)
+            ),
+        )),
+    }
+}
+
+fn parse_u64(field: &str, text: &str, what: &str) -> Result<u64> {
+    let t = text.trim();
+    t.parse::<u64>().map_err(|_| {
+        Error::field(
+            field,
+            format!("\"{}\" is not a whole number: give {what}", short(t)),
+        )
+    })
+}
+
+fn unknown(field: &str) -> Error {
+    Error::internal(format!(
+        "the page sent an edit of an unknown synthesis field \"{}\"",
+        short(field)
+    ))
+}
+
+/// `[i]` at the start of `s` and what follows.
+fn index_of(s: &str) -> Option<(usize, &str)> {
+    let (i, rest) = s.strip_prefix('[')?.split_once(']')?;
+    Some((i.parse().ok()?, rest))
+}
+
+/// The bound `[0]` or `[1]` of `rest`.
+fn bound(rest: &str) -> Option<usize> {
+    match rest {
+        "[0]" => Some(0),
+        "[1]" => Some(1),
+        _ => None,
+    }
+}
+
+/// Sets the field of `s` at `path` (after `synthesis.`) to `text`.
+fn set_in(s: &mut Synthesis, path: &str, text: &str) -> Result<()> {
+    let field = format!("synthesis.{path}");
+    let f = field.as_str();
+    let blank = text.trim().is_empty();
+    if let Some(rest) = path.strip_prefix("region.") {
+        let (name, b) = rest.split_at(rest.find('[').ok_or_else(|| unknown(f))?);
+        let b = bound(b).ok_or_else(|| unknown(f))?;
+        match name {
+            "x" => s.region.x[b] = parse_f64(f, text)?,
+            "y" => s.region.y[b] = parse_f64(f, text)?,
+            "phi_range" if blank => s.region.phi_range = None,
+            "phi_range" => {
+                let v = parse_f64(f, text)?;
+                let mut r = s.region.phi_range.unwrap_or([v, v]);
+                r[b] = v;
+                s.region.phi_range = Some(r);
+            }
+            _ => return Err(unknown(f)),
+        }
+        return Ok(());
+    }
+    if let Some(rest) = path.strip_prefix("anchors") {
+        let (j, rest) = index_of(rest).ok_or_else(|| unknown(f))?;
+        let bx = s.anchors.get_mut(j).ok_or_else(|| unknown(f))?;
+        let (name, b) = rest.split_at(rest.find('[').ok_or_else(|| unknown(f))?);
+        let b = bound(b).ok_or_else(|| unknown(f))?;
+        match name {
+            ".x" => bx.x[b] = parse_f64(f, text)?,
+            ".y" => bx.y[b] = parse_f64(f, text)?,
+            _ => return Err(unknown(f)),
+        }
+        return Ok(());
+    }
+    match path {
+        "actuators" => {
+            let m = parse_u64(f, text, "the number of actuators, 1 or more")?;
+            s.actuators = Some(Actuators::Count(m as usize));
+        }
+        "transmission" => {
+            s.transmission = TransmissionChoice::Kind(match text {
+                "any" => TransmissionKind::Any,
+                "fixed" => TransmissionKind::Fixed,
+                _ => return Err(unknown(f)),
+            })
+        }
+        "objective" => {
+            s.objective = match text {
+                "" => None,
+                "capacity" => Some(Objective::Capacity),
+                "wcw" => Some(Objective::Wcw),
+                "gdi" => Some(Objective::Gdi),
+                _ => return Err(unknown(f)),
+            }
+        }
+        "budget.evaluations" => {
+            let n = parse_u64(f, text, "the design evaluations the run may spend")?;
+            s.budget = Some(Budget { evaluations: n });
+        }
+        "seed" => s.seed = parse_u64(f, text, "the seed, a whole number 0 or more")?,
+        "require.min_anchor_spacing" => {
+            s.require.min_anchor_spacing = if blank { 0.0 } else { parse_f64(f, text)? }
+        }
+        "require.interference_free" => s.require.interference_free = text == "true",
+        _ => return Err(unknown(f)),
+    }
+    Ok(())
+}
+
+impl Session {
+    /// The Synthesis panel's state (a run's live report and result).
+    pub fn synth(&self) -> &SynthState {
+        &self.synth
+    }
+
+    /// The `synthesis` section as edited (`None` when the design has none).
+    pub fn synthesis_section(&self) -> Option<&Synthesis> {
+        self.edit.kept.synthesis.as_ref()
+    }
+
+    /// "Set up a synthesis": gives the design the [`default_requirement`] of its last valid
+    /// design (one undoable edit); nothing when it has a section already.
+    pub fn setup_synthesis(&mut self) -> Result<()> {
+        if self.edit.kept.synthesis.is_some() {
+            return Ok(());
+        }
+        self.edit.kept.synthesis = Some(default_requirement(&self.primary.design));
+        self.mark(Redraw::All);
+        self.apply_and_checkpoint()
+    }
+
+    /// Removes the `synthesis` section (one undoable edit).
+    pub fn remove_synthesis(&mut self) -> Result<()> {
+        self.edit.kept.synthesis = None;
+        self.mark(Redraw::All);
+        self.apply_and_checkpoint()
+    }
+
+    /// Sets one field of the section (a design-file path such as `synthesis.region.x[0]`,
+    /// `synthesis.anchors[3].y[1]`, `synthesis.objective`) to the text typed, recorded for
+    /// undo. Text that is not a number changes nothing and is the field's problem; a number
+    /// the requirement refuses (min > max, a region outside the workspace, ...) is kept and
+    /// the core's problem is shown at its field, as for any other field.
+    pub fn set_synthesis_field(&mut self, field: &str, text: &str) -> Result<()> {
+        let path = field
+            .strip_prefix("synthesis.")
+            .ok_or_else(|| unknown(field))?;
+        let Some(mut s) = self.edit.kept.synthesis.clone() else {
+            return Err(Error::field(
+                "synthesis",
+                "is missing: set up a synthesis first",
+            ));
+        };
+        if let Err(e) = set_in(&mut s, path, text) {
+            if let Error::Field { .. } = e {
+                self.problems = vec![e.clone()];
+                return Err(Error::Invalid(vec![e]));
+            }
+            return Err(e);
+        }
+        self.edit.kept.synthesis = Some(s);
+        self.mark(Redraw::All);
+        self.apply_and_checkpoint()
+    }
+
+    /// Sets the region's x and y ranges (metres, rounded to the millimetre; the order of the
+    /// corners does not matter), one undoable edit: a rectangle dragged on a map.
+    pub fn set_synthesis_region(&mut self, x: [f64; 2], y: [f64; 2]) -> Result<()> {
+        if !(x.iter().chain(&y)).all(|v| v.is_finite()) {
+            return Err(Error::Usage("region: give x and y in metres".into()));
+        }
+        let Some(s) = self.edit.kept.synthesis.as_mut() else {
+            return Err(Error::field(
+                "synthesis",
+                "is missing: set up a synthesis first",
+            ));
+        };
+        let sorted = |r: [f64; 2]| [mm(r[0].min(r[1])), mm(r[0].max(r[1]))];
+        (s.region.x, s.region.y) = (sorted(x), sorted(y));
+        self.mark(Redraw::All);
+        self.apply_and_checkpoint()
+    }
+
+    /// The design file a run starts from: the last valid design, which must have a
+    /// `synthesis` section and no problem pending.
+    pub fn synthesis_job(&self) -> Result<String> {
+        if !self.problems.is_empty() {
+            return Err(Error::Usage(
+                "synthesis: the design has problems (marked at their fields): fix them first"
+                    .into(),
+            ));
+        }
+        let d = &self.primary.design;
+        if d.synthesis.is_none() {
+            return Err(Error::field(
+                "synthesis",
+                "is missing: set up a synthesis first",
+            ));
+        }
+        Ok(d.to_json())
+    }
+
+    /// A run started: forgets the last result.
+    pub fn synthesis_started(&mut self) {
+        self.synth = SynthState {
+            running: true,
+            ..SynthState::default()
+        };
+        self.mark(Redraw::All);
+    }
+
+    /// The run's live report (the best design so far is drawn in the robot view).
+    pub fn synthesis_progress(&mut self, live: Live) {
+        self.synth.live = Some(live);
+        self.mark(Redraw::Robot);
+    }
+
+    /// The run's result (the certificate is drawn on the maps).
+    pub fn synthesis_done(&mut self, r: PageResult) {
+        self.synth = SynthState {
+            result: Some(r),
+            ..SynthState::default()
+        };
+        self.mark(Redraw::All);
+    }
+
+    /// The run was cancelled: nothing of it is kept, the design is untouched.
+    pub fn synthesis_cancel(&mut self) {
+        self.synth = SynthState::default();
+        self.mark(Redraw::All);
+    }
+
+    /// Loads top design `i` of the last result into the editor, one undoable edit (undo
+    /// brings back the design before it). The pose is kept when it stays inside.
+    pub fn load_top_design(&mut self, i: usize) -> Result<()> {
+        let Some(r) = self.synth.result.as_ref() else {
+            return Err(Error::Usage("synthesis: no run has finished yet".into()));
+        };
+        let Some(t) = r.top.get(i) else {
+            return Err(Error::Usage(format!(
+                "synthesis: there is no top design {}",
+                i + 1
+            )));
+        };
+        let mut d = r.design.clone();
+        for (j, c) in d.cables.iter_mut().enumerate() {
+            if let Some(a) = t.anchors.get(j) {
+                c.base = *a;
+            }
+            if let Some(b) = t.platform.as_ref().and_then(|p| p.get(j)) {
+                c.platform = Some(*b);
+            }
+        }
+        d.transmission = t.transmission.clone();
+        self.edit = super::Edit::of(&d);
+        self.selected = None;
+        self.mark(Redraw::All);
+        self.apply_and_checkpoint()
+    }
+}
+
+/// The text of a number as the panel's inputs show it.
+pub fn text(v: f64) -> String {
+    num(v)
+}

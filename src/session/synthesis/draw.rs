@@ -1,0 +1,164 @@
+//! The Synthesis panel's drawings: on the maps, the required region (dashed blue while it is
+//! only required; outlined green once a run has proved it, red when it could not) and the
+//! certificate's boxes (failed: red, undecided: orange with a diagonal); on the robot view,
+//! the anchor boxes (shaded) and, during a run, the best design so far with its objective.
+//!
+//! [`map_overlay`] says what a map shows (tested natively); [`draw_map`] and [`draw_robot`]
+//! are the single calls of [`crate::session::page::Page`]'s drawing.
+
+use super::super::Session;
+use super::super::canvas::{MapPane, RobotPane, Surface, draw_on};
+use crate::error::Result;
+use crate::grid::Grid;
+use crate::render::robot::RobotView;
+use plotters::prelude::*;
+
+/// A box of the region, [x0, x1, y0, y1] metres.
+pub type Rect4 = [f64; 4];
+
+/// What the maps show of the synthesis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapOverlay {
+    /// The required region as edited.
+    pub region: Rect4,
+    /// Whether the last run certified its region (`None` before a run ends).
+    pub certified: Option<bool>,
+    /// The region of the last run (outlined green when certified).
+    pub proved: Option<Rect4>,
+    /// The boxes the certificate found failing (the first `boxes_failed` of
+    /// `certificate.failed`), drawn red.
+    pub failed: Vec<Rect4>,
+    /// The boxes it could not decide (the rest of `certificate.failed`), drawn orange.
+    pub undecided: Vec<Rect4>,
+}
+
+fn rect(b: &[f64]) -> Option<Rect4> {
+    (b.len() >= 4).then(|| [b[0], b[1], b[2], b[3]])
+}
+
+/// What the maps of the edited design show of its synthesis; `None` without a section.
+pub fn map_overlay(s: &Session) -> Option<MapOverlay> {
+    let sec = s.synthesis_section()?;
+    let r = sec.region;
+    let mut o = MapOverlay {
+        region: [r.x[0], r.x[1], r.y[0], r.y[1]],
+        certified: None,
+        proved: None,
+        failed: Vec::new(),
+        undecided: Vec::new(),
+    };
+    if let Some(res) = &s.synth().result {
+        let c = &res.certificate;
+        let nf = c.boxes_failed.min(c.failed.len());
+        o.failed = c.failed[..nf].iter().filter_map(|b| rect(b)).collect();
+        o.undecided = c.failed[nf..].iter().filter_map(|b| rect(b)).collect();
+        o.certified = Some(c.certified);
+        o.proved = res.design.synthesis.as_ref().map(|q| {
+            let r = q.region;
+            [r.x[0], r.x[1], r.y[0], r.y[1]]
+        });
+    }
+    Some(o)
+}
+
+const BLUE: RGBColor = RGBColor(0x1f, 0x5f, 0xbf);
+const GREEN: RGBColor = RGBColor(0x1a, 0x8f, 0x3c);
+const RED: RGBColor = RGBColor(0xd6, 0x27, 0x28);
+const ORANGE: RGBColor = RGBColor(0xf2, 0x8c, 0x1c);
+
+/// Draws [`map_overlay`] over a map pane of the edited design (row 0) showing `grid`.
+pub fn draw_map<S: Surface>(pane: &MapPane<S>, grid: &Grid, s: &Session) -> Result<()> {
+    let Some(o) = map_overlay(s) else {
+        return Ok(());
+    };
+    let layout = pane.layout(grid);
+    let px = |x: f64, y: f64| {
+        let (a, b) = layout.to_px(x, y, grid);
+        (a.round() as i32, b.round() as i32)
+    };
+    let corners = |r: &Rect4| (px(r[0], r[3]), px(r[1], r[2]));
+    let w = (2.0 * layout.scale).round().max(1.0) as u32;
+    let clip = layout.plot;
+    draw_on(&pane.surface, |root| {
+        let inside = |(a, b): ((i32, i32), (i32, i32))| {
+            let c = |p: (i32, i32)| {
+                (
+                    p.0.clamp(clip.x, clip.right()),
+                    p.1.clamp(clip.y, clip.bottom()),
+                )
+            };
+            (c(a), c(b))
+        };
+        for b in &o.failed {
+            let (a, c) = inside(corners(b));
+            root.draw(&Rectangle::new([a, c], RED.mix(0.55).filled()))?;
+        }
+        for b in &o.undecided {
+            let (a, c) = inside(corners(b));
+            root.draw(&Rectangle::new([a, c], ORANGE.mix(0.45).filled()))?;
+            root.draw(&PathElement::new(vec![(a.0, c.1), (c.0, a.1)], ORANGE))?;
+        }
+        if let Some(p) = o.proved {
+            let colour = if o.certified == Some(true) {
+                GREEN
+            } else {
+                RED
+            };
+            let (a, c) = inside(corners(&p));
+            root.draw(&Rectangle::new([a, c], colour.stroke_width(w + 1)))?;
+        }
+        // the required region, dashed
+        let (a, c) = inside(corners(&o.region));
+        let pts = [(a.0, a.1), (c.0, a.1), (c.0, c.1), (a.0, c.1), (a.0, a.1)];
+        let dash = (6.0 * layout.scale).max(2.0) as i32;
+        for e in pts.windows(2) {
+            let (p, q) = (e[0], e[1]);
+            let len = ((q.0 - p.0).abs() + (q.1 - p.1).abs()).max(1);
+            let mut t = 0;
+            while t < len {
+                let u = (t + dash).min(len);
+                let at = |v: i32| (p.0 + (q.0 - p.0) * v / len, p.1 + (q.1 - p.1) * v / len);
+                root.draw(&PathElement::new(vec![at(t), at(u)], BLUE.stroke_width(w)))?;
+                t += 2 * dash;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// Draws the anchor boxes of the section (shaded) and, during a run, the best design so far
+/// (its anchors ringed and cables to the pose, orange) with its objective, over the robot view.
+pub fn draw_robot<S: Surface>(pane: &RobotPane<S>, s: &Session) -> Result<()> {
+    let (Some(sec), Some(view)) = (s.synthesis_section(), pane.view()) else {
+        return Ok(());
+    };
+    let live = s.synth().live.as_ref().and_then(|l| l.design.as_ref());
+    let px = |v: &RobotView, x: f64, y: f64| {
+        let (a, b) = v.to_px(x, y);
+        (a.round() as i32, b.round() as i32)
+    };
+    let half = (4.0 * view.scale).round() as i32;
+    draw_on(&pane.surface, |root| {
+        for b in &sec.anchors {
+            let (p, q) = (px(view, b.x[0], b.y[1]), px(view, b.x[1], b.y[0]));
+            let (a, c) = ((p.0 - half, p.1 - half), (q.0 + half, q.1 + half));
+            root.draw(&Rectangle::new([a, c], BLUE.mix(0.18).filled()))?;
+            root.draw(&Rectangle::new([a, c], BLUE.mix(0.5)))?;
+        }
+        if let Some(t) = live {
+            let (x, y) = s.pose();
+            let at = px(view, x, y);
+            let w = (2.0 * view.scale).round().max(1.0) as u32;
+            for a in &t.anchors {
+                let p = px(view, a[0], a[1]);
+                root.draw(&PathElement::new(vec![p, at], ORANGE.stroke_width(w)))?;
+                root.draw(&Circle::new(p, 2 * half, ORANGE.stroke_width(w)))?;
+            }
+            let size = (13.0 * view.scale).round() as i32;
+            let label = format!("best so far: {:.3}", t.objective);
+            let style = ("sans-serif", size).into_font().color(&ORANGE.mix(1.0));
+            root.draw(&Text::new(label, (2 * half, 2 * half), style))?;
+        }
+        Ok(())
+    })
+}
