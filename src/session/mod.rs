@@ -125,9 +125,10 @@ pub struct PresetName {
     pub name: String,
 }
 
-/// Every preset's id and name, the paper's first.
+/// Every preset's id and name, the paper's first, then the requirements
+/// ([`presets::requirements`], e.g. `synth3b`).
 pub fn preset_names() -> Vec<PresetName> {
-    let list = presets::all().into_iter();
+    let list = presets::all().into_iter().chain(presets::requirements());
     list.map(|p| PresetName {
         id: p.id,
         name: p.design.name,

@@ -1,0 +1,196 @@
+// End to end, the Synthesis panel (issue 17): load synth3b, see its requirement in the panel,
+// run with a small budget and compare the design found with `cdpr synth --evaluations N --seed
+// S` (the command line as the independent path: the same search natively); a run with the full
+// budget shows its progress and the best design so far in the robot view, and Cancel leaves the
+// design untouched; a top design loads with one click and Undo brings the design back; the
+// certificate is drawn on the maps (pixels of its outline colour); bad input is marked at its
+// field. Prints the page's time for synth3b's full budget (never asserted).
+//
+// Run after `trunk build --release` and `cargo build --bin cdpr`:
+//   CDPR_BIN=$PWD/target/debug/cdpr node --test tests/e2e/synthesis.test.mjs
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { CDPR_BIN, fieldError, log, open, settle, start } from './common.mjs';
+
+// src/session/synthesis/draw.rs: the proved region's outline, failed boxes, the live design.
+const GREEN = [0x1a, 0x8f, 0x3c];
+const RED = [0xd6, 0x27, 0x28];
+const ORANGE = [0xf2, 0x8c, 0x1c];
+
+let env;
+before(async () => {
+  env = await start();
+});
+after(async () => {
+  await env?.close();
+});
+
+/** Pixels of `sel` within 3 of `rgb` in every channel (the colour drawn opaque). */
+async function countColour(page, sel, rgb) {
+  return page.evaluate(([s, c]) => {
+    const cv = document.querySelector(s);
+    const d = cv.getContext('2d').getImageData(0, 0, cv.width, cv.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      if (Math.abs(d[i] - c[0]) <= 3 && Math.abs(d[i + 1] - c[1]) <= 3 && Math.abs(d[i + 2] - c[2]) <= 3) n++;
+    }
+    return n;
+  }, [sel, rgb]);
+}
+
+async function synth3b() {
+  const p = await open(env.browser, env.app.url);
+  await p.page.selectOption('#preset', 'synth3b');
+  await settle(p.page);
+  return p;
+}
+
+const designOf = (page) => page.evaluate(() => JSON.parse(window.cdprApp.designJson()));
+
+function cliSynth(evaluations, seed) {
+  const preset = execFileSync(CDPR_BIN, ['preset', 'synth3b'], { encoding: 'utf8' });
+  const out = execFileSync(CDPR_BIN, ['synth', '-', '--evaluations', String(evaluations), '--seed', String(seed), '--quiet'],
+    { input: preset, encoding: 'utf8', maxBuffer: 1 << 26 });
+  return JSON.parse(out);
+}
+
+test('synth3b: the requirement in the panel; a small run gives the design cdpr synth gives', async () => {
+  const { page, errors, close } = await synth3b();
+  const x0 = await page.inputValue('#synthesis [data-field="synthesis.region.x[0]"]');
+  const box = await page.inputValue('#synthesis [data-field="synthesis.anchors[0].x[1]"]');
+  log(`region x min ${x0}, cable 1's box x max ${box}`);
+  assert.equal(Number(x0), 0.3);
+  assert.equal(Number(box), 1);
+  const before = await designOf(page);
+  const [N, S] = [3000, 2];
+  const last = await page.evaluate(([n, s]) => window.cdprSynth.run({ evaluations: n, seed: s }), [N, S]);
+  const cli = cliSynth(N, S);
+  const mine = JSON.parse(last.designJson);
+  log(`page: ${last.evaluations} evaluations in ${last.seconds.toFixed(2)} s, objective ${last.objective.toFixed(4)}; ` +
+    `cdpr synth: ${cli.evaluations} evaluations, objective ${cli.objective.toFixed(4)}`);
+  // the same search on the same numbers: the same design, bit for bit (JSON numbers are the
+  // shortest round-trip text of each f64)
+  assert.deepEqual(mine, cli.design);
+  assert.equal(last.objective, cli.objective);
+  assert.equal(last.evaluations, cli.evaluations);
+  assert.deepEqual(last.certificate.lower_bound, cli.certificate.lower_bound);
+  // the run did not touch the design
+  assert.deepEqual(await designOf(page), before);
+  // the certificate on the maps: the region outlined green (certified) or red boxes
+  await settle(page);
+  const colour = last.certificate.certified ? GREEN : RED;
+  const n = await countColour(page, '#map-dexterity', colour);
+  log(`certificate ${last.certificate.certified ? 'certified' : 'not certified'}: ${n} outline pixels on the dexterity map`);
+  assert.ok(n > 50, `only ${n} pixels of the certificate's colour`);
+  // a top design loads with one click; Undo brings the design back
+  const rows = await page.$$('#syn-top tbody tr');
+  assert.ok(rows.length >= 2, `${rows.length} top designs`);
+  await rows[1].click();
+  await settle(page);
+  const loaded = await designOf(page);
+  assert.deepEqual(loaded.transmission, last.top[1].transmission);
+  assert.ok(Math.abs(loaded.cables[0].base[0] - last.top[1].anchors[0][0]) < 1e-9);
+  await page.click('#undo');
+  await settle(page);
+  assert.deepEqual((await designOf(page)).cables, before.cables);
+  assert.deepEqual((await designOf(page)).transmission, before.transmission);
+  assert.deepEqual(errors, []);
+  await close();
+});
+
+test('a full run shows its progress and the best design so far; Cancel leaves the design', async () => {
+  const { page, errors, close } = await synth3b();
+  const before = await designOf(page);
+  const orange0 = await countColour(page, '#robot', ORANGE);
+  await page.click('#syn-run');
+  await page.waitForFunction(() => document.getElementById('syn-bar').value > 0.02, null, { timeout: 120_000 });
+  await page.waitForTimeout(300);
+  const status = await page.textContent('#syn-status');
+  const value = await page.evaluate(() => document.getElementById('syn-bar').value);
+  const orange = await countColour(page, '#robot', ORANGE);
+  log(`progress ${(100 * value).toFixed(1)} %: "${status}"; orange pixels in the robot view ${orange0} -> ${orange}`);
+  assert.match(status, /evaluations, best so far/);
+  assert.ok(orange > orange0 + 50, 'the best design so far is drawn');
+  assert.equal(await page.evaluate(() => window.cdprSynth.busy), true);
+  await page.click('#syn-cancel');
+  await settle(page);
+  assert.equal(await page.evaluate(() => window.cdprSynth.busy), false);
+  assert.match(await page.textContent('#syn-status'), /Cancelled/);
+  assert.deepEqual(await designOf(page), before);
+  assert.equal(await countColour(page, '#robot', ORANGE), orange0);
+  assert.deepEqual(errors, []);
+  await close();
+});
+
+test('bad input is marked at its field; a dragged rectangle on a map sets the region', async () => {
+  const { page, close } = await synth3b();
+  const sel = '#synthesis [data-field="synthesis.region.x[0]"]';
+  await page.fill(sel, 'abc');
+  await page.press(sel, 'Tab');
+  await settle(page);
+  const msg = await fieldError(await page.$(sel));
+  log(`"abc" as x min: ${msg}`);
+  assert.match(msg || '', /not a number/);
+  await page.fill(sel, '0.8');
+  await page.press(sel, 'Tab');
+  await settle(page);
+  const msg2 = await fieldError(await page.$(sel));
+  log(`0.8 as x min: ${msg2}`);
+  assert.match(msg2 || '', /min > max/);
+  await page.fill(sel, '0.3');
+  await page.press(sel, 'Tab');
+  await settle(page);
+  assert.equal(await fieldError(await page.$(sel)), null);
+  // draw a region: from the pose of one pixel to another's (app.poseAt, the map's mapping)
+  await page.click('#syn-draw');
+  const c = await page.$('#map-dexterity');
+  await c.scrollIntoViewIfNeeded();
+  const b = await c.boundingBox();
+  const [ax, ay, bx, by] = [b.x + 0.35 * b.width, b.y + 0.35 * b.height, b.x + 0.55 * b.width, b.y + 0.6 * b.height];
+  await page.mouse.move(ax, ay);
+  await page.mouse.down();
+  await page.mouse.move(bx, by, { steps: 4 });
+  await page.mouse.up();
+  await settle(page);
+  const want = await page.evaluate(([ax, ay, bx, by]) => {
+    const cv = document.getElementById('map-dexterity');
+    const r = cv.getBoundingClientRect();
+    const px = (x, y) => [(x - r.left) * (cv.width / r.width), (y - r.top) * (cv.height / r.height)];
+    return [window.cdprApp.poseAt(0, ...px(ax, ay)), window.cdprApp.poseAt(0, ...px(bx, by))];
+  }, [ax, ay, bx, by]);
+  const region = (await page.evaluate(() => window.cdprApp.synthesisSection())).region;
+  log(`dragged region x ${region.x}, y ${region.y}`);
+  const mm = (v) => Math.round(v * 1000) / 1000;
+  assert.deepEqual(region.x, [mm(Math.min(want[0][0], want[1][0])), mm(Math.max(want[0][0], want[1][0]))]);
+  assert.deepEqual(region.y, [mm(Math.min(want[0][1], want[1][1])), mm(Math.max(want[0][1], want[1][1]))]);
+  await page.click('#undo');
+  await settle(page);
+  assert.deepEqual((await page.evaluate(() => window.cdprApp.synthesisSection())).region.x, [0.3, 0.7]);
+  await close();
+});
+
+test('a design without a synthesis section gets "Set up a synthesis"', async () => {
+  const p = await open(env.browser, env.app.url);
+  await p.page.selectOption('#preset', 'fig3b');
+  await settle(p.page);
+  await p.page.click('#syn-setup');
+  await settle(p.page);
+  const sec = await p.page.evaluate(() => window.cdprApp.synthesisSection());
+  log(`set up: region x ${sec.region.x}, y ${sec.region.y}, ${sec.anchors.length} anchor boxes`);
+  assert.equal(sec.anchors.length, 8);
+  assert.ok(await p.page.$('#synthesis [data-field="synthesis.anchors[7].y[1]"]'));
+  await p.page.click('#undo');
+  await settle(p.page);
+  assert.ok(await p.page.$('#syn-setup'));
+  await p.close();
+});
+
+test("synth3b's full budget in the page (figure printed, not asserted)", async () => {
+  const { page, close } = await synth3b();
+  const last = await page.evaluate(() => window.cdprSynth.run());
+  const c = last.certificate;
+  log(`synth3b on the page: ${last.evaluations} evaluations in ${last.seconds.toFixed(1)} s (one worker), objective ` +
+    `${last.objective.toFixed(3)} N, certified ${c.certified}, bound ${c.lower_bound?.toFixed(3)} N`);
+  await close();
+});

@@ -1,0 +1,378 @@
+// The Synthesis panel (issue 17): the design's `synthesis` section (the required region, one
+// anchor box per cable, actuators, transmission, objective, budget, seed) edited through the
+// App's edit model (every input carries its design-file path in data-field: Undo/Redo,
+// autosave, share link, problems marked at their field by app.js); a run in a Web Worker
+// (www/synth-worker.js) with a progress bar, the best design so far drawn in the robot view,
+// and Cancel; at the end, the top designs (click one to load it: one undoable edit) and the
+// certificate drawn on the maps (src/session/synthesis/draw.rs).
+//
+// "Draw region": while on, a drag on any map sets the region's x and y.
+// For scripts and tests: window.cdprSynth ({run({evaluations, seed}) -> Promise, cancel(),
+// busy}) and window.cdprSynthLast (the last run's figures and design file).
+// All text reaches the page through textContent.
+
+const $ = (id) => document.getElementById(id);
+const app = () => window.cdprApp;
+const act = (fn, opts) => window.cdprPage.act(fn, opts);
+
+function el(tag, props = {}, ...children) {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(props)) {
+    if (k === "dataset") Object.assign(e.dataset, v);
+    else if (k === "text") e.textContent = v;
+    else if (k.startsWith("aria-") || k === "for" || k === "role") e.setAttribute(k, v);
+    else e[k] = v;
+  }
+  for (const c of children) e.append(c);
+  return e;
+}
+
+let ids = 0;
+const fmt = (v) => (v == null ? "" : String(v));
+
+function field(label, path, value, hint = "") {
+  const id = `syn-${++ids}`;
+  return el("div", { className: "field" },
+    el("label", { for: id, text: label, title: hint }),
+    el("input", { id, value: fmt(value), inputmode: "decimal", dataset: { field: path } }),
+    el("span", { className: "field-error" }));
+}
+
+function choice(label, path, value, options) {
+  const id = `syn-${++ids}`;
+  const s = el("select", { id, dataset: { field: path } },
+    ...options.map(([v, t]) => el("option", { value: v, text: t })));
+  s.value = value;
+  return el("div", { className: "field" }, el("label", { for: id, text: label }), s,
+    el("span", { className: "field-error" }));
+}
+
+// The section's values by field path (what the inputs show).
+function values(sec) {
+  const v = {};
+  const r = sec.region;
+  v["synthesis.region.x[0]"] = r.x[0];
+  v["synthesis.region.x[1]"] = r.x[1];
+  v["synthesis.region.y[0]"] = r.y[0];
+  v["synthesis.region.y[1]"] = r.y[1];
+  v["synthesis.region.phi_range[0]"] = r.phi_range ? r.phi_range[0] : "";
+  v["synthesis.region.phi_range[1]"] = r.phi_range ? r.phi_range[1] : "";
+  sec.anchors.forEach((b, j) => {
+    v[`synthesis.anchors[${j}].x[0]`] = b.x[0];
+    v[`synthesis.anchors[${j}].x[1]`] = b.x[1];
+    v[`synthesis.anchors[${j}].y[0]`] = b.y[0];
+    v[`synthesis.anchors[${j}].y[1]`] = b.y[1];
+  });
+  v["synthesis.actuators"] = typeof sec.actuators === "number" ? sec.actuators : (sec.actuators ?? "");
+  v["synthesis.transmission"] = typeof sec.transmission === "string" ? sec.transmission : "any";
+  v["synthesis.objective"] = sec.objective ?? "";
+  v["synthesis.budget.evaluations"] = sec.budget ? sec.budget.evaluations : 20000;
+  v["synthesis.seed"] = sec.seed ?? 0;
+  v["synthesis.require.min_anchor_spacing"] = sec.require?.min_anchor_spacing ?? 0;
+  return v;
+}
+
+const state = { shape: "", drawing: false, worker: null, runId: 0, busy: false, pending: null, module: null, t0: 0 };
+
+function render() {
+  const root = $("synthesis");
+  if (!root || !app()) return;
+  const sec = app().synthesisSection();
+  const rigid = document.body.classList.contains("rigid");
+  const shape = sec ? `${sec.anchors.length}/${rigid}` : "none";
+  if (shape !== state.shape) {
+    state.shape = shape;
+    build(root, sec, rigid);
+  }
+  if (sec) {
+    for (const [path, v] of Object.entries(values(sec))) {
+      const input = root.querySelector(`[data-field="${path}"]`);
+      if (input && document.activeElement !== input && !input.classList.contains("invalid") && input.value !== fmt(v)) {
+        input.value = fmt(v);
+      }
+    }
+  }
+}
+
+function build(root, sec, rigid) {
+  const head = el("div", { className: "syn-head" }, el("h2", { text: "Synthesis" }),
+    el("p", { className: "hint", text: "From a required region to anchors and a transmission matrix C, with a proof that the design meets the requirement over the whole region." }));
+  if (!sec) {
+    const b = el("button", { type: "button", id: "syn-setup", text: "Set up a synthesis" });
+    b.addEventListener("click", () => act(() => app().setupSynthesis(), { rebuild: true }));
+    root.replaceChildren(head, el("p", { className: "hint", text: "This design has no synthesis section yet: set one up from it (the middle of the workspace as the region, each anchor free along the frame edge it sits on)." }), b);
+    return;
+  }
+  const region = el("fieldset", { className: "syn-region" }, el("legend", { text: "Required region" }),
+    field("x min (m)", "synthesis.region.x[0]", ""), field("x max (m)", "synthesis.region.x[1]", ""),
+    field("y min (m)", "synthesis.region.y[0]", ""), field("y max (m)", "synthesis.region.y[1]", ""));
+  if (rigid) {
+    region.append(field("φ from (rad)", "synthesis.region.phi_range[0]", ""), field("φ to (rad)", "synthesis.region.phi_range[1]", ""));
+  }
+  const draw = el("button", { type: "button", id: "syn-draw", text: "Draw region", "aria-pressed": "false",
+    title: "Then drag a rectangle on any map" });
+  draw.addEventListener("click", () => setDrawing(!state.drawing));
+  region.append(draw);
+  const rows = sec.anchors.map((_, j) => el("tr", {}, el("th", { scope: "row", text: String(j + 1) }),
+    ...["x[0]", "x[1]", "y[0]", "y[1]"].map((c) => el("td", {}, el("input", {
+      inputmode: "decimal", dataset: { field: `synthesis.anchors[${j}].${c}` },
+      "aria-label": `cable ${j + 1} anchor ${c[0]} ${c[2] === "0" ? "min" : "max"} (m)` })))));
+  const table = el("div", { className: "table-wrap", dataset: { group: "synthesis" } },
+    el("table", { className: "syn-anchors" },
+      el("caption", { text: "Anchor boxes (m): where each cable's base may go (min = max: fixed)" }),
+      el("thead", {}, el("tr", {}, ...["cable", "x min", "x max", "y min", "y max"].map((t) => el("th", { scope: "col", text: t })))),
+      el("tbody", {}, ...rows)));
+  const opts = el("div", { className: "syn-opts" },
+    field("actuators", "synthesis.actuators", ""),
+    choice("transmission C", "synthesis.transmission", "any", [["any", "any C (searched)"], ["fixed", "the design's C"]]),
+    choice("objective", "synthesis.objective", "", [["", "default (capacity with forces, else wcw)"], ["capacity", "capacity margin (N)"], ["wcw", "wrench-closure margin (rad)"], ["gdi", "mean dexterity (GDI)"]]),
+    field("evaluations", "synthesis.budget.evaluations", ""),
+    field("seed", "synthesis.seed", ""),
+    field("min anchor spacing (m)", "synthesis.require.min_anchor_spacing", ""));
+  const run = el("button", { type: "button", id: "syn-run", text: "Run synthesis" });
+  const cancel = el("button", { type: "button", id: "syn-cancel", text: "Cancel", disabled: true });
+  const remove = el("button", { type: "button", id: "syn-remove", text: "Remove the synthesis section" });
+  run.addEventListener("click", () => startRun().catch(() => {}));
+  cancel.addEventListener("click", () => cancelRun());
+  remove.addEventListener("click", () => { cancelRun(); act(() => app().removeSynthesis(), { rebuild: true }); });
+  const progress = el("div", { className: "syn-progress" },
+    el("label", { for: "syn-bar", text: "Progress" }),
+    el("progress", { id: "syn-bar", max: 1, value: 0 }),
+    el("span", { id: "syn-status", role: "status", text: "" }));
+  const results = el("div", { id: "syn-results", className: "syn-results" });
+  root.replaceChildren(head, el("div", { className: "syn-body", dataset: { group: "synthesis" } },
+    el("div", {}, region, opts, el("div", { className: "syn-buttons" }, run, cancel, remove), progress,
+      el("span", { className: "field-error", id: "err-synthesis", role: "alert" })),
+    table), results);
+  if (state.last) showResult(state.last);
+}
+
+function setDrawing(on) {
+  state.drawing = on;
+  const b = $("syn-draw");
+  if (b) {
+    b.setAttribute("aria-pressed", String(on));
+    b.textContent = on ? "Drawing: drag on a map (click to stop)" : "Draw region";
+  }
+  document.body.classList.toggle("syn-drawing", on);
+  // the maps are above the panel: bring the first into view to drag on
+  if (on) $("map-dexterity")?.scrollIntoView({ block: "center", behavior: "instant" });
+}
+
+function canvasPoint(canvas, ev) {
+  const r = canvas.getBoundingClientRect();
+  return [(ev.clientX - r.left) * (canvas.width / r.width), (ev.clientY - r.top) * (canvas.height / r.height)];
+}
+
+// A drag on a map while drawing: the region's corners (through the map's pixel-to-pose
+// mapping, app.poseAt), one edit at the release.
+function wireMaps() {
+  const maps = $("maps");
+  let from = null;
+  maps.addEventListener("pointerdown", (ev) => {
+    const c = ev.target;
+    if (!state.drawing || c.tagName !== "CANVAS") return;
+    const [x, y] = canvasPoint(c, ev);
+    const p = app().poseAt(+c.dataset.row, x, y);
+    if (!p) return;
+    ev.preventDefault();
+    ev.stopPropagation();
+    from = { c, p };
+    c.setPointerCapture(ev.pointerId);
+  }, true);
+  maps.addEventListener("pointerup", (ev) => {
+    if (!from) return;
+    const { c, p } = from;
+    from = null;
+    const [x, y] = canvasPoint(c, ev);
+    const q = app().poseAt(+c.dataset.row, x, y) || p;
+    if (q[0] !== p[0] && q[1] !== p[1]) {
+      act(() => app().setSynthesisRegion(p[0], q[0], p[1], q[1]), {});
+      render();
+    }
+    setDrawing(false);
+    state.swallowClick = true;
+  }, true);
+  maps.addEventListener("click", (ev) => {
+    if (state.swallowClick) {
+      state.swallowClick = false;
+      ev.stopPropagation();
+    }
+  }, true);
+}
+
+async function compiled() {
+  if (!state.module) state.module = await WebAssembly.compileStreaming(fetch(new URL("cdpr_bg.wasm", document.baseURI)));
+  return state.module;
+}
+
+function setStatus(t) {
+  const s = $("syn-status");
+  if (s) s.textContent = t;
+}
+
+function busy(on) {
+  state.busy = on;
+  if ($("syn-run")) $("syn-run").disabled = on;
+  if ($("syn-cancel")) $("syn-cancel").disabled = !on;
+}
+
+function eta(live) {
+  const secs = (performance.now() - state.t0) / 1000;
+  const rate = live.evaluations / Math.max(secs, 1e-3);
+  const left = (live.budget - live.evaluations) / Math.max(rate, 1e-9);
+  return Number.isFinite(left) ? `about ${Math.ceil(left)} s left` : "";
+}
+
+// Runs the section's synthesis (or with the given evaluations / seed) in a worker.
+async function startRun(opts = {}) {
+  if (state.busy) cancelRun();
+  let design;
+  try {
+    design = app().synthesisJob();
+  } catch (e) {
+    window.cdprPage.act(() => { throw e; });
+    throw e;
+  }
+  const sec = app().synthesisSection();
+  const evaluations = opts.evaluations ?? (sec.budget ? sec.budget.evaluations : 20000);
+  const seed = opts.seed ?? sec.seed ?? 0;
+  const id = ++state.runId;
+  busy(true);
+  state.last = null;
+  $("syn-results")?.replaceChildren();
+  app().synthesisStarted();
+  $("syn-bar").value = 0;
+  setStatus(`Starting: ${evaluations.toLocaleString()} evaluations…`);
+  const module = await compiled();
+  if (id !== state.runId) return { cancelled: true };
+  state.t0 = performance.now();
+  const worker = new Worker(new URL("synth-worker.js", document.baseURI), { type: "module" });
+  state.worker = worker;
+  const promise = new Promise((resolve, reject) => (state.pending = { resolve, reject }));
+  worker.onmessage = (ev) => {
+    const msg = ev.data;
+    if (msg.id !== id || id !== state.runId) return;
+    if (msg.type === "progress") {
+      const l = msg.live;
+      $("syn-bar").value = l.evaluations / Math.max(1, l.budget);
+      const best = l.design ? l.design.objective : l.best;
+      setStatus(`${l.evaluations.toLocaleString()} / ${l.budget.toLocaleString()} evaluations, best so far ${fmtObj(best)}, ${eta(l)}`);
+      try {
+        app().synthesisProgress(l);
+      } catch (e) {
+        setStatus(e.message);
+      }
+    } else if (msg.type === "done") {
+      finish(msg.result, performance.now() - state.t0);
+    } else if (msg.type === "error") {
+      stop();
+      setStatus("The run failed: " + msg.message);
+      state.pending?.reject(new Error(msg.message));
+    }
+  };
+  worker.postMessage({ type: "run", id, module, design, evaluations, seed });
+  return promise;
+}
+
+function fmtObj(v) {
+  return Number.isFinite(v) ? v.toFixed(3) : "none yet";
+}
+
+function stop() {
+  if (state.worker) state.worker.terminate();
+  state.worker = null;
+  busy(false);
+}
+
+function finish(result, ms) {
+  stop();
+  try {
+    act(() => app().synthesisDone(result), {});
+  } catch (e) {
+    setStatus(e.message);
+  }
+  $("syn-bar").value = 1;
+  const c = result.certificate;
+  const last = {
+    seconds: ms / 1000,
+    evaluations: result.evaluations,
+    objective: result.objective,
+    certificate: c,
+    top: result.top,
+    designJson: app().synthesisResultJson(),
+  };
+  state.last = last;
+  window.cdprSynthLast = last;
+  setStatus(`Done: ${result.evaluations.toLocaleString()} evaluations in ${(ms / 1000).toFixed(1)} s.`);
+  showResult(last);
+  state.pending?.resolve(last);
+  state.pending = null;
+}
+
+function cText(c) {
+  return c.map((row) => row.join("")).join(" / ");
+}
+
+function showResult(last) {
+  const box = $("syn-results");
+  if (!box) return;
+  const c = last.certificate;
+  const cert = c.certified
+    ? `Certified over the whole region: the margin is at least ${c.lower_bound.toFixed(3)} everywhere (${c.boxes_proved.toLocaleString()} boxes proved; the region is outlined green on the maps).`
+    : `Not certified: ${c.boxes_failed} boxes failed (red on the maps), ${c.boxes_undecided} undecided (orange); ${c.boxes_proved} proved.`;
+  const rows = last.top.map((t, i) => {
+    const tr = el("tr", { tabIndex: 0, dataset: { top: String(i) } },
+      el("td", { text: String(i + 1) }),
+      el("td", { text: t.objective.toFixed(3) }),
+      el("td", { className: "syn-c", text: cText(t.transmission) }),
+      el("td", { text: i === 0 && c.lower_bound != null ? c.lower_bound.toFixed(3) : (i === 0 ? "none" : "—") }),
+      el("td", {}, el("button", { type: "button", text: "Load", "aria-label": `Load top design ${i + 1} into the editor` })));
+    const load = () => act(() => app().loadTopDesign(i), { rebuild: true });
+    tr.addEventListener("click", load);
+    tr.addEventListener("keydown", (ev) => { if (ev.key === "Enter") load(); });
+    return tr;
+  });
+  box.replaceChildren(el("p", { id: "syn-cert", text: cert }),
+    el("div", { className: "table-wrap" }, el("table", { id: "syn-top" },
+      el("caption", { text: "Top designs (one per C): click one to load it into the editor (Undo brings your design back)" }),
+      el("thead", {}, el("tr", {}, ...["#", "objective", "C (rows)", "certified bound", ""].map((t) => el("th", { scope: "col", text: t })))),
+      el("tbody", {}, ...rows))));
+}
+
+function cancelRun() {
+  if (!state.busy) return;
+  state.runId++;
+  stop();
+  try {
+    act(() => app().synthesisCancel(), {});
+  } catch { /* nothing to undo */ }
+  setStatus("Cancelled: your design is unchanged.");
+  state.pending?.resolve({ cancelled: true });
+  state.pending = null;
+}
+
+function wire() {
+  const root = $("synthesis");
+  root.addEventListener("change", (ev) => {
+    const t = ev.target;
+    const f = t.dataset?.field;
+    if (!f || !f.startsWith("synthesis.")) return;
+    act(() => app().setSynthesisField(f, t.value), {});
+  });
+  wireMaps();
+  window.cdprSynth = {
+    run: (opts) => startRun(opts),
+    cancel: () => cancelRun(),
+    get busy() { return state.busy; },
+  };
+}
+
+function mount() {
+  wire();
+  render();
+}
+
+window.addEventListener("cdpr-editors", render);
+if (window.cdprReady) mount();
+else window.addEventListener("cdpr-ready", mount, { once: true });
