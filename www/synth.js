@@ -319,8 +319,8 @@ function showResult(last) {
   if (!box) return;
   const c = last.certificate;
   const cert = c.certified
-    ? `Certified over the whole region: the margin is at least ${c.lower_bound.toFixed(3)} everywhere (${c.boxes_proved.toLocaleString()} boxes proved; the region is outlined green on the maps).`
-    : `Not certified: ${c.boxes_failed} boxes failed (red on the maps), ${c.boxes_undecided} undecided (orange); ${c.boxes_proved} proved.`;
+    ? `Certified over the whole region: the margin is at least ${c.lower_bound.toFixed(3)} everywhere (${c.boxes_proved.toLocaleString()} boxes proved). The certificate is of design 1 below, outlined green on the maps: load it to see its own maps under it.`
+    : `Not certified: ${c.boxes_failed} boxes failed (red on the maps), ${c.boxes_undecided} undecided (orange); ${c.boxes_proved} proved. The certificate is of design 1 below: load it to see its own maps under the boxes.`;
   const rows = last.top.map((t, i) => {
     const tr = el("tr", { tabIndex: 0, dataset: { top: String(i) } },
       el("td", { text: String(i + 1) }),
@@ -336,7 +336,7 @@ function showResult(last) {
   box.replaceChildren(el("p", { id: "syn-cert", text: cert }),
     el("div", { className: "table-wrap" }, el("table", { id: "syn-top" },
       el("caption", { text: "Top designs (one per C): click one to load it into the editor (Undo brings your design back)" }),
-      el("thead", {}, el("tr", {}, ...["#", "objective", "C (rows)", "certified bound", ""].map((t) => el("th", { scope: "col", text: t })))),
+      el("thead", {}, el("tr", {}, ...["#", "objective", "C (rows)", "certified bound", "editor"].map((t) => el("th", { scope: "col", text: t })))),
       el("tbody", {}, ...rows))));
 }
 

@@ -11,12 +11,25 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import { createRequire } from 'node:module';
 import { CDPR_BIN, fieldError, log, open, settle, start } from './common.mjs';
 
 // src/session/synthesis/draw.rs: the proved region's outline, failed boxes, the live design.
 const GREEN = [0x1a, 0x8f, 0x3c];
 const RED = [0xd6, 0x27, 0x28];
 const ORANGE = [0xf2, 0x8c, 0x1c];
+
+const AXE = fs.readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
+
+/** axe-core's violations in the Synthesis panel and the maps (as tests/e2e/a11y.test.mjs). */
+async function audit(page) {
+  await page.evaluate(AXE);
+  return page.evaluate(async () => {
+    const r = await window.axe.run(document, { resultTypes: ['violations'] });
+    return r.violations.map((v) => `${v.id}: ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`);
+  });
+}
 
 let env;
 before(async () => {
@@ -83,6 +96,12 @@ test('synth3b: the requirement in the panel; a small run gives the design cdpr s
   const n = await countColour(page, '#map-dexterity', colour);
   log(`certificate ${last.certificate.certified ? 'certified' : 'not certified'}: ${n} outline pixels on the dexterity map`);
   assert.ok(n > 50, `only ${n} pixels of the certificate's colour`);
+  const found = await audit(page);
+  log(`axe with the panel, its results and the certificate shown: ${found.length} kinds of violation`);
+  assert.deepEqual(found, []);
+  if (process.env.CDPR_SYNTH_SHOT) {
+    await page.screenshot({ path: process.env.CDPR_SYNTH_SHOT, fullPage: true });
+  }
   // a top design loads with one click; Undo brings the design back
   const rows = await page.$$('#syn-top tbody tr');
   assert.ok(rows.length >= 2, `${rows.length} top designs`);
