@@ -175,3 +175,65 @@ fn the_overlay_red_boxes_are_the_certificates_failed_boxes() {
     let o = map_overlay(&s).unwrap();
     assert!(o.failed.is_empty() && o.certified.is_none());
 }
+
+/// Every field of the panel, given texts a user might type (and some they should not), never
+/// panics: each either applies (the design then holds a section that validates) or is a
+/// problem at a `synthesis…` field, and the last valid design always has a valid section.
+#[test]
+fn any_text_in_any_field_is_applied_or_a_problem_at_its_field() {
+    let fields = [
+        "synthesis.region.x[0]",
+        "synthesis.region.y[1]",
+        "synthesis.anchors[0].x[0]",
+        "synthesis.anchors[7].y[1]",
+        "synthesis.actuators",
+        "synthesis.budget.evaluations",
+        "synthesis.seed",
+        "synthesis.require.min_anchor_spacing",
+    ];
+    let texts = [
+        "",
+        " ",
+        "abc",
+        "NaN",
+        "inf",
+        "-inf",
+        "1e400",
+        "-1",
+        "0",
+        "0.5",
+        "1",
+        "9",
+        "1e9",
+        "18446744073709551616",
+        "0x10",
+        "½",
+        "0.3 0.4",
+        "-0",
+        "1e-300",
+    ];
+    let mut s = Session::new("synth3b").unwrap();
+    for f in fields {
+        for t in texts {
+            match s.set_synthesis_field(f, t) {
+                Ok(()) => assert!(s.problems().is_empty(), "{f} = {t:?}"),
+                Err(_) => {
+                    let p = cdpr::session::Problem::from(&s.problems()[0]);
+                    assert!(p.field.starts_with("synthesis"), "{f} = {t:?}: {p:?}");
+                }
+            }
+            let d = s.design();
+            assert!(d.validate().is_ok(), "{f} = {t:?}");
+            assert!(d.synthesis.is_some());
+        }
+        // back to the preset's section for the next field
+        s.load_preset("synth3b").unwrap();
+    }
+    // unknown fields are the page's fault, not the user's
+    assert!(s.set_synthesis_field("synthesis.nope", "1").is_err());
+    assert!(
+        s.set_synthesis_field("synthesis.anchors[8].x[0]", "1")
+            .is_err()
+    );
+    assert!(s.set_synthesis_field("region.x[0]", "1").is_err());
+}

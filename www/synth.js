@@ -354,6 +354,7 @@ function cancelRun() {
 
 function wire() {
   const root = $("synthesis");
+  if (!root) return;
   root.addEventListener("change", (ev) => {
     const t = ev.target;
     const f = t.dataset?.field;
