@@ -120,7 +120,7 @@ fn loading_a_top_design_is_one_undoable_edit() {
     assert!(r.evaluations <= 3000);
     assert!(r.top.len() >= 2);
     s.synthesis_started();
-    s.synthesis_done(r.clone());
+    assert!(s.synthesis_done(r.clone()));
     s.load_top_design(1).unwrap();
     let t = &r.top[1];
     close(s.design(), &t.anchors);
@@ -137,6 +137,11 @@ fn loading_a_top_design_is_one_undoable_edit() {
     close(s.design(), &a);
     assert_eq!(s.design().transmission, r.design.transmission);
     assert!(s.load_top_design(99).is_err());
+    // another design loaded: the result is gone, and a late one from the run is dropped
+    s.load_preset("fig3b").unwrap();
+    assert!(s.synth().result.is_none());
+    assert!(!s.synthesis_done(r));
+    assert!(s.load_top_design(0).is_err());
 }
 
 /// On a region as large as the frame allows the certificate fails somewhere: the red boxes
@@ -152,7 +157,8 @@ fn the_overlay_red_boxes_are_the_certificates_failed_boxes() {
     let r = run(&d, Some(2000), Some(1), clock, None).unwrap();
     let c = r.certificate.clone();
     assert!(!c.certified && c.boxes_failed > 0, "{c:?}");
-    s.synthesis_done(r.clone());
+    s.synthesis_started();
+    assert!(s.synthesis_done(r.clone()));
     let o = map_overlay(&s).unwrap();
     let nf = c.boxes_failed.min(c.failed.len());
     assert_eq!(o.failed.len(), nf);

@@ -287,10 +287,13 @@ function stop() {
 
 function finish(result, ms) {
   stop();
-  try {
-    act(() => app().synthesisDone(result), {});
-  } catch (e) {
-    setStatus(e.message);
+  let kept = false;
+  act(() => (kept = app().synthesisDone(result)), {});
+  if (!kept) {
+    setStatus("Another design was loaded during the run: its result is dropped.");
+    state.pending?.resolve({ dropped: true });
+    state.pending = null;
+    return;
   }
   $("syn-bar").value = 1;
   const c = result.certificate;

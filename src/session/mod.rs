@@ -393,6 +393,7 @@ impl Session {
     }
 
     fn load_design(&mut self, d: Design) -> Result<()> {
+        self.synth = synthesis::SynthState::default(); // a run's result is of the design before
         self.edit = Edit::of(&d);
         self.preview = Preview::default();
         self.selected = None;

@@ -111,12 +111,12 @@ impl App {
         self.0.session.synthesis_progress(l);
         Ok(self.0.done(Ok(()))?)
     }
-    /// The worker's result.
+    /// The worker's result; false when another design was loaded since the run started.
     #[wasm_bindgen(js_name = synthesisDone)]
-    pub fn synthesis_done(&mut self, result: JsValue) -> Result<(), JsValue> {
+    pub fn synthesis_done(&mut self, result: JsValue) -> Result<bool, JsValue> {
         let r: PageResult = from_js(result, "the result")?;
-        self.0.session.synthesis_done(r);
-        Ok(self.0.done(Ok(()))?)
+        let kept = self.0.session.synthesis_done(r);
+        Ok(self.0.done(Ok(kept))?)
     }
     /// The run was cancelled.
     #[wasm_bindgen(js_name = synthesisCancel)]

@@ -353,19 +353,27 @@ impl Session {
         self.mark(Redraw::All);
     }
 
-    /// The run's live report (the best design so far is drawn in the robot view).
+    /// The run's live report (the best design so far is drawn in the robot view; nothing
+    /// when no run is in progress).
     pub fn synthesis_progress(&mut self, live: Live) {
-        self.synth.live = Some(live);
-        self.mark(Redraw::Robot);
+        if self.synth.running {
+            self.synth.live = Some(live);
+            self.mark(Redraw::Robot);
+        }
     }
 
-    /// The run's result (the certificate is drawn on the maps).
-    pub fn synthesis_done(&mut self, r: PageResult) {
+    /// The run's result (the certificate is drawn on the maps); false, and nothing kept, when
+    /// no run is in progress (another design was loaded since it started).
+    pub fn synthesis_done(&mut self, r: PageResult) -> bool {
+        if !self.synth.running {
+            return false;
+        }
         self.synth = SynthState {
             result: Some(r),
             ..SynthState::default()
         };
         self.mark(Redraw::All);
+        true
     }
 
     /// The run was cancelled: nothing of it is kept, the design is untouched.
