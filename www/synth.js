@@ -79,6 +79,13 @@ function render() {
   if (!root || !app()) return;
   const sec = app().synthesisSection();
   const rigid = document.body.classList.contains("rigid");
+  // another design loaded: the App dropped the last result
+  if (state.last && app().synthesisResultJson() === undefined) {
+    state.last = null;
+    $("syn-results")?.replaceChildren();
+    setStatus("");
+    if ($("syn-bar")) $("syn-bar").value = 0;
+  }
   const shape = sec ? `${sec.anchors.length}/${rigid}` : "none";
   if (shape !== state.shape) {
     state.shape = shape;

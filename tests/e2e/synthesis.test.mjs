@@ -129,6 +129,9 @@ test('a full run shows its progress and the best design so far; Cancel leaves th
   const value = await page.evaluate(() => document.getElementById('syn-bar').value);
   const orange = await countColour(page, '#robot', ORANGE);
   log(`progress ${(100 * value).toFixed(1)} %: "${status}"; orange pixels in the robot view ${orange0} -> ${orange}`);
+  if (process.env.CDPR_SYNTH_SHOT) {
+    await (await page.$('#robot')).screenshot({ path: process.env.CDPR_SYNTH_SHOT.replace(/\.png$/, '-live.png') });
+  }
   assert.match(status, /evaluations, best so far/);
   assert.ok(orange > orange0 + 50, 'the best design so far is drawn');
   assert.equal(await page.evaluate(() => window.cdprSynth.busy), true);

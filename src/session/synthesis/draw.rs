@@ -12,6 +12,7 @@ use crate::error::Result;
 use crate::grid::Grid;
 use crate::render::robot::RobotView;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// A box of the region, [x0, x1, y0, y1] metres.
 pub type Rect4 = [f64; 4];
@@ -156,8 +157,10 @@ pub fn draw_robot<S: Surface>(pane: &RobotPane<S>, s: &Session) -> Result<()> {
             }
             let size = (13.0 * view.scale).round() as i32;
             let label = format!("best so far: {:.3}", t.objective);
+            let centre = Pos::new(HPos::Center, VPos::Top);
             let style = ("sans-serif", size).into_font().color(&ORANGE.mix(1.0));
-            root.draw(&Text::new(label, (2 * half, 2 * half), style))?;
+            let w = pane.surface.pixels().0 as i32;
+            root.draw(&Text::new(label, (w / 2, half / 2), style.pos(centre)))?;
         }
         Ok(())
     })
