@@ -243,3 +243,31 @@ fn any_text_in_any_field_is_applied_or_a_problem_at_its_field() {
     );
     assert!(s.set_synthesis_field("region.x[0]", "1").is_err());
 }
+
+/// The edited section travels with the design: a share link opened in a fresh session and
+/// the autosave restored in another give the same section back (and undo there has nothing
+/// of this session's history).
+#[test]
+fn the_edited_section_travels_in_the_share_link_and_the_autosave() {
+    let mut s = Session::new("synth3b").unwrap();
+    s.set_synthesis_field("synthesis.region.y[1]", "0.66")
+        .unwrap();
+    s.set_synthesis_field("synthesis.seed", "7").unwrap();
+    s.set_synthesis_field("synthesis.anchors[4].x[0]", "0.125")
+        .unwrap();
+    let want = s.design().synthesis.clone().unwrap();
+    assert_eq!(want.region.y, [0.3, 0.66]);
+    let embed = cdpr::link::Embed {
+        enabled: false,
+        editors: false,
+        editable: false,
+    };
+    let link = s.share_link(embed);
+    let mut other = Session::new("fig3a").unwrap();
+    other.open_link(&link).unwrap();
+    assert_eq!(other.design().synthesis.as_ref(), Some(&want));
+    let saved = s.save_state();
+    let mut third = Session::new("fig3a").unwrap();
+    third.restore_state(&saved).unwrap();
+    assert_eq!(third.synthesis_section(), Some(&want));
+}
