@@ -271,3 +271,29 @@ fn the_edited_section_travels_in_the_share_link_and_the_autosave() {
     third.restore_state(&saved).unwrap();
     assert_eq!(third.synthesis_section(), Some(&want));
 }
+
+/// A range of actuators typed as `3-4` (or `[3, 4]`) is the section's range, and the run's
+/// result then carries the Pareto front (each point beating every smaller count, checked
+/// here against the top designs: the front's best equals the best top design's objective).
+#[test]
+fn a_range_of_actuators_gives_the_pareto_front() {
+    use cdpr::synthesis::spec::Actuators;
+    let mut s = Session::new("synth3b").unwrap();
+    s.set_synthesis_field("synthesis.actuators", "3-4").unwrap();
+    let sec = s.design().synthesis.clone().unwrap();
+    assert_eq!(sec.actuators, Some(Actuators::Range([3, 4])));
+    s.set_synthesis_field("synthesis.actuators", "[3, 4]")
+        .unwrap();
+    assert!(s.set_synthesis_field("synthesis.actuators", "-3").is_err());
+    assert!(s.set_synthesis_field("synthesis.actuators", "0.5").is_err());
+    assert!(s.set_synthesis_field("synthesis.actuators", "4-3").is_err());
+    s.set_synthesis_field("synthesis.actuators", "3..4")
+        .unwrap();
+    let d = cdpr::Design::from_json(&s.synthesis_job().unwrap()).unwrap();
+    let r = run(&d, Some(4000), Some(1), clock, None).unwrap();
+    let front = r.pareto.clone().unwrap();
+    assert!(!front.is_empty());
+    assert!(front.windows(2).all(|w| w[1].objective > w[0].objective));
+    let best = front.last().unwrap().objective;
+    assert_eq!(best, r.top[0].objective);
+}

@@ -63,7 +63,7 @@ function values(sec) {
     v[`synthesis.anchors[${j}].y[0]`] = b.y[0];
     v[`synthesis.anchors[${j}].y[1]`] = b.y[1];
   });
-  v["synthesis.actuators"] = typeof sec.actuators === "number" ? sec.actuators : (sec.actuators ?? "");
+  v["synthesis.actuators"] = Array.isArray(sec.actuators) ? sec.actuators.join("-") : (sec.actuators ?? "");
   v["synthesis.transmission"] = typeof sec.transmission === "string" ? sec.transmission : "any";
   v["synthesis.objective"] = sec.objective ?? "";
   v["synthesis.budget.evaluations"] = sec.budget ? sec.budget.evaluations : 20000;
@@ -130,7 +130,7 @@ function build(root, sec, rigid) {
       el("thead", {}, el("tr", {}, ...["cable", "x min", "x max", "y min", "y max"].map((t) => el("th", { scope: "col", text: t })))),
       el("tbody", {}, ...rows)));
   const opts = el("div", { className: "syn-opts" },
-    field("actuators", "synthesis.actuators", ""),
+    field("actuators (or a range 3-5)", "synthesis.actuators", "", "A range gives the Pareto front of actuators used against the objective"),
     choice("transmission C", "synthesis.transmission", "any", [["any", "any C (searched)"], ["fixed", "the design's C"]]),
     choice("objective", "synthesis.objective", "", [["", "default (capacity with forces, else wcw)"], ["capacity", "capacity margin (N)"], ["wcw", "wrench-closure margin (rad)"], ["gdi", "mean dexterity (GDI)"]]),
     field("evaluations", "synthesis.budget.evaluations", ""),
@@ -310,6 +310,7 @@ function finish(result, ms) {
     objective: result.objective,
     certificate: c,
     top: result.top,
+    pareto: result.pareto,
     designJson: app().synthesisResultJson(),
   };
   state.last = last;
@@ -343,7 +344,9 @@ function showResult(last) {
     tr.addEventListener("keydown", (ev) => { if (ev.key === "Enter") load(); });
     return tr;
   });
-  box.replaceChildren(el("p", { id: "syn-cert", text: cert }),
+  const pareto = last.pareto ? el("p", { id: "syn-pareto", text: "Pareto front (actuators: best objective): " +
+    last.pareto.map((p) => `${p.actuators}: ${p.objective.toFixed(3)}`).join(", ") }) : "";
+  box.replaceChildren(el("p", { id: "syn-cert", text: cert }), pareto,
     el("div", { className: "table-wrap" }, el("table", { id: "syn-top" },
       el("caption", { text: "Top designs (one per C): click one to load it into the editor (Undo brings your design back)" }),
       el("thead", {}, el("tr", {}, ...["#", "objective", "C (rows)", "certified bound", "editor"].map((t) => el("th", { scope: "col", text: t })))),

@@ -87,7 +87,7 @@ pub struct TopDesign {
 }
 
 /// A point of the Pareto front: actuators used against the objective.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ParetoPoint {
     /// m.
     pub actuators: usize,

@@ -216,3 +216,21 @@ test("synth3b's full budget in the page (figure printed, not asserted)", async (
     `${last.objective.toFixed(3)} N, certified ${c.certified}, bound ${c.lower_bound?.toFixed(3)} N`);
   await close();
 });
+
+test('a range of actuators shows the Pareto front cdpr synth gives', async () => {
+  const { page, errors, close } = await synth3b();
+  const sel = '#synthesis [data-field="synthesis.actuators"]';
+  await page.fill(sel, '3-4');
+  await page.press(sel, 'Tab');
+  await settle(page);
+  const design = await page.evaluate(() => window.cdprApp.synthesisJob());
+  const last = await page.evaluate(() => window.cdprSynth.run({ evaluations: 3000, seed: 1 }));
+  const cli = JSON.parse(execFileSync(CDPR_BIN, ['synth', '-', '--evaluations', '3000', '--seed', '1', '--quiet'],
+    { input: design, encoding: 'utf8', maxBuffer: 1 << 26 }));
+  const text = await page.textContent('#syn-pareto');
+  log(`${text}; cdpr synth: ${cli.pareto.map((p) => `${p.actuators}: ${p.objective.toFixed(3)}`).join(', ')}`);
+  assert.deepEqual(last.pareto, cli.pareto);
+  assert.deepEqual(JSON.parse(last.designJson), cli.design);
+  assert.deepEqual(errors, []);
+  await close();
+});

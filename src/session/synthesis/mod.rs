@@ -22,7 +22,9 @@ use crate::synthesis::spec::{
     Actuators, Box2, Budget, Objective, Region, Require, Synthesis, TransmissionChoice,
     TransmissionKind,
 };
-use crate::synthesis::{Certificate, Live, LiveReport, Options, TopDesign, synthesize_live};
+use crate::synthesis::{
+    Certificate, Live, LiveReport, Options, ParetoPoint, TopDesign, synthesize_live,
+};
 use serde::{Deserialize, Serialize};
 
 /// What the page shows of a finished run.
@@ -40,6 +42,9 @@ pub struct PageResult {
     pub evaluations: u64,
     /// Seconds the run took (the front end's clock).
     pub seconds: f64,
+    /// With a range of actuators: the best objective per count that beats every smaller one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pareto: Option<Vec<ParetoPoint>>,
 }
 
 /// Runs the synthesis of `design` (its `synthesis` section) as `cdpr synth --evaluations N
@@ -66,6 +71,7 @@ pub fn run(
         top: out.top,
         evaluations: out.evaluations,
         seconds: (clock() - t0) / 1e3,
+        pareto: out.pareto,
     })
 }
 
@@ -160,6 +166,28 @@ fn parse_u64(field: &str, text: &str, what: &str) -> Result<u64> {
     })
 }
 
+/// A count of actuators (`4`) or a range (`3-5`, `3..5`, `[3, 5]`).
+fn parse_actuators(field: &str, text: &str) -> Result<Actuators> {
+    let what = "a number of actuators (4) or a range (3-5)";
+    let t = text.trim().trim_start_matches('[').trim_end_matches(']');
+    let t = t.replace("..", "-");
+    let bad = || Error::field(field, format!("\"{}\" is not {what}", short(text.trim())));
+    if t.trim_start().starts_with('-') {
+        return Err(bad());
+    }
+    let parts: Vec<&str> = t
+        .split(['-', ','])
+        .map(str::trim)
+        .filter(|p| !p.is_empty())
+        .collect();
+    let n = |p: &str| parse_u64(field, p, what).map(|v| v.min(usize::MAX as u64) as usize);
+    match parts[..] {
+        [m] => Ok(Actuators::Count(n(m)?)),
+        [lo, hi] => Ok(Actuators::Range([n(lo)?, n(hi)?])),
+        _ => Err(bad()),
+    }
+}
+
 fn unknown(field: &str) -> Error {
     Error::internal(format!(
         "the page sent an edit of an unknown synthesis field \"{}\"",
@@ -217,10 +245,7 @@ fn set_in(s: &mut Synthesis, path: &str, text: &str) -> Result<()> {
         return Ok(());
     }
     match path {
-        "actuators" => {
-            let m = parse_u64(f, text, "the number of actuators, 1 or more")?;
-            s.actuators = Some(Actuators::Count(m as usize));
-        }
+        "actuators" => s.actuators = Some(parse_actuators(f, text)?),
         "transmission" => {
             s.transmission = TransmissionChoice::Kind(match text {
                 "any" => TransmissionKind::Any,
