@@ -4,7 +4,8 @@
 // budget shows its progress and the best design so far in the robot view, and Cancel leaves the
 // design untouched; a top design loads with one click and Undo brings the design back; the
 // certificate is drawn on the maps (pixels of its outline colour); bad input is marked at its
-// field. Prints the page's time for synth3b's full budget (never asserted).
+// field. Prints the page's time for synth3b's full budget (never asserted), and saves
+// www/assets/screenshot-synthesis.png.
 //
 // Run after `trunk build --release` and `cargo build --bin cdpr`:
 //   CDPR_BIN=$PWD/target/debug/cdpr node --test tests/e2e/synthesis.test.mjs
@@ -13,7 +14,8 @@ import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import { createRequire } from 'node:module';
-import { CDPR_BIN, fieldError, log, open, settle, start } from './common.mjs';
+import path from 'node:path';
+import { CDPR_BIN, SHOTS, fieldError, log, open, settle, start } from './common.mjs';
 
 // src/session/synthesis/draw.rs: the proved region's outline, failed boxes, the live design.
 const GREEN = [0x1a, 0x8f, 0x3c];
@@ -102,6 +104,15 @@ test('synth3b: the requirement in the panel; a small run gives the design cdpr s
   if (process.env.CDPR_SYNTH_SHOT) {
     await page.screenshot({ path: process.env.CDPR_SYNTH_SHOT, fullPage: true });
   }
+  // the README's picture: the maps with the certificate, then the panel with its results
+  const maps = await (await page.$('#maps')).boundingBox();
+  const panel = await (await page.$('#synthesis')).boundingBox();
+  const top = maps.y;
+  await page.screenshot({
+    path: path.join(SHOTS, 'screenshot-synthesis.png'),
+    fullPage: true,
+    clip: { x: 0, y: top, width: 1400, height: panel.y + panel.height - top },
+  });
   // a top design loads with one click; Undo brings the design back
   const rows = await page.$$('#syn-top tbody tr');
   assert.ok(rows.length >= 2, `${rows.length} top designs`);
