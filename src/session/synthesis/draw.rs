@@ -1,6 +1,6 @@
 //! The Synthesis panel's drawings: on the maps, the required region (dashed blue while it is
 //! only required; outlined green once a run has proved it, red when it could not) and the
-//! certificate's boxes (failed: red, undecided: orange with a diagonal); on the robot view,
+//! certificate's boxes (failed: red, undecided: orange, hatched); on the robot view,
 //! the anchor boxes (shaded) and, during a run, the best design so far with its objective.
 //!
 //! [`map_overlay`] says what a map shows (tested natively); [`draw_map`] and [`draw_robot`]
@@ -62,6 +62,26 @@ pub fn map_overlay(s: &Session) -> Option<MapOverlay> {
     Some(o)
 }
 
+/// The 45-degree hatching of the pixel box with corners `a`, `c` (any order), a line every
+/// `step` pixels along x, each clipped to the box (a line that only touches a corner is left
+/// out).
+fn hatch(a: (i32, i32), c: (i32, i32), step: i32) -> Vec<[(i32, i32); 2]> {
+    let (x0, x1) = (a.0.min(c.0), a.0.max(c.0));
+    let (y0, y1) = (a.1.min(c.1), a.1.max(c.1));
+    let h = y1 - y0;
+    let mut out = Vec::new();
+    let mut t = x0 - h;
+    while t < x1 && step > 0 {
+        // the line (t + s, y1 - s), s in [0, h], inside x0..=x1
+        let (lo, hi) = ((x0 - t).max(0), (x1 - t).min(h));
+        if lo < hi {
+            out.push([(t + lo, y1 - lo), (t + hi, y1 - hi)]);
+        }
+        t += step;
+    }
+    out
+}
+
 const BLUE: RGBColor = RGBColor(0x1f, 0x5f, 0xbf);
 const GREEN: RGBColor = RGBColor(0x1a, 0x8f, 0x3c);
 const RED: RGBColor = RGBColor(0xd6, 0x27, 0x28);
@@ -92,12 +112,15 @@ pub fn draw_map<S: Surface>(pane: &MapPane<S>, grid: &Grid, s: &Session) -> Resu
         };
         for b in &o.failed {
             let (a, c) = inside(corners(b));
-            root.draw(&Rectangle::new([a, c], RED.mix(0.55).filled()))?;
+            root.draw(&Rectangle::new([a, c], RED.mix(0.4).filled()))?;
         }
+        let step = (6.0 * layout.scale).round().max(3.0) as i32;
         for b in &o.undecided {
             let (a, c) = inside(corners(b));
-            root.draw(&Rectangle::new([a, c], ORANGE.mix(0.45).filled()))?;
-            root.draw(&PathElement::new(vec![(a.0, c.1), (c.0, a.1)], ORANGE))?;
+            root.draw(&Rectangle::new([a, c], ORANGE.mix(0.3).filled()))?;
+            for seg in hatch(a, c, step) {
+                root.draw(&PathElement::new(seg.to_vec(), ORANGE.stroke_width(1)))?;
+            }
         }
         if let Some(p) = o.proved {
             let colour = if o.certified == Some(true) {
@@ -164,4 +187,29 @@ pub fn draw_robot<S: Surface>(pane: &RobotPane<S>, s: &Session) -> Result<()> {
         }
         Ok(())
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::hatch;
+
+    /// Every hatch line lies in the box, at 45 degrees, and the lines are a step apart: a
+    /// 40 x 20 box with a step of 6 has a line for each t = x0 - 20 + 6 q below x1 = 50 (the
+    /// count by hand: t from -10 to 44, ten lines).
+    #[test]
+    fn hatching_stays_in_its_box() {
+        let segs = hatch((50, 30), (10, 10), 6);
+        assert_eq!(segs.len(), 9);
+        for [p, q] in &segs {
+            for (x, y) in [p, q] {
+                assert!(
+                    (10..=50).contains(x) && (10..=30).contains(y),
+                    "{p:?} {q:?}"
+                );
+            }
+            assert_eq!(q.0 - p.0, p.1 - q.1);
+            assert!(q.0 > p.0);
+        }
+        assert!(hatch((5, 5), (5, 5), 6).is_empty());
+    }
 }
