@@ -297,3 +297,23 @@ fn a_range_of_actuators_gives_the_pareto_front() {
     let best = front.last().unwrap().objective;
     assert_eq!(best, r.top[0].objective);
 }
+
+/// A box dragged in the robot view moves by the drag from where it was grabbed (its size
+/// kept, to the millimetre), is found under its own drawn segment, and is one undoable edit.
+#[test]
+fn an_anchor_box_dragged_moves_and_undo_puts_it_back() {
+    let mut s = Session::new("synth3b").unwrap();
+    // cable 2's box: the left edge x = 0, y in [0, 1]; (0.001, 0.4) is on it, (0.3, 0.4) on none
+    assert_eq!(s.synthesis_box_at(0.001, 0.4, 0.01), Some(1));
+    assert_eq!(s.synthesis_box_at(0.3, 0.4, 0.01), None);
+    s.grab_synthesis_box(1).unwrap();
+    s.move_synthesis_box(0.05, 0.0).unwrap();
+    s.move_synthesis_box(0.1004, -0.2).unwrap(); // from the grab, not from the last move
+    assert!(s.release_synthesis_box());
+    assert!(!s.release_synthesis_box());
+    let b = s.design().synthesis.clone().unwrap().anchors[1];
+    assert_eq!((b.x, b.y), ([0.1, 0.1], [-0.2, 0.8]));
+    assert!(s.undo().unwrap());
+    assert_eq!(s.design().synthesis, presets::synth_3b().synthesis);
+    assert!(s.grab_synthesis_box(8).is_err());
+}

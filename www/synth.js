@@ -6,7 +6,8 @@
 // and Cancel; at the end, the top designs (click one to load it: one undoable edit) and the
 // certificate drawn on the maps (src/session/synthesis/draw.rs).
 //
-// "Draw region": while on, a drag on any map sets the region's x and y.
+// "Draw region": while on, a drag on any map sets the region's x and y; Shift + drag on an
+// anchor box in the robot view moves it.
 // For scripts and tests: window.cdprSynth ({run({evaluations, seed}) -> Promise, cancel(),
 // busy}) and window.cdprSynthLast (the last run's figures and design file).
 // All text reaches the page through textContent.
@@ -208,6 +209,42 @@ function wireMaps() {
   }, true);
 }
 
+// Shift + drag on an anchor box in the robot view moves the box (its size kept); one edit at
+// the release.
+function wireRobot() {
+  const robot = $("robot");
+  if (!robot) return;
+  let from = null;
+  robot.addEventListener("pointerdown", (ev) => {
+    if (!ev.shiftKey || !app().synthesisSection() || window.cdprPage.readOnly()) return;
+    const [x, y] = canvasPoint(robot, ev);
+    const j = app().synthesisBoxAt(x, y);
+    if (j < 0) return;
+    ev.preventDefault();
+    ev.stopImmediatePropagation();
+    app().grabSynthesisBox(j);
+    from = [x, y];
+    robot.setPointerCapture(ev.pointerId);
+  }, true);
+  robot.addEventListener("pointermove", (ev) => {
+    if (!from) return;
+    ev.stopImmediatePropagation();
+    const [x, y] = canvasPoint(robot, ev);
+    try {
+      app().moveSynthesisBox(from[0], from[1], x, y);
+    } catch { /* marked at the release */ }
+  }, true);
+  const up = (ev) => {
+    if (!from) return;
+    ev.stopImmediatePropagation();
+    from = null;
+    act(() => app().releaseSynthesisBox(), {});
+    render();
+  };
+  robot.addEventListener("pointerup", up, true);
+  robot.addEventListener("pointercancel", up, true);
+}
+
 async function compiled() {
   if (!state.module) state.module = await WebAssembly.compileStreaming(fetch(new URL("cdpr_bg.wasm", document.baseURI)));
   return state.module;
@@ -375,6 +412,7 @@ function wire() {
     act(() => app().setSynthesisField(f, t.value), {});
   });
   wireMaps();
+  wireRobot();
   window.cdprSynth = {
     run: (opts) => startRun(opts),
     cancel: () => cancelRun(),

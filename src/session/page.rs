@@ -156,6 +156,11 @@ impl<S: Surface> Page<S> {
         Ok(())
     }
 
+    /// The robot view's pane (its transform, for the overlays' hit tests).
+    pub fn robot_pane(&self) -> &RobotPane<S> {
+        &self.robot
+    }
+
     /// The text beside the maps, with the last redraw's times.
     pub fn summary(&self) -> Summary {
         self.session.summary(self.draw_ms, self.total_ms)

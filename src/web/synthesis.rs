@@ -93,6 +93,45 @@ impl App {
         let r = self.0.session.set_synthesis_region([x0, x1], [y0, y1]);
         Ok(self.0.done(r)?)
     }
+    /// The anchor box under device pixel (px, py) of the robot view (within 6 CSS px), or -1.
+    #[wasm_bindgen(js_name = synthesisBoxAt)]
+    pub fn synthesis_box_at(&self, px: f64, py: f64) -> i32 {
+        let pane = self.0.robot_pane();
+        let (Some((x, y)), Some(v)) = (pane.to_m(px, py), pane.view()) else {
+            return -1;
+        };
+        let reach = 6.0 * v.scale / v.px_per_m.max(1e-9);
+        let j = self.0.session.synthesis_box_at(x, y, reach);
+        j.map_or(-1, |j| j as i32)
+    }
+    /// Grabs anchor box `j` for a drag in the robot view.
+    #[wasm_bindgen(js_name = grabSynthesisBox)]
+    pub fn grab_synthesis_box(&mut self, j: usize) -> Result<(), JsValue> {
+        Ok(self.0.session.grab_synthesis_box(j)?)
+    }
+    /// Moves the grabbed box by the drag from device pixel (px0, py0), where it was grabbed,
+    /// to (px, py) of the robot view.
+    #[wasm_bindgen(js_name = moveSynthesisBox)]
+    pub fn move_synthesis_box(
+        &mut self,
+        px0: f64,
+        py0: f64,
+        px: f64,
+        py: f64,
+    ) -> Result<(), JsValue> {
+        let pane = self.0.robot_pane();
+        let (Some(a), Some(b)) = (pane.to_m(px0, py0), pane.to_m(px, py)) else {
+            return Ok(());
+        };
+        let r = (self.0.session).move_synthesis_box(b.0 - a.0, b.1 - a.1);
+        Ok(self.0.done(r)?)
+    }
+    /// Ends a box drag (recorded for undo); whether there was one.
+    #[wasm_bindgen(js_name = releaseSynthesisBox)]
+    pub fn release_synthesis_box(&mut self) -> Result<bool, JsValue> {
+        let r = self.0.session.release_synthesis_box();
+        Ok(self.0.done(Ok(r))?)
+    }
     /// The design file a run starts from (throws when the design cannot run).
     #[wasm_bindgen(js_name = synthesisJob)]
     pub fn synthesis_job(&self) -> Result<String, JsValue> {

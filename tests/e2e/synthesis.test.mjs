@@ -245,3 +245,38 @@ test('a range of actuators shows the Pareto front cdpr synth gives', async () =>
   assert.deepEqual(errors, []);
   await close();
 });
+
+test('Shift + drag on an anchor box in the robot view moves it; Undo puts it back', async () => {
+  const { page, errors, close } = await synth3b();
+  const robot = await page.$('#robot');
+  await robot.scrollIntoViewIfNeeded();
+  const b = await robot.boundingBox();
+  // CSS px of cables 2 (0, 1), 3 (1, 1) and 7 (0, 0): the left edge's middle is (0, 0.5) m
+  const [p2, p3, p7] = await page.evaluate(() => [1, 2, 6].map((j) => window.cdprApp.anchorPx(j)));
+  const perM = p3[0] - p2[0];
+  const [sx, sy] = [b.x + p2[0], b.y + (p2[1] + p7[1]) / 2];
+  const anchors0 = (await designOf(page)).cables;
+  await page.keyboard.down('Shift');
+  await page.mouse.move(sx, sy);
+  await page.mouse.down();
+  await page.mouse.move(sx + 20, sy, { steps: 3 });
+  await page.mouse.move(sx + 40, sy, { steps: 3 });
+  await page.mouse.up();
+  await page.keyboard.up('Shift');
+  await settle(page);
+  const box = (await page.evaluate(() => window.cdprApp.synthesisSection())).anchors[1];
+  const want = 40 / perM;
+  log(`box of cable 2 dragged 40 px (${want.toFixed(4)} m at ${perM.toFixed(1)} px/m): x ${box.x}, y ${box.y}`);
+  // to a pixel and a half millimetre: the pointer may land on whole CSS pixels (half a pixel
+  // off at each end of the drag), and the box is rounded to the millimetre
+  const tol = 1 / perM + 0.0005;
+  assert.ok(Math.abs(box.x[0] - want) < tol && box.x[0] === box.x[1], `x ${box.x} (tolerance ${tol})`);
+  assert.deepEqual(box.y, [0, 1]);
+  assert.deepEqual((await designOf(page)).cables, anchors0, 'the anchors themselves stay');
+  assert.equal(await page.inputValue('#synthesis [data-field="synthesis.anchors[1].x[0]"]'), String(box.x[0]));
+  await page.click('#undo');
+  await settle(page);
+  assert.deepEqual((await page.evaluate(() => window.cdprApp.synthesisSection())).anchors[1].x, [0, 0]);
+  assert.deepEqual(errors, []);
+  await close();
+});

@@ -84,6 +84,8 @@ pub struct SynthState {
     pub running: bool,
     /// The last run's result.
     pub result: Option<PageResult>,
+    /// The anchor box being dragged in the robot view, and where it was at the grab.
+    pub grabbed: Option<(usize, Box2)>,
 }
 
 fn mm(v: f64) -> f64 {
@@ -348,6 +350,61 @@ impl Session {
         (s.region.x, s.region.y) = (sorted(x), sorted(y));
         self.mark(Redraw::All);
         self.apply_and_checkpoint()
+    }
+
+    /// The anchor box whose drawn rectangle (grown by `reach` metres) holds (x, y) metres,
+    /// the smallest such box first (a point box inside a segment's wins).
+    pub fn synthesis_box_at(&self, x: f64, y: f64, reach: f64) -> Option<usize> {
+        let sec = self.synthesis_section()?;
+        let area = |b: &Box2| (b.x[1] - b.x[0]) + (b.y[1] - b.y[0]);
+        (sec.anchors.iter().enumerate())
+            .filter(|(_, b)| {
+                (b.x[0] - reach..=b.x[1] + reach).contains(&x)
+                    && (b.y[0] - reach..=b.y[1] + reach).contains(&y)
+            })
+            .min_by(|a, b| area(a.1).total_cmp(&area(b.1)))
+            .map(|(j, _)| j)
+    }
+
+    /// Grabs anchor box `j` for a drag ([`Session::move_synthesis_box`]).
+    pub fn grab_synthesis_box(&mut self, j: usize) -> Result<()> {
+        let Some(b) = self.synthesis_section().and_then(|s| s.anchors.get(j)) else {
+            return Err(Error::internal(format!(
+                "the page grabbed anchor box {}, which is not there",
+                j + 1
+            )));
+        };
+        self.synth.grabbed = Some((j, *b));
+        Ok(())
+    }
+
+    /// Moves the grabbed anchor box to where it was at the grab plus (dx, dy) metres (its
+    /// size kept, the corners rounded to the millimetre); recorded for undo at
+    /// [`Session::release_synthesis_box`].
+    pub fn move_synthesis_box(&mut self, dx: f64, dy: f64) -> Result<()> {
+        let Some((j, b0)) = self.synth.grabbed else {
+            return Ok(());
+        };
+        if !dx.is_finite() || !dy.is_finite() {
+            return Err(Error::Usage("anchor box: give a move in metres".into()));
+        }
+        let Some(b) = (self.edit.kept.synthesis.as_mut()).and_then(|s| s.anchors.get_mut(j)) else {
+            return Ok(());
+        };
+        b.x = b0.x.map(|v| mm(v + dx));
+        b.y = b0.y.map(|v| mm(v + dy));
+        self.mark(Redraw::Robot);
+        self.apply()
+    }
+
+    /// Ends a box drag, recorded for undo; whether there was one.
+    pub fn release_synthesis_box(&mut self) -> bool {
+        if self.synth.grabbed.take().is_none() {
+            return false;
+        }
+        self.checkpoint();
+        self.mark(Redraw::All);
+        true
     }
 
     /// The design file a run starts from: the last valid design, which must have a
