@@ -290,7 +290,7 @@ fn a_path_measured_slower_stops_being_chosen() {
 
     // through a session: the workers' frames measured at 40 ms, this thread's at 20 ms
     let mut s = session("fig3a", 160);
-    s.set_workers(1).unwrap();
+    s.workers().set_count(1).unwrap();
     let mut edit = 0;
     // one edit, its maps computed where the router says, that path's frame timed: whether
     // the workers computed it
@@ -298,9 +298,9 @@ fn a_path_measured_slower_stops_being_chosen() {
         edit += 1;
         let x = 0.001 * edit as f64;
         s.set_field("cables[0].base[0]", &x.to_string()).unwrap();
-        let Some(job) = s.take_job() else {
-            s.frame_time(here_ms);
-            s.frame_time(1.0); // the same maps again: not a new outcome
+        let Some(job) = s.workers().take_job() else {
+            s.workers().frame_time(here_ms);
+            s.workers().frame_time(1.0); // the same maps again: not a new outcome
             return false;
         };
         let r = Robot::new(&cdpr::Design::from_json(&job.design).unwrap()).unwrap();
@@ -308,21 +308,21 @@ fn a_path_measured_slower_stops_being_chosen() {
             .bands
             .iter()
             .map(|&[a, e]| workers::evaluate_band(&r, a..e));
-        s.finish_job(job.generation, bands.collect(), 30.0).unwrap();
-        s.frame_time(workers_ms);
-        s.frame_time(1.0);
+        s.workers().finish_job(job.generation, bands.collect(), 30.0).unwrap();
+        s.workers().frame_time(workers_ms);
+        s.workers().frame_time(1.0);
         true
     };
     assert!(
         step(&mut s, 20.0, 40.0),
         "unknown speeds: the prior, the workers"
     );
-    assert_eq!(s.outcomes(160 * 160).workers, 40.0);
+    assert_eq!(s.workers().outcomes(160 * 160).workers, 40.0);
     assert!(
         !step(&mut s, 20.0, 40.0),
         "workers slower than a frame, here untimed: here"
     );
-    let o = s.outcomes(160 * 160);
+    let o = s.workers().outcomes(160 * 160);
     assert_eq!((o.here, o.workers), (20.0, 40.0));
     let sent = (0..RETRY_EVERY)
         .filter(|_| step(&mut s, 20.0, 40.0))
@@ -336,5 +336,5 @@ fn a_path_measured_slower_stops_being_chosen() {
         sent >= RETRY_EVERY as usize - 2,
         "{sent} of {RETRY_EVERY} to the workers"
     );
-    assert!(s.outcomes(160 * 160).here > 40.0);
+    assert!(s.workers().outcomes(160 * 160).here > 40.0);
 }

@@ -974,19 +974,24 @@ fn a_band_s_sums_travel_as_numbers_and_back() {
         let maps = if robot.forces().is_some() { 2 } else { 1 };
         assert_eq!(u.len(), maps * 4 * Grid::of(&robot).nx, "{id}");
         assert_eq!(f.len(), (maps + 2) * 4 * Grid::of(&robot).nx, "{id}");
-        let back = Band::unpack(5..9, &f, &u, &sums).unwrap();
+        let back = Band::unpack(&Grid::of(&robot), 5..9, &f, &u, &sums).unwrap();
         // every map back in its field, as bits (NaN != NaN: undefined cells and margins)
         let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         let f32s = |b: &Band| {
-            let m = [&b.dexterity, &b.stiffness_index, &b.stiffness_magnitude];
-            (m.map(|v| bits(v)), bits(&b.capacity_margin))
+            let m = &b.maps;
+            let m3 = [&m.dexterity, &m.stiffness_index, &m.stiffness_magnitude];
+            (m3.map(|v| bits(v)), bits(&m.capacity_margin))
         };
         assert_eq!(f32s(&back), f32s(&b), "{id}");
-        assert_eq!(back.wrench_closure, b.wrench_closure, "{id}");
-        assert_eq!(back.wrench_feasible, b.wrench_feasible, "{id}");
+        assert_eq!(back.maps.wrench_closure, b.maps.wrench_closure, "{id}");
+        assert_eq!(back.maps.wrench_feasible, b.maps.wrench_feasible, "{id}");
+        assert_eq!(back.maps.grid, b.maps.grid, "{id}: the band's own rows of the grid");
+        // rows that are not the grid's
+        let g = Grid::of(&robot);
+        assert!(Band::unpack(&g, g.ny..g.ny + 4, &f, &u, &sums).is_err(), "{id}");
         assert_eq!((back.rows, back.acc), (b.rows, b.acc), "{id}");
-        assert!(Band::unpack(5..9, &f[1..], &u, &sums).is_err(), "{id}");
-        assert!(Band::unpack(5..9, &f, &u[1..], &sums).is_err(), "{id}");
+        assert!(Band::unpack(&Grid::of(&robot), 5..9, &f[1..], &u, &sums).is_err(), "{id}");
+        assert!(Band::unpack(&Grid::of(&robot), 5..9, &f, &u[1..], &sums).is_err(), "{id}");
     }
 }
 
@@ -996,18 +1001,18 @@ fn a_band_s_sums_travel_as_numbers_and_back() {
 #[test]
 fn with_workers_edits_wait_for_the_job_out_and_the_latest_wins() {
     let mut s = untimed("fig3a");
-    s.set_workers(1).unwrap();
-    assert_eq!(s.workers(), 1);
-    assert!(s.take_job().is_none(), "nothing pending");
+    s.workers().set_count(1).unwrap();
+    assert_eq!(s.workers().count(), 1);
+    assert!(s.workers().take_job().is_none(), "nothing pending");
     let before = s.primary().maps.clone();
     s.set_field("cables[0].base[0]", "0.1").unwrap();
     assert_eq!(s.primary().maps, before, "the maps wait for the workers");
-    let job = s.take_job().expect("a job");
+    let job = s.workers().take_job().expect("a job");
     assert_eq!(job.bands, vec![[0, 51], [51, 101]]);
-    assert!(s.take_job().is_none(), "one job out at a time");
+    assert!(s.workers().take_job().is_none(), "one job out at a time");
     s.set_field("cables[0].base[0]", "0.12").unwrap();
     s.set_field("cables[0].base[0]", "0.14").unwrap();
-    assert!(s.take_job().is_none());
+    assert!(s.workers().take_job().is_none());
     let run = |job: &workers::Job| {
         let r = Robot::new(&Design::from_json(&job.design).unwrap()).unwrap();
         let b = job
@@ -1016,14 +1021,14 @@ fn with_workers_edits_wait_for_the_job_out_and_the_latest_wins() {
             .map(|&[a, e]| workers::evaluate_band(&r, a..e));
         b.collect::<Vec<_>>()
     };
-    assert!(s.finish_job(job.generation + 1, run(&job), 1.0).is_err());
+    assert!(s.workers().finish_job(job.generation + 1, run(&job), 1.0).is_err());
     // the wrong job is dropped; the latest pending design goes out next
-    let job = s.take_job().expect("the latest edit");
+    let job = s.workers().take_job().expect("the latest edit");
     assert!(job.design.contains("0.14"));
     s.take_redraw();
-    s.finish_job(job.generation, run(&job), 3.0).unwrap();
+    s.workers().finish_job(job.generation, run(&job), 3.0).unwrap();
     assert_eq!(s.take_redraw(), Redraw::All);
-    assert!(s.take_job().is_none());
+    assert!(s.workers().take_job().is_none());
     let mut t = fig3a();
     t.set_field("cables[0].base[0]", "0.14").unwrap();
     assert_eq!(s.primary().maps, t.primary().maps);
@@ -1040,12 +1045,12 @@ fn with_workers_edits_wait_for_the_job_out_and_the_latest_wins() {
     );
     // bands that do not tile the grid are refused
     s.set_field("cables[0].base[0]", "0.2").unwrap();
-    let job = s.take_job().unwrap();
+    let job = s.workers().take_job().unwrap();
     let mut b = run(&job);
     b.pop();
     // a fault of the program (the page's workers), never the user's: its own kind, whose
     // message asks for a report and names no field to change
-    let e = s.finish_job(job.generation, b, 1.0).unwrap_err();
+    let e = s.workers().finish_job(job.generation, b, 1.0).unwrap_err();
     assert!(e.is_internal() && e.field_name().is_none(), "{e:?}");
     assert!(
         e.to_string().starts_with("internal fault of cdpr")
@@ -1055,7 +1060,7 @@ fn with_workers_edits_wait_for_the_job_out_and_the_latest_wins() {
     );
     // back to one thread: the pending design is computed at once
     s.set_field("cables[0].base[0]", "0.22").unwrap();
-    s.set_workers(0).unwrap();
+    s.workers().set_count(0).unwrap();
     t.set_field("cables[0].base[0]", "0.22").unwrap();
     assert_eq!(s.primary().maps, t.primary().maps);
     assert_eq!(s.primary().global, t.primary().global);
@@ -1066,19 +1071,19 @@ fn with_workers_edits_wait_for_the_job_out_and_the_latest_wins() {
 #[test]
 fn this_thread_computes_the_first_band_while_the_workers_compute_theirs() {
     let mut s = untimed("rigid8p");
-    s.set_workers(2).unwrap();
-    s.run_band(1, 0, 10); // no job out: nothing kept
+    s.workers().set_count(2).unwrap();
+    s.workers().run_band(1, 0, 10); // no job out: nothing kept
     s.set_field("cables[0].base[0]", "0.05").unwrap();
-    let job = s.take_job().unwrap();
+    let job = s.workers().take_job().unwrap();
     assert_eq!(job.bands, vec![[0, 34], [34, 67], [67, 101]]);
     // the maps shown are still this thread's
     assert!(s.summary(0.0, 0.0).status.contains("(maps on one thread)"));
     let r = Robot::new(&Design::from_json(&job.design).unwrap()).unwrap();
-    s.run_band(job.generation, 0, 34);
+    s.workers().run_band(job.generation, 0, 34);
     for &[a, e] in &job.bands[1..] {
-        s.put_band(job.generation, workers::evaluate_band(&r, a..e));
+        s.workers().put_band(job.generation, workers::evaluate_band(&r, a..e));
     }
-    s.finish_bands(job.generation, 1.0).unwrap();
+    s.workers().finish_bands(job.generation, 1.0).unwrap();
     assert!(
         s.summary(0.0, 0.0)
             .status
@@ -1090,14 +1095,14 @@ fn this_thread_computes_the_first_band_while_the_workers_compute_theirs() {
     assert_eq!(s.summary(0.0, 0.0).global, t.summary(0.0, 0.0).global);
     // an edit between the job and this thread's band: the band is not computed for it
     s.set_field("cables[0].base[0]", "0.07").unwrap();
-    let job = s.take_job().unwrap();
+    let job = s.workers().take_job().unwrap();
     s.set_field("cables[0].base[0]", "0.09").unwrap();
-    s.run_band(job.generation, 0, 34);
+    s.workers().run_band(job.generation, 0, 34);
     for &[a, e] in &job.bands[1..] {
-        s.put_band(job.generation, workers::evaluate_band(&r, a..e));
+        s.workers().put_band(job.generation, workers::evaluate_band(&r, a..e));
     }
     assert!(
-        s.finish_bands(job.generation, 1.0).is_err(),
+        s.workers().finish_bands(job.generation, 1.0).is_err(),
         "two bands do not cover the grid"
     );
 }
@@ -1316,10 +1321,10 @@ fn the_globals_are_the_same_bits_with_any_number_of_workers() {
     let page = |d: &Design, workers: usize| {
         let mut s = Session::with_clock("fig3a", || 0.0).unwrap();
         s.import_json(&d.to_json()).unwrap();
-        s.set_workers(workers).unwrap();
+        s.workers().set_count(workers).unwrap();
         let x = d.cables[0].base[0] + 0.01;
         s.set_field("cables[0].base[0]", &format!("{x}")).unwrap();
-        if let Some(job) = s.take_job() {
+        if let Some(job) = s.workers().take_job() {
             assert_eq!(
                 job.bands.len(),
                 (workers.min(workers::MAX_WORKERS - 1) + 1).min(d.workspace.ny),
@@ -1328,13 +1333,13 @@ fn the_globals_are_the_same_bits_with_any_number_of_workers() {
             // the page's flow: the first band here, the others from the workers' robot
             let r = Robot::new(&Design::from_json(&job.design).unwrap()).unwrap();
             let [a, e] = job.bands[0];
-            s.run_band(job.generation, a, e);
+            s.workers().run_band(job.generation, a, e);
             for &[a, e] in &job.bands[1..] {
-                s.put_band(job.generation, workers::evaluate_band(&r, a..e));
+                s.workers().put_band(job.generation, workers::evaluate_band(&r, a..e));
             }
-            s.finish_bands(job.generation, 1.0).unwrap();
+            s.workers().finish_bands(job.generation, 1.0).unwrap();
         }
-        assert!(!s.job_pending());
+        assert!(!s.workers().job_pending());
         let wcw = s.primary().global;
         s.set_average_over(AverageOver::Grid);
         (wcw, s.primary().global, s.summary(0.0, 0.0).global)
@@ -1409,17 +1414,17 @@ fn bands_follow_the_threads_speeds() {
     }
     // a worker twice as slow gets a third of the rows
     let mut s = untimed("fig3a");
-    s.set_workers(1).unwrap();
-    s.band_time(0, 50, 10.0);
-    s.band_time(1, 50, 20.0);
-    s.band_time(5, 50, 1.0); // no such thread: ignored
+    s.workers().set_count(1).unwrap();
+    s.workers().band_time(0, 50, 10.0);
+    s.workers().band_time(1, 50, 20.0);
+    s.workers().band_time(5, 50, 1.0); // no such thread: ignored
     s.set_field("cables[0].base[0]", "0.1").unwrap();
-    let job = s.take_job().unwrap();
+    let job = s.workers().take_job().unwrap();
     assert_eq!(job.bands, vec![[0, 67], [67, 101]]);
     let r = Robot::new(&Design::from_json(&job.design).unwrap()).unwrap();
-    s.run_band(job.generation, 0, 67);
-    s.put_band(job.generation, workers::evaluate_band(&r, 67..101));
-    s.finish_bands(job.generation, 1.0).unwrap();
+    s.workers().run_band(job.generation, 0, 67);
+    s.workers().put_band(job.generation, workers::evaluate_band(&r, 67..101));
+    s.workers().finish_bands(job.generation, 1.0).unwrap();
     let mut t = fig3a();
     t.set_field("cables[0].base[0]", "0.1").unwrap();
     assert_eq!(s.primary().maps, t.primary().maps);
@@ -1458,19 +1463,19 @@ fn this_threads_lag_after_its_band_moves_rows_to_the_workers() {
     // after its band: T = (10,201 + 2,525) / 1,010 = 12.6 ms, 505 * 7.6 = 3,838 poses here,
     // 38 rows of 101 (51 without the lag)
     let mut s = untimed("fig3a");
-    s.set_workers(1).unwrap();
-    s.band_time(0, 50, 10.0);
-    s.band_time(1, 50, 10.0);
+    s.workers().set_count(1).unwrap();
+    s.workers().band_time(0, 50, 10.0);
+    s.workers().band_time(1, 50, 10.0);
     s.set_field("cables[0].base[0]", "0.1").unwrap();
-    assert_eq!(s.take_job().unwrap().bands, vec![[0, 51], [51, 101]]);
+    assert_eq!(s.workers().take_job().unwrap().bands, vec![[0, 51], [51, 101]]);
     let mut s = untimed("fig3a");
-    s.set_workers(1).unwrap();
-    s.band_time(0, 50, 10.0);
-    s.band_time(1, 50, 10.0);
-    s.band_lag(f64::NAN); // ignored
-    s.band_lag(5.0);
+    s.workers().set_count(1).unwrap();
+    s.workers().band_time(0, 50, 10.0);
+    s.workers().band_time(1, 50, 10.0);
+    s.workers().band_lag(f64::NAN); // ignored
+    s.workers().band_lag(5.0);
     s.set_field("cables[0].base[0]", "0.1").unwrap();
-    assert_eq!(s.take_job().unwrap().bands, vec![[0, 38], [38, 101]]);
+    assert_eq!(s.workers().take_job().unwrap().bands, vec![[0, 38], [38, 101]]);
 }
 
 /// By default a design goes to the workers only when this thread would take 20 ms or more
@@ -1480,12 +1485,12 @@ fn this_threads_lag_after_its_band_moves_rows_to_the_workers() {
 #[test]
 fn quick_designs_stay_on_this_thread_unless_the_workers_are_asked_for_always() {
     let mut s = untimed("fig3a"); // 101 x 101 = 10,201 poses
-    s.set_workers(1).unwrap();
+    s.workers().set_count(1).unwrap();
     // not timed yet: to the workers
     s.set_field("cables[0].base[0]", "0.1").unwrap();
-    let job = s.take_job().expect("unknown speed: the workers");
+    let job = s.workers().take_job().expect("unknown speed: the workers");
     // this thread did 10,100 poses in 1 ms: the whole grid takes about 1 ms
-    s.band_time(0, 100, 1.0);
+    s.workers().band_time(0, 100, 1.0);
     s.set_field("cables[0].base[0]", "0.12").unwrap();
     assert!(
         s.primary().pending.is_none(),
@@ -1502,27 +1507,27 @@ fn quick_designs_stay_on_this_thread_unless_the_workers_are_asked_for_always() {
         .iter()
         .map(|&[a, e]| workers::evaluate_band(&r, a..e))
         .collect();
-    s.finish_job(job.generation, bands, 1.0).unwrap();
+    s.workers().finish_job(job.generation, bands, 1.0).unwrap();
     assert_eq!(s.primary().maps, t.primary().maps);
-    assert!(!s.job_pending());
+    assert!(!s.workers().job_pending());
     // this thread turns slow (the running mean halves towards ~0 poses/ms at each timing):
     // the grid's estimate passes 20 ms, so the next design goes to the workers
     for _ in 0..12 {
-        s.band_time(0, 1, 1.0e6);
+        s.workers().band_time(0, 1, 1.0e6);
     }
     s.set_field("cables[0].base[0]", "0.14").unwrap();
     assert!(
         s.primary().pending.is_some(),
         "a slow design goes to the workers"
     );
-    assert!(s.take_job().is_some());
+    assert!(s.workers().take_job().is_some());
     // always: even a quick one
     let mut q = untimed("fig3a");
-    q.set_workers(1).unwrap();
-    q.set_always_workers(true);
-    q.band_time(0, 100, 0.001);
+    q.workers().set_count(1).unwrap();
+    q.workers().set_always_workers(true);
+    q.workers().band_time(0, 100, 0.001);
     q.set_field("cables[0].base[0]", "0.1").unwrap();
-    assert!(q.take_job().is_some(), "always: the workers");
+    assert!(q.workers().take_job().is_some(), "always: the workers");
 }
 
 /// The sections the page has no editor for yet (issue 16's mass, gravity and path) are kept

@@ -294,6 +294,18 @@ impl Session {
         ForcesPart::new(&self.primary, self.pose)
     }
 
+    /// The page's workers: how many, the routing between them and this thread, and the jobs
+    /// they are on ([`workers::Workers`]).
+    pub fn workers(&mut self) -> workers::Workers<'_> {
+        workers::Workers::new(
+            &mut self.pool,
+            &mut self.primary,
+            &mut self.redraw,
+            &mut self.generations,
+            self.clock,
+        )
+    }
+
     /// The rigid-platform and interference views of the last valid design at the pose.
     pub fn rigid(&self) -> RigidPart<'_> {
         RigidPart::new(&self.primary, self.pose)
@@ -438,14 +450,14 @@ impl Session {
         let cells = (self.preview.cells()).filter(|&(w, h)| w < nx || h < ny);
         match cells {
             Some(_) => self.primary.deferred = false,
-            None => self.route(d.workspace.nx * d.workspace.ny),
+            None => (self.pool).route(&mut self.primary, d.workspace.nx * d.workspace.ny),
         }
         self.primary
             .set_design_on(d, generation, self.clock, cells)?;
         if self.primary.preview {
             self.preview.tune(self.primary.compute_ms);
         } else {
-            self.routed();
+            self.pool.routed(&self.primary);
         }
         let ws = &self.primary.design.workspace;
         let (x, y) = self.pose;

@@ -146,7 +146,7 @@ impl<S: Surface> Page<S> {
         self.total_ms = self.draw_ms + self.session.primary().compute_ms;
         // a layout's redraw (every frame drawn anew) says nothing of either path's speed
         if !frames {
-            self.session.frame_time(self.total_ms);
+            self.session.workers().frame_time(self.total_ms);
         }
         (self.on_frame)(self.total_ms);
         Ok(())

@@ -9,9 +9,11 @@
 
 use crate::error::{Error, Result};
 use crate::forces::ForceSums;
-use crate::grid::{self, Accumulator, Grid, MapRows, Maps, Sums};
+use crate::grid::{self, Accumulator, Grid, Maps, Sums};
 use crate::robot::Robot;
-use crate::session::{Redraw, Session};
+use super::{Clock, Redraw, Slot};
+#[cfg(doc)]
+use super::Session;
 use std::ops::Range;
 
 /// The most threads the page spreads a grid over.
@@ -22,7 +24,7 @@ pub const MAX_WORKERS: usize = 16;
 /// milliseconds or more: spreading has a fixed cost (a worker's band reaches this thread only
 /// after the browser has drawn the frame of the edit, and its arrays are copied in: 5 to 10 ms
 /// on the README's 2-core machine). Once both paths have real frame times for that size
-/// ([`Session::frame_time`]), the faster one is chosen ([`Pool::wants`]).
+/// ([`Workers::frame_time`]), the faster one is chosen ([`Pool::wants`]).
 pub const WORKERS_FROM_MS: f64 = 20.0;
 
 /// A 60 Hz frame, ms: a path measured slower than this for a size, with the other not yet
@@ -163,18 +165,8 @@ pub fn split_weighted(ny: usize, weights: &[f64]) -> Vec<Range<usize>> {
 pub struct Band {
     /// The rows, from y_min.
     pub rows: Range<usize>,
-    /// 1/kappa(J) of the band's cells, row-major.
-    pub dexterity: Vec<f32>,
-    /// 1/kappa(K).
-    pub stiffness_index: Vec<f32>,
-    /// M.
-    pub stiffness_magnitude: Vec<f32>,
-    /// 1 where wrench closure.
-    pub wrench_closure: Vec<u8>,
-    /// 1 where wrench-feasible (empty for a design without forces).
-    pub wrench_feasible: Vec<u8>,
-    /// The capacity margin, N (empty for a design without forces).
-    pub capacity_margin: Vec<f32>,
+    /// The band's maps, on the grid of its rows ([`Grid::rows`]).
+    pub maps: Maps,
     /// The sums of each of the band's rows, in order.
     pub acc: Vec<Accumulator>,
 }
@@ -183,28 +175,9 @@ pub struct Band {
 pub fn evaluate_band(robot: &Robot, rows: Range<usize>) -> Band {
     let g = Grid::of(robot);
     let rows = rows.start.min(g.ny)..rows.end.min(g.ny).max(rows.start.min(g.ny));
-    let n = rows.len() * g.nx;
-    let (mut d, mut si, mut sm, mut wc) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0; n]);
-    let nf = if robot.forces().is_some() { n } else { 0 };
-    let (mut wf, mut cm) = (vec![0; nf], vec![f32::NAN; nf]);
-    let out = MapRows {
-        dexterity: &mut d,
-        stiffness_index: &mut si,
-        stiffness_magnitude: &mut sm,
-        wrench_closure: &mut wc,
-        forces: crate::grid::forces::rows(&mut wf, &mut cm),
-    };
-    let acc = grid::row_sums(robot, &g, rows.clone(), Some(out));
-    Band {
-        rows,
-        dexterity: d,
-        stiffness_index: si,
-        stiffness_magnitude: sm,
-        wrench_closure: wc,
-        wrench_feasible: wf,
-        capacity_margin: cm,
-        acc,
-    }
+    let mut maps = Maps::band(robot, &g, rows.clone());
+    let acc = grid::row_sums(robot, &g, rows.clone(), Some(maps.rows_mut()));
+    Band { rows, maps, acc }
 }
 
 impl Band {
@@ -225,25 +198,32 @@ impl Band {
     /// The f32 maps and the u8 maps in [`Band::pack`]'s order (the maps of forces empty
     /// without them), for a front end to copy into a message's arrays.
     pub fn maps(&self) -> ([&[f32]; 4], [&[u8]; 2]) {
+        let m = &self.maps;
         (
             [
-                &self.dexterity,
-                &self.stiffness_index,
-                &self.stiffness_magnitude,
-                &self.capacity_margin,
+                &m.dexterity,
+                &m.stiffness_index,
+                &m.stiffness_magnitude,
+                &m.capacity_margin,
             ],
-            [&self.wrench_closure, &self.wrench_feasible],
+            [&m.wrench_closure, &m.wrench_feasible],
         )
     }
 
-    /// Band `rows` back from [`Band::pack`]'s arrays (with forces when there are two u8 maps:
-    /// 4 n f32 and 2 n u8, else 3 n and n); an error if their lengths disagree.
-    pub fn unpack(rows: Range<usize>, f: &[f32], u: &[u8], sums: &[f64]) -> Result<Band> {
+    /// Band `rows` of `grid` back from [`Band::pack`]'s arrays (with forces when there are
+    /// two u8 maps: 4 n f32 and 2 n u8, else 3 n and n); an error if their lengths disagree.
+    pub fn unpack(
+        grid: &Grid,
+        rows: Range<usize>,
+        f: &[f32],
+        u: &[u8],
+        sums: &[f64],
+    ) -> Result<Band> {
         let (nf, nu) = Band::map_counts(f.len(), u.len())?;
         let n = u.len() / nu;
         let fs = (0..nf).map(|k| f[k * n..(k + 1) * n].to_vec()).collect();
         let us = (0..nu).map(|k| u[k * n..(k + 1) * n].to_vec()).collect();
-        Band::from_maps(rows, fs, us, sums)
+        Band::from_maps(grid, rows, fs, us, sums)
     }
 
     /// How many f32 and u8 maps arrays of `f` f32 and `u` u8 values hold (3 and 1, or 4 and
@@ -256,15 +236,20 @@ impl Band {
         }
     }
 
-    /// Band `rows` from its maps in [`Band::pack`]'s order, one vector each (so a front end
-    /// copies each map once, straight from the message), and [`Band::sums`].
+    /// Band `rows` of `grid` from its maps in [`Band::pack`]'s order, one vector each (so a
+    /// front end copies each map once, straight from the message), and [`Band::sums`]; an
+    /// error when the rows are not `grid`'s or a map is not the rows' size.
     pub fn from_maps(
+        grid: &Grid,
         rows: Range<usize>,
         f: Vec<Vec<f32>>,
         u: Vec<Vec<u8>>,
         sums: &[f64],
     ) -> Result<Band> {
-        let n = u.first().map_or(0, Vec::len);
+        if rows.start > rows.end || rows.end > grid.ny {
+            return Err(internal("a band's rows are not the grid's"));
+        }
+        let n = rows.len() * grid.nx;
         let forces = match (f.len(), u.len()) {
             (3, 1) => false,
             (4, 2) => true,
@@ -279,16 +264,17 @@ impl Band {
         let (dexterity, stiffness_index, stiffness_magnitude) = (next(), next(), next());
         let capacity_margin = if forces { next() } else { Vec::new() };
         let wrench_closure = u.next().unwrap_or_default();
-        Ok(Band {
-            rows,
+        let maps = Maps {
+            grid: grid.rows(rows.clone()),
             dexterity,
             stiffness_index,
             stiffness_magnitude,
-            capacity_margin,
             wrench_closure,
             wrench_feasible: u.next().unwrap_or_default(),
-            acc: Band::sums_from(sums)?,
-        })
+            capacity_margin,
+        };
+        let acc = Band::sums_from(sums)?;
+        Ok(Band { rows, maps, acc })
     }
 
     /// The rows' sums back from [`Band::sums`].
@@ -348,20 +334,19 @@ fn internal(what: &str) -> Error {
 /// size.
 pub fn assemble(grid: Grid, mut bands: Vec<Band>) -> Result<(Maps, Accumulator)> {
     bands.sort_by_key(|b| b.rows.start);
-    let n = grid.poses();
-    let forces = bands.first().is_some_and(|b| !b.wrench_feasible.is_empty());
-    let nf = if forces { n } else { 0 };
+    let forces = bands.first().is_some_and(|b| b.maps.has_forces());
     let mut next = 0;
     for b in &bands {
+        let m = &b.maps;
         let n = b.rows.len() * grid.nx;
         let nf = if forces { n } else { 0 };
         let sizes = [
-            b.dexterity.len(),
-            b.stiffness_index.len(),
-            b.stiffness_magnitude.len(),
-            b.wrench_closure.len(),
-            b.wrench_feasible.len() + n - nf,
-            b.capacity_margin.len() + n - nf,
+            m.dexterity.len(),
+            m.stiffness_index.len(),
+            m.stiffness_magnitude.len(),
+            m.wrench_closure.len(),
+            m.wrench_feasible.len() + n - nf,
+            m.capacity_margin.len() + n - nf,
         ];
         let tiles = b.rows.start == next && b.rows.end <= grid.ny && b.acc.len() == b.rows.len();
         if !tiles || sizes.iter().any(|&s| s != n) {
@@ -373,25 +358,20 @@ pub fn assemble(grid: Grid, mut bands: Vec<Band>) -> Result<(Maps, Accumulator)>
         return Err(internal("the workers' bands do not cover the grid"));
     }
     // the bands tile the rows in order: each map is their maps one after another
-    let f32s = |m: fn(&Band) -> &Vec<f32>, len: usize| {
-        let mut v = Vec::with_capacity(len);
-        bands.iter().for_each(|b| v.extend_from_slice(m(b)));
-        v
-    };
-    let u8s = |m: fn(&Band) -> &Vec<u8>, len: usize| {
-        let mut v = Vec::with_capacity(len);
-        bands.iter().for_each(|b| v.extend_from_slice(m(b)));
-        v
-    };
-    let maps = Maps {
-        grid,
-        dexterity: f32s(|b| &b.dexterity, n),
-        stiffness_index: f32s(|b| &b.stiffness_index, n),
-        stiffness_magnitude: f32s(|b| &b.stiffness_magnitude, n),
-        wrench_closure: u8s(|b| &b.wrench_closure, n),
-        wrench_feasible: u8s(|b| &b.wrench_feasible, nf),
-        capacity_margin: f32s(|b| &b.capacity_margin, nf),
-    };
+    let mut maps = Maps::empty(grid, forces);
+    let mut at = 0;
+    for b in &bands {
+        let (m, r) = (&b.maps, at..at + b.maps.dexterity.len());
+        maps.dexterity[r.clone()].copy_from_slice(&m.dexterity);
+        maps.stiffness_index[r.clone()].copy_from_slice(&m.stiffness_index);
+        maps.stiffness_magnitude[r.clone()].copy_from_slice(&m.stiffness_magnitude);
+        maps.wrench_closure[r.clone()].copy_from_slice(&m.wrench_closure);
+        if forces {
+            maps.wrench_feasible[r.clone()].copy_from_slice(&m.wrench_feasible);
+            maps.capacity_margin[r.clone()].copy_from_slice(&m.capacity_margin);
+        }
+        at = r.end;
+    }
     let rows: Vec<Accumulator> = bands.iter().flat_map(|b| b.acc.iter().copied()).collect();
     Ok((maps, grid::merged(&rows)))
 }
@@ -467,6 +447,21 @@ fn running_mean(old: f64, new: f64) -> f64 {
 }
 
 impl Pool {
+    /// Decides, for a design of `poses` poses about to be set, whether the workers compute
+    /// its maps (the slot then defers them); called before each new design.
+    pub(super) fn route(&mut self, primary: &mut Slot, poses: usize) {
+        primary.deferred = self.wants(poses);
+    }
+
+    /// After a design was set: a computation on this thread is timed and shown as such.
+    pub(super) fn routed(&mut self, primary: &Slot) {
+        if !primary.deferred {
+            let (poses, ms) = (primary.maps.grid.poses(), primary.compute_ms);
+            self.timed(0, poses, ms);
+            self.by = 0;
+        }
+    }
+
     /// The status line's words for who computed the maps.
     pub fn label(&self) -> String {
         match self.by {
@@ -478,7 +473,7 @@ impl Pool {
 }
 
 /// A design whose maps are to be computed: the design file, and a band of rows for this
-/// thread ([`Session::run_band`]) then one for each worker.
+/// thread ([`Workers::run_band`]) then one for each worker.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Job {
     /// Identifies the job (the slot's generation).
@@ -489,11 +484,41 @@ pub struct Job {
     pub bands: Vec<[usize; 2]>,
 }
 
-impl Session {
+/// The page's workers and the edited design's slot they compute for, as
+/// [`Session::workers`] lends them: the routing, the jobs and their bands.
+pub struct Workers<'a> {
+    pool: &'a mut Pool,
+    primary: &'a mut Slot,
+    redraw: &'a mut Redraw,
+    generations: &'a mut u64,
+    clock: Clock,
+}
+
+impl<'a> Workers<'a> {
+    pub(super) fn new(
+        pool: &'a mut Pool,
+        primary: &'a mut Slot,
+        redraw: &'a mut Redraw,
+        generations: &'a mut u64,
+        clock: Clock,
+    ) -> Workers<'a> {
+        Workers {
+            pool,
+            primary,
+            redraw,
+            generations,
+            clock,
+        }
+    }
+
+    fn mark(&mut self, r: Redraw) {
+        *self.redraw = (*self.redraw).max(r);
+    }
+
     /// Spreads the edited design's maps over this thread and `n` workers from now on (a front
-    /// end hands out the bands: [`Session::take_job`], [`Session::run_band`],
-    /// [`Session::finish_job`]); 0 computes them here, at once.
-    pub fn set_workers(&mut self, n: usize) -> Result<()> {
+    /// end hands out the bands: [`Workers::take_job`], [`Workers::run_band`],
+    /// [`Workers::finish_job`]); 0 computes them here, at once.
+    pub fn set_count(&mut self, n: usize) -> Result<()> {
         let n = n.min(MAX_WORKERS - 1);
         self.pool.workers = n;
         self.pool.rates.clear();
@@ -508,7 +533,8 @@ impl Session {
             self.pool.by = 0;
         }
         if n == 0 && self.primary.pending.is_some() {
-            let (d, g) = (self.primary.design.clone(), self.generation());
+            *self.generations += 1;
+            let (d, g) = (self.primary.design.clone(), *self.generations);
             self.primary.deferred = false;
             self.primary.set_design(d, g, self.clock)?;
             self.mark(Redraw::All);
@@ -517,7 +543,7 @@ impl Session {
     }
 
     /// Workers computing the maps besides this thread (0: this thread alone).
-    pub fn workers(&self) -> usize {
+    pub fn count(&self) -> usize {
         self.pool.workers
     }
 
@@ -546,7 +572,7 @@ impl Session {
         self.pool.in_flight.is_some() || self.primary.pending.is_some()
     }
 
-    /// Keeps one band of job `generation` until [`Session::finish_bands`] (a band of another
+    /// Keeps one band of job `generation` until [`Workers::finish_bands`] (a band of another
     /// job is dropped).
     pub fn put_band(&mut self, generation: u64, band: Band) {
         if self.pool.in_flight.map(|j| j.0) == Some(generation) {
@@ -554,8 +580,29 @@ impl Session {
         }
     }
 
+    /// Keeps rows `rows` of job `generation` from their maps in [`Band::pack`]'s order and
+    /// their sums ([`Band::from_maps`] on the job's grid); an error when they do not fit it,
+    /// nothing for a job that is not out.
+    pub fn put_maps(
+        &mut self,
+        generation: u64,
+        rows: Range<usize>,
+        f: Vec<Vec<f32>>,
+        u: Vec<Vec<u8>>,
+        sums: &[f64],
+    ) -> Result<()> {
+        match self.pool.in_flight {
+            Some((g, grid)) if g == generation => {
+                let band = Band::from_maps(&grid, rows, f, u, sums)?;
+                self.pool.back.push(band);
+                Ok(())
+            }
+            _ => Ok(()),
+        }
+    }
+
     /// Computes rows `start..end` of job `generation` on this thread (its first band, while
-    /// the workers compute theirs) and keeps them as [`Session::put_band`] does; nothing for
+    /// the workers compute theirs) and keeps them as [`Workers::put_band`] does; nothing for
     /// a job that is not out, or whose design has changed since.
     pub fn run_band(&mut self, generation: u64, start: usize, end: usize) {
         if self.pool.in_flight.map(|j| j.0) == Some(generation)
@@ -601,13 +648,13 @@ impl Session {
     }
 
     /// The frame times measured for designs of `poses` poses' size (see
-    /// [`Session::frame_time`]).
+    /// [`Workers::frame_time`]).
     pub fn outcomes(&self, poses: usize) -> Outcomes {
         self.pool.outcomes(poses)
     }
 
     /// Records that this thread was free to take the workers' bands `ms` after the end of
-    /// its own band (see `Pool::lag`); a running mean like [`Session::band_time`]'s.
+    /// its own band (see `Pool::lag`); a running mean like [`Workers::band_time`]'s.
     pub fn band_lag(&mut self, ms: f64) {
         if ms.is_finite() && ms >= 0.0 {
             self.pool.lag = running_mean(self.pool.lag, ms);
@@ -620,22 +667,7 @@ impl Session {
         self.pool.always = always;
     }
 
-    /// Decides, for a design of `poses` poses about to be set, whether the workers compute
-    /// its maps (the slot then defers them); called before each new design.
-    pub(super) fn route(&mut self, poses: usize) {
-        self.primary.deferred = self.pool.wants(poses);
-    }
-
-    /// After a design was set: a computation on this thread is timed and shown as such.
-    pub(super) fn routed(&mut self) {
-        if !self.primary.deferred {
-            let (poses, ms) = (self.primary.maps.grid.poses(), self.primary.compute_ms);
-            self.pool.timed(0, poses, ms);
-            self.pool.by = 0;
-        }
-    }
-
-    /// [`Session::finish_job`] with the bands put so far.
+    /// [`Workers::finish_job`] with the bands put so far.
     pub fn finish_bands(&mut self, generation: u64, ms: f64) -> Result<()> {
         let bands = std::mem::take(&mut self.pool.back);
         self.finish_job(generation, bands, ms)

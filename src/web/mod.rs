@@ -181,7 +181,6 @@ forward! {
     redo fn redo() -> bool;
     restoreState fn restore_state(text: &str) -> ();
     setForces fn set_forces(on: bool) -> ();
-    setWorkers fn set_workers(n: usize) -> ();
 }
 
 reads! {
@@ -192,7 +191,6 @@ reads! {
     [js_name = inspect] fn inspect() -> String;
     [js_name = figureSvg] fn figure_svg() -> String;
     [js_name = csv] fn csv() -> String;
-    [getter, js_name = jobPending] fn job_pending() -> bool;
 }
 
 methods! {
@@ -235,10 +233,20 @@ methods! {
     }
     /// The text beside the maps (see `crate::report::Summary`).
     [js_name = summary] fn summary(&self) -> Result<JsValue, JsValue> { to_js(&self.0.summary()) }
+    /// Spreads the maps over this thread and `n` workers (see `Workers::set_count`), then
+    /// draws what it changed.
+    [js_name = setWorkers] fn set_workers(&mut self, n: usize) -> Result<(), JsValue> {
+        let r = self.0.session.workers().set_count(n);
+        Ok(self.0.done(r)?)
+    }
+    /// Whether maps are pending (see `Workers::job_pending`).
+    [getter, js_name = jobPending] fn job_pending(&mut self) -> bool {
+        self.0.session.workers().job_pending()
+    }
     /// The next job `{generation, design, bands: [[start, end], ...]}` for the workers, if one
-    /// is due (see `Session::take_job`).
+    /// is due (see `Workers::take_job`).
     [js_name = takeJob] fn take_job(&mut self) -> Result<JsValue, JsValue> {
-        self.0.session.take_job().map_or(Ok(JsValue::UNDEFINED), |j| to_js(&j))
+        self.0.session.workers().take_job().map_or(Ok(JsValue::UNDEFINED), |j| to_js(&j))
     }
     /// `"wcw"` or `"grid"`: the poses GDI, GSI and GSM average over.
     [js_name = setAverageOver] fn set_average_over(&mut self, over: &str)

@@ -1,6 +1,6 @@
 //! The grid's rows on the page's Web Workers (`www/workers.js`): what a worker runs
 //! ([`GridWorker`]) and the [`App`] calls that take its bands back (the logic, and
-//! `setWorkers`, `takeJob`, `jobPending`: [`crate::session::workers`]).
+//! `setWorkers`, `takeJob`, `jobPending`: [`crate::session::workers::Workers`]).
 
 use super::{App, internal_js_error, set};
 use crate::session::workers::{self, Band};
@@ -78,35 +78,34 @@ impl App {
         let fs = (0..nf as u32).map(|k| f.subarray(k * n, (k + 1) * n).to_vec());
         let us = (0..nu as u32).map(|k| u.subarray(k * n, (k + 1) * n).to_vec());
         let sums = array::<Float64Array>(&band, "sums")?.to_vec();
-        let b = Band::from_maps(start..end, fs.collect(), us.collect(), &sums)?;
-        self.0.session.put_band(u64::from(generation), b);
-        Ok(())
+        let w = &mut self.0.session.workers();
+        Ok(w.put_maps(u64::from(generation), start..end, fs.collect(), us.collect(), &sums)?)
     }
     /// Spreads every design over the workers, or (false, the default) only the slow ones.
     #[wasm_bindgen(js_name = setAlwaysWorkers)]
     pub fn set_always_workers(&mut self, always: bool) {
-        self.0.session.set_always_workers(always);
+        self.0.session.workers().set_always_workers(always);
     }
     /// Thread `k` (0: this one) computed `rows` rows in `ms` ms (see `Session::band_time`).
     #[wasm_bindgen(js_name = bandTime)]
     pub fn band_time(&mut self, k: usize, rows: usize, ms: f64) {
-        self.0.session.band_time(k, rows, ms);
+        self.0.session.workers().band_time(k, rows, ms);
     }
     /// This thread was free to take the workers' bands `ms` after its own band's end
     /// (see `Session::band_lag`).
     #[wasm_bindgen(js_name = bandLag)]
     pub fn band_lag(&mut self, ms: f64) {
-        self.0.session.band_lag(ms);
+        self.0.session.workers().band_lag(ms);
     }
     /// Computes rows `start..end` of job `generation` on this thread (its first band).
     #[wasm_bindgen(js_name = runBand)]
     pub fn run_band(&mut self, generation: u32, start: usize, end: usize) {
-        self.0.session.run_band(u64::from(generation), start, end);
+        self.0.session.workers().run_band(u64::from(generation), start, end);
     }
     /// Shows job `generation`'s maps, `ms` after it went out, and draws them.
     #[wasm_bindgen(js_name = finishJob)]
     pub fn finish_job(&mut self, generation: u32, ms: f64) -> Result<(), JsValue> {
-        let r = self.0.session.finish_bands(u64::from(generation), ms);
+        let r = self.0.session.workers().finish_bands(u64::from(generation), ms);
         Ok(self.0.done(r)?)
     }
 }
