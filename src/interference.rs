@@ -7,7 +7,7 @@
 //! [`Interference::pairs`] and [`Interference::platform_crossing`] (the lists `cdpr pose`
 //! prints, cable numbers from 1). Over a grid: [`interference_rows`] (a band of rows of the
 //! interference-free map), [`interference_map`], and the usable workspace (wrench closure and
-//! interference-free) [`usable_map`] / [`usable_boundary`].
+//! interference-free) [`usable_map`] (its outline: [`crate::render::contour::usable_boundary`]).
 //!
 //! # The model
 //!
@@ -1063,14 +1063,4 @@ pub fn usable_map(wrench_closure: &[u8], interference_free: &[u8]) -> Vec<u8> {
         .zip(interference_free)
         .map(|(&w, &f)| (w != 0 && f != 0) as u8)
         .collect()
-}
-
-/// The boundary of the usable workspace as segments in metres, for a dashed outline: the
-/// marching squares of [`crate::render::contour::wcw_boundary`] on [`usable_map`].
-pub fn usable_boundary(
-    wrench_closure: &[u8],
-    interference_free: &[u8],
-    grid: &Grid,
-) -> Vec<[[f64; 2]; 2]> {
-    crate::render::contour::wcw_boundary(&usable_map(wrench_closure, interference_free), grid)
 }

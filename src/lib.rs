@@ -9,8 +9,7 @@
 //! 2. the maths at one pose: [`closure`], [`forces`], [`robot`], [`statics`];
 //! 3. over many poses: [`motion`] (over time), [`grid`] (maps, global indices, the force maps in [`grid::forces`]),
 //!    [`orientation`], [`explore`], [`interference`] (the test at a pose, and the sweep over
-//!    a grid's rows; its [`interference::usable_boundary`] borrows the contour of
-//!    [`render`], the one reference to a lower layer left);
+//!    a grid's rows);
 //! 4. front ends: [`presets`], [`link`], `caspr` (an importer), [`report`], [`render`], [`session`], `cli`, `web`.
 //!
 //! - [`caspr`] (native): CASPR model files as a design ([`caspr::import`]).

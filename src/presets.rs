@@ -450,6 +450,11 @@ pub fn all() -> Vec<Preset> {
     ]
 }
 
+/// The ids of the presets, comma separated.
+pub fn ids() -> String {
+    all().iter().map(|p| p.id).collect::<Vec<_>>().join(", ")
+}
+
 /// The requirements (designs with a `synthesis` section, issue 17), kept apart from [`all`]
 /// (the designs the page lists and share links carry): `synth3b`.
 pub fn requirements() -> Vec<Preset> {

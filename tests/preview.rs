@@ -149,7 +149,7 @@ fn a_drag_previews_the_plots_pixels_and_settles_to_the_full_grids_bits() {
         let mut s = session(id, 150);
         let before = s.summary(0.0, 0.0).global;
         let b0 = s.design().cables[0].base;
-        s.begin_preview(plot);
+        s.preview().begin(plot);
         s.grab(0);
         s.drag_to(b0[0] + 0.031, b0[1] - 0.017).unwrap();
         let p = s.primary();
@@ -180,7 +180,7 @@ fn a_drag_previews_the_plots_pixels_and_settles_to_the_full_grids_bits() {
         );
         s.release();
         assert!(s.settle().unwrap(), "{id}: a preview to replace");
-        assert!(!s.previewing() && !s.primary().preview);
+        assert!(!s.preview().active() && !s.primary().preview);
         assert_eq!(
             bits(&s.primary().maps),
             bits(&t.primary().maps),
@@ -201,7 +201,7 @@ fn a_drag_previews_the_plots_pixels_and_settles_to_the_full_grids_bits() {
 #[test]
 fn a_coarse_grid_is_computed_whole_during_a_drag() {
     let mut s = session("fig3a", 101);
-    s.begin_preview((190, 190));
+    s.preview().begin((190, 190));
     s.grab(0);
     s.drag_to(0.05, 0.97).unwrap();
     assert!(!s.primary().preview);
@@ -239,11 +239,11 @@ fn a_slow_preview_turns_coarser_and_says_so() {
     let mut s = Session::with_clock("fig3a", slow_clock).unwrap();
     s.set_field("workspace.nx", "300").unwrap();
     s.set_field("workspace.ny", "300").unwrap();
-    s.begin_preview((200, 200));
+    s.preview().begin((200, 200));
     s.grab(0);
     s.drag_to(0.02, 0.98).unwrap();
     assert_eq!(s.primary().maps.grid.nx, 200);
-    assert_eq!(s.preview_coarseness(), 2.0);
+    assert_eq!(s.preview().coarseness(), 2.0);
     s.drag_to(0.03, 0.98).unwrap();
     assert_eq!(
         s.primary().maps.grid.nx,
@@ -308,7 +308,9 @@ fn a_path_measured_slower_stops_being_chosen() {
             .bands
             .iter()
             .map(|&[a, e]| workers::evaluate_band(&r, a..e));
-        s.workers().finish_job(job.generation, bands.collect(), 30.0).unwrap();
+        s.workers()
+            .finish_job(job.generation, bands.collect(), 30.0)
+            .unwrap();
         s.workers().frame_time(workers_ms);
         s.workers().frame_time(1.0);
         true

@@ -152,7 +152,7 @@ fn usable_workspace_and_its_boundary() {
         for p in 0..g.poses() {
             assert_eq!(usable[p], maps.wrench_closure[p] & free[p], "{id}");
         }
-        let b = interference::usable_boundary(&maps.wrench_closure, &free, &g);
+        let b = cdpr::render::contour::usable_boundary(&maps.wrench_closure, &free, &g);
         assert_eq!(b, contour::wcw_boundary(&usable, &g), "{id}");
         match id {
             "rigid4x one layer" | "rigid8p" => assert!(b.is_empty(), "{id}"),

@@ -985,13 +985,25 @@ fn a_band_s_sums_travel_as_numbers_and_back() {
         assert_eq!(f32s(&back), f32s(&b), "{id}");
         assert_eq!(back.maps.wrench_closure, b.maps.wrench_closure, "{id}");
         assert_eq!(back.maps.wrench_feasible, b.maps.wrench_feasible, "{id}");
-        assert_eq!(back.maps.grid, b.maps.grid, "{id}: the band's own rows of the grid");
+        assert_eq!(
+            back.maps.grid, b.maps.grid,
+            "{id}: the band's own rows of the grid"
+        );
         // rows that are not the grid's
         let g = Grid::of(&robot);
-        assert!(Band::unpack(&g, g.ny..g.ny + 4, &f, &u, &sums).is_err(), "{id}");
+        assert!(
+            Band::unpack(&g, g.ny..g.ny + 4, &f, &u, &sums).is_err(),
+            "{id}"
+        );
         assert_eq!((back.rows, back.acc), (b.rows, b.acc), "{id}");
-        assert!(Band::unpack(&Grid::of(&robot), 5..9, &f[1..], &u, &sums).is_err(), "{id}");
-        assert!(Band::unpack(&Grid::of(&robot), 5..9, &f, &u[1..], &sums).is_err(), "{id}");
+        assert!(
+            Band::unpack(&Grid::of(&robot), 5..9, &f[1..], &u, &sums).is_err(),
+            "{id}"
+        );
+        assert!(
+            Band::unpack(&Grid::of(&robot), 5..9, &f, &u[1..], &sums).is_err(),
+            "{id}"
+        );
     }
 }
 
@@ -1021,12 +1033,18 @@ fn with_workers_edits_wait_for_the_job_out_and_the_latest_wins() {
             .map(|&[a, e]| workers::evaluate_band(&r, a..e));
         b.collect::<Vec<_>>()
     };
-    assert!(s.workers().finish_job(job.generation + 1, run(&job), 1.0).is_err());
+    assert!(
+        s.workers()
+            .finish_job(job.generation + 1, run(&job), 1.0)
+            .is_err()
+    );
     // the wrong job is dropped; the latest pending design goes out next
     let job = s.workers().take_job().expect("the latest edit");
     assert!(job.design.contains("0.14"));
     s.take_redraw();
-    s.workers().finish_job(job.generation, run(&job), 3.0).unwrap();
+    s.workers()
+        .finish_job(job.generation, run(&job), 3.0)
+        .unwrap();
     assert_eq!(s.take_redraw(), Redraw::All);
     assert!(s.workers().take_job().is_none());
     let mut t = fig3a();
@@ -1081,7 +1099,8 @@ fn this_thread_computes_the_first_band_while_the_workers_compute_theirs() {
     let r = Robot::new(&Design::from_json(&job.design).unwrap()).unwrap();
     s.workers().run_band(job.generation, 0, 34);
     for &[a, e] in &job.bands[1..] {
-        s.workers().put_band(job.generation, workers::evaluate_band(&r, a..e));
+        s.workers()
+            .put_band(job.generation, workers::evaluate_band(&r, a..e));
     }
     s.workers().finish_bands(job.generation, 1.0).unwrap();
     assert!(
@@ -1099,7 +1118,8 @@ fn this_thread_computes_the_first_band_while_the_workers_compute_theirs() {
     s.set_field("cables[0].base[0]", "0.09").unwrap();
     s.workers().run_band(job.generation, 0, 34);
     for &[a, e] in &job.bands[1..] {
-        s.workers().put_band(job.generation, workers::evaluate_band(&r, a..e));
+        s.workers()
+            .put_band(job.generation, workers::evaluate_band(&r, a..e));
     }
     assert!(
         s.workers().finish_bands(job.generation, 1.0).is_err(),
@@ -1168,7 +1188,8 @@ fn the_slots_orientation_fraction_is_orientation_evaluate_and_its_ratios_are_in_
 
 #[test]
 fn the_slots_interference_map_is_interference_map_and_usable_is_within_both() {
-    use cdpr::interference::{Interference, interference_map, usable_boundary};
+    use cdpr::interference::{Interference, interference_map};
+    use cdpr::render::contour::usable_boundary;
     let s = rigid4x_small();
     let p = s.primary();
     let f = Interference::new(&p.design).unwrap();
@@ -1335,7 +1356,8 @@ fn the_globals_are_the_same_bits_with_any_number_of_workers() {
             let [a, e] = job.bands[0];
             s.workers().run_band(job.generation, a, e);
             for &[a, e] in &job.bands[1..] {
-                s.workers().put_band(job.generation, workers::evaluate_band(&r, a..e));
+                s.workers()
+                    .put_band(job.generation, workers::evaluate_band(&r, a..e));
             }
             s.workers().finish_bands(job.generation, 1.0).unwrap();
         }
@@ -1423,7 +1445,8 @@ fn bands_follow_the_threads_speeds() {
     assert_eq!(job.bands, vec![[0, 67], [67, 101]]);
     let r = Robot::new(&Design::from_json(&job.design).unwrap()).unwrap();
     s.workers().run_band(job.generation, 0, 67);
-    s.workers().put_band(job.generation, workers::evaluate_band(&r, 67..101));
+    s.workers()
+        .put_band(job.generation, workers::evaluate_band(&r, 67..101));
     s.workers().finish_bands(job.generation, 1.0).unwrap();
     let mut t = fig3a();
     t.set_field("cables[0].base[0]", "0.1").unwrap();
@@ -1467,7 +1490,10 @@ fn this_threads_lag_after_its_band_moves_rows_to_the_workers() {
     s.workers().band_time(0, 50, 10.0);
     s.workers().band_time(1, 50, 10.0);
     s.set_field("cables[0].base[0]", "0.1").unwrap();
-    assert_eq!(s.workers().take_job().unwrap().bands, vec![[0, 51], [51, 101]]);
+    assert_eq!(
+        s.workers().take_job().unwrap().bands,
+        vec![[0, 51], [51, 101]]
+    );
     let mut s = untimed("fig3a");
     s.workers().set_count(1).unwrap();
     s.workers().band_time(0, 50, 10.0);
@@ -1475,7 +1501,10 @@ fn this_threads_lag_after_its_band_moves_rows_to_the_workers() {
     s.workers().band_lag(f64::NAN); // ignored
     s.workers().band_lag(5.0);
     s.set_field("cables[0].base[0]", "0.1").unwrap();
-    assert_eq!(s.workers().take_job().unwrap().bands, vec![[0, 38], [38, 101]]);
+    assert_eq!(
+        s.workers().take_job().unwrap().bands,
+        vec![[0, 38], [38, 101]]
+    );
 }
 
 /// By default a design goes to the workers only when this thread would take 20 ms or more

@@ -475,7 +475,7 @@ fn preset_id(s: &str) -> Parsed<String> {
         None => Err(format!(
             "there is no preset '{}': use one of {}",
             printable(s),
-            super::presets::ids()
+            crate::presets::ids()
         )),
     }
 }

@@ -211,8 +211,9 @@ fn motion_figure(runs: usize) -> std::result::Result<MotionFigure, super::Failur
     for _ in 0..runs {
         let t = Instant::now();
         let path = motion.run();
+        let summary = crate::motion::Summary::of(&path);
         let dt = t.elapsed().as_secs_f64().max(1e-9);
-        infeasible = path.summary.infeasible_samples;
+        infeasible = summary.infeasible_samples;
         best = best.min(dt);
         worst = worst.max(dt);
     }

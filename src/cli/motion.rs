@@ -69,7 +69,7 @@ pub fn run(args: &MotionArgs, io: &mut Io<'_>) -> Outcome {
     let out = MotionOut {
         name: &design.name,
         samples,
-        summary: &path.summary,
+        summary: &Summary::of(&path),
         infeasible: &path.infeasible,
     };
     write_json(io.stdout, &out, false)

@@ -49,15 +49,6 @@ pub fn run_list(args: &JsonArg, io: &mut Io<'_>) -> Outcome {
     Ok(())
 }
 
-/// The ids of the presets, comma separated.
-pub fn ids() -> String {
-    presets::all()
-        .iter()
-        .map(|p| p.id)
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
 /// `cdpr preset` (the name was checked by the argument parser).
 pub fn run_one(args: &PresetArgs, io: &mut Io<'_>) -> Outcome {
     let name = &args.name;
@@ -65,7 +56,7 @@ pub fn run_one(args: &PresetArgs, io: &mut Io<'_>) -> Outcome {
         return Err(usage(format!(
             "NAME: there is no preset '{}': use one of {}",
             printable(name),
-            ids()
+            presets::ids()
         )));
     };
     writeln!(io.stdout, "{}", d.to_json())?;

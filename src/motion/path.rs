@@ -20,7 +20,6 @@
 //! [`Motion::run`] finds the runs of infeasible samples and locates each boundary between a
 //! feasible and an infeasible sample by bisection on t to [`BOUNDARY_TOL`] of the duration.
 
-use super::summary::Summary;
 use super::trajectory::{Interpolated, State, sample_times};
 use crate::design::{Design, Platform, limits};
 use crate::error::{Error, Result};
@@ -341,7 +340,7 @@ impl Motion {
         out.wrench_feasible = self.spec.as_ref().map(|_| false);
     }
 
-    /// Evaluates every sample, the summary and the infeasible intervals.
+    /// Evaluates every sample and the infeasible intervals (the summary: [`super::Summary::of`]).
     pub fn run(&self) -> Path {
         let mut w = Scratchpad::new();
         let mut path = Path::with_capacity(self, self.times.len());
@@ -350,7 +349,6 @@ impl Motion {
             path.push(&w.sample);
         }
         path.infeasible = self.intervals(&path.infeasible_samples, &mut w);
-        path.summary = Summary::of(&path);
         path
     }
 
@@ -404,7 +402,7 @@ impl Motion {
     }
 }
 
-/// The samples of a path, column by column, with its summary and infeasible intervals.
+/// The samples of a path, column by column, with its infeasible intervals.
 #[derive(Debug, Clone)]
 pub struct Path {
     /// Cables k.
@@ -442,8 +440,6 @@ pub struct Path {
     /// The infeasible intervals [t_start, t_end], s: both ends are infeasible times, each
     /// (but the path's own ends) within [`BOUNDARY_TOL`] of the duration of a feasible one.
     pub infeasible: Vec<[f64; 2]>,
-    /// min, max and mean of every column, and each actuator's extremes.
-    pub summary: Summary,
 }
 
 impl Path {
@@ -471,7 +467,6 @@ impl Path {
             crossing: Vec::with_capacity(n),
             infeasible_samples: Vec::with_capacity(n),
             infeasible: Vec::new(),
-            summary: Summary::default(),
         }
     }
 

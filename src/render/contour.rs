@@ -110,6 +110,17 @@ pub fn wcw_boundary(wrench_closure: &[u8], grid: &Grid) -> Vec<[[f64; 2]; 2]> {
     out
 }
 
+/// The boundary of the usable workspace (wrench closure and interference-free,
+/// [`crate::interference::usable_map`]) as segments in metres, for a dashed outline.
+pub fn usable_boundary(
+    wrench_closure: &[u8],
+    interference_free: &[u8],
+    grid: &Grid,
+) -> Vec<[[f64; 2]; 2]> {
+    let usable = crate::interference::usable_map(wrench_closure, interference_free);
+    wcw_boundary(&usable, grid)
+}
+
 /// The WCW boundary chained into polylines (metres); each closed curve ends on its first point.
 pub fn wcw_polylines(wrench_closure: &[u8], grid: &Grid) -> Vec<Vec<[f64; 2]>> {
     chain_segments(&wcw_boundary(wrench_closure, grid))

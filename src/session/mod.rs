@@ -294,6 +294,27 @@ impl Session {
         ForcesPart::new(&self.primary, self.pose)
     }
 
+    /// The interaction in progress, if any: while one is, a new design's maps are computed
+    /// on the cells the plots show ([`Preview`]); [`Session::settle`] ends it.
+    pub fn preview(&mut self) -> &mut Preview {
+        &mut self.preview
+    }
+
+    /// Ends the interaction: the maps shown, if a preview, are computed again on the whole
+    /// grid (on the workers where they are faster), and the global indices with them. Returns
+    /// whether there was a preview to replace.
+    pub fn settle(&mut self) -> Result<bool> {
+        self.preview.end();
+        if !self.primary.preview {
+            return Ok(false);
+        }
+        let d = self.primary.design.clone();
+        self.set_primary(d)?;
+        let pending = self.primary.pending.is_some();
+        self.mark(if pending { Redraw::Robot } else { Redraw::All });
+        Ok(true)
+    }
+
     /// The page's workers: how many, the routing between them and this thread, and the jobs
     /// they are on ([`workers::Workers`]).
     pub fn workers(&mut self) -> workers::Workers<'_> {

@@ -245,7 +245,7 @@ impl<S: Surface> Page<S> {
     /// first layout).
     fn begin_preview(&mut self) {
         if let Some(cells) = self.plot_cells() {
-            self.session.begin_preview(cells);
+            self.session.preview().begin(cells);
         }
     }
 

@@ -15,8 +15,8 @@
 //!   plot), the preview is made coarser ([`PREVIEW_MS`]): the cell size follows the measured
 //!   time of the last preview, and the status line says so.
 
+#[cfg(doc)]
 use super::Session;
-use crate::error::Result;
 
 /// What a preview may take to compute on this thread, ms: a 60 Hz frame (16.7 ms) less the
 /// drawing (3 to 5 ms for a row of maps) and the browser's own work in the frame.
@@ -65,39 +65,25 @@ impl Preview {
     }
 }
 
-impl Session {
+impl Preview {
     /// Starts (or goes on with) an interaction whose plots show `plot` (w, h) cells: from now
     /// until [`Session::settle`], a new design is computed on its grid sampled to those cells.
-    pub fn begin_preview(&mut self, plot: (usize, usize)) {
-        self.preview.plot = Some((plot.0.max(1), plot.1.max(1)));
+    pub fn begin(&mut self, plot: (usize, usize)) {
+        self.plot = Some((plot.0.max(1), plot.1.max(1)));
     }
 
-    /// Whether an interaction is in progress ([`Session::begin_preview`]).
-    pub fn previewing(&self) -> bool {
-        self.preview.plot.is_some()
+    /// Whether an interaction is in progress ([`Preview::begin`]).
+    pub fn active(&self) -> bool {
+        self.plot.is_some()
     }
 
-    /// Ends the interaction: the maps shown, if a preview, are computed again on the whole
-    /// grid (on the workers where they are faster), and the global indices with them. Returns
-    /// whether there was a preview to replace.
-    pub fn settle(&mut self) -> Result<bool> {
-        self.preview.plot = None;
-        if !self.primary.preview {
-            return Ok(false);
-        }
-        let d = self.primary.design.clone();
-        self.set_primary(d)?;
-        let pending = self.primary.pending.is_some();
-        self.mark(if pending {
-            super::Redraw::Robot
-        } else {
-            super::Redraw::All
-        });
-        Ok(true)
+    /// Ends the interaction (the maps are [`Session::settle`]d).
+    pub(super) fn end(&mut self) {
+        self.plot = None;
     }
 
     /// The preview's coarseness: plot pixels per cell along each axis (1: a cell a pixel).
-    pub fn preview_coarseness(&self) -> f64 {
-        self.preview.coarse
+    pub fn coarseness(&self) -> f64 {
+        self.coarse
     }
 }

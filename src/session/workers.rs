@@ -7,13 +7,13 @@
 //! of each of its rows ([`grid::row_sums`]), merged here in row order as one pass merges them
 //! ([`grid::merged`]), so GDI, GSI, GSM and the force sums are the one thread's to the bit.
 
+#[cfg(doc)]
+use super::Session;
+use super::{Clock, Redraw, Slot};
 use crate::error::{Error, Result};
 use crate::forces::ForceSums;
 use crate::grid::{self, Accumulator, Grid, Maps, Sums};
 use crate::robot::Robot;
-use super::{Clock, Redraw, Slot};
-#[cfg(doc)]
-use super::Session;
 use std::ops::Range;
 
 /// The most threads the page spreads a grid over.

@@ -308,7 +308,7 @@ methods! {
     /// whether there was one.
     [js_name = settle] fn settle(&mut self) -> Result<bool, JsValue> { Ok(self.0.settle()?) }
     /// Whether a drag or key-move is in progress (its maps a preview).
-    [getter] fn previewing(&self) -> bool { self.0.session.previewing() }
+    [getter] fn previewing(&mut self) -> bool { self.0.session.preview().active() }
     /// Picks the next (1) or previous (-1) anchor; returns its cable or -1.
     [js_name = selectAnchor] fn select_anchor(&mut self, delta: i32) -> Result<i32, JsValue> {
         Ok(index(self.0.select_anchor(delta)?))

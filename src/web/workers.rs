@@ -79,7 +79,13 @@ impl App {
         let us = (0..nu as u32).map(|k| u.subarray(k * n, (k + 1) * n).to_vec());
         let sums = array::<Float64Array>(&band, "sums")?.to_vec();
         let w = &mut self.0.session.workers();
-        Ok(w.put_maps(u64::from(generation), start..end, fs.collect(), us.collect(), &sums)?)
+        Ok(w.put_maps(
+            u64::from(generation),
+            start..end,
+            fs.collect(),
+            us.collect(),
+            &sums,
+        )?)
     }
     /// Spreads every design over the workers, or (false, the default) only the slow ones.
     #[wasm_bindgen(js_name = setAlwaysWorkers)]
@@ -100,12 +106,19 @@ impl App {
     /// Computes rows `start..end` of job `generation` on this thread (its first band).
     #[wasm_bindgen(js_name = runBand)]
     pub fn run_band(&mut self, generation: u32, start: usize, end: usize) {
-        self.0.session.workers().run_band(u64::from(generation), start, end);
+        self.0
+            .session
+            .workers()
+            .run_band(u64::from(generation), start, end);
     }
     /// Shows job `generation`'s maps, `ms` after it went out, and draws them.
     #[wasm_bindgen(js_name = finishJob)]
     pub fn finish_job(&mut self, generation: u32, ms: f64) -> Result<(), JsValue> {
-        let r = self.0.session.workers().finish_bands(u64::from(generation), ms);
+        let r = self
+            .0
+            .session
+            .workers()
+            .finish_bands(u64::from(generation), ms);
         Ok(self.0.done(r)?)
     }
 }

@@ -6,8 +6,9 @@
 use super::slot::Slot;
 use crate::design::Platform;
 use crate::grid::{Grid, Maps};
-use crate::interference::{FreeCount, Interference, Report, interference_map, usable_boundary};
+use crate::interference::{FreeCount, Interference, Report, interference_map};
 use crate::orientation::{OrientationRows, orientation_rows};
+use crate::render::contour::usable_boundary;
 use crate::render::contour::wcw_boundary;
 use crate::report::{GlobalView, fmt4};
 use crate::robot::Robot;
