@@ -27,7 +27,7 @@ struct GlobalOut<'a> {
     #[serde(flatten)]
     indices: &'a GlobalIndices,
     #[serde(flatten)]
-    workspaces: workspaces::GlobalOut,
+    workspaces: workspaces::Globals,
 }
 
 /// The grid's maps as they serialise ([`Maps`]), then the workspaces' maps.
@@ -36,7 +36,7 @@ struct MapsOut<'a> {
     #[serde(flatten)]
     maps: &'a Maps,
     #[serde(flatten)]
-    workspaces: workspaces::MapsOut,
+    workspaces: workspaces::Maps,
 }
 
 #[derive(Serialize)]
@@ -114,7 +114,7 @@ mod workspaces {
 
     /// Added to `global`.
     #[derive(Serialize)]
-    pub(super) struct GlobalOut {
+    pub(super) struct Globals {
         /// Share of grid poses (at `phi`) with no interfering pair and no platform crossing.
         interference_free: f64,
         /// With `phi_range`: the total-orientation and maximal workspace ratios.
@@ -124,7 +124,7 @@ mod workspaces {
 
     /// Added to `maps`.
     #[derive(Serialize, Default)]
-    pub(super) struct MapsOut {
+    pub(super) struct Maps {
         /// 0/1 at `phi`.
         interference_free: Vec<u8>,
         /// With `phi_range`: the share of sampled orientations with wrench closure.
@@ -140,7 +140,7 @@ mod workspaces {
         robot: &Robot,
         g: &Grid,
         with_maps: bool,
-    ) -> Result<(GlobalOut, Option<MapsOut>)> {
+    ) -> Result<(Globals, Option<Maps>)> {
         let f = Interference::new(robot.design())?;
         let (free, count) = interference::interference_map(&f, g);
         let orient = robot
@@ -148,11 +148,11 @@ mod workspaces {
             .workspace
             .phi_samples()
             .map(|phis| orientation::evaluate(robot, g, &phis));
-        let global = GlobalOut {
+        let global = Globals {
             interference_free: count.ratio(),
             orientation: orient.as_ref().map(|(_, c)| c.global()),
         };
-        let maps = with_maps.then(|| MapsOut {
+        let maps = with_maps.then(|| Maps {
             interference_free: free,
             orientation_fraction: orient.as_ref().map(|(m, _)| m.fraction()),
             orientation_fraction_wrench_feasible: orient
