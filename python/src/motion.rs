@@ -175,7 +175,7 @@ fn arrays(py: Python<'_>, design: &cdpr::Design, path: &Path, dof: usize) -> PyR
             .map(|i| path.interference(i).iter().map(|&[a, b]| (a, b)).collect())
             .collect(),
         platform_crossing: (0..n).map(|i| path.platform_crossing(i).to_vec()).collect(),
-        summary: convert::ser_to_py(py, &cdpr::motion::Summary::of(&path))?.unbind(),
+        summary: convert::ser_to_py(py, &cdpr::motion::Summary::of(path))?.unbind(),
         infeasible: path.infeasible.clone(),
     })
 }
