@@ -212,9 +212,9 @@ fn a_coarse_grid_is_computed_whole_during_a_drag() {
 
 static TICKS: AtomicU64 = AtomicU64::new(0);
 
-/// A clock that moves 32 ms at each reading.
+/// A clock that moves four preview budgets at each reading.
 fn slow_clock() -> f64 {
-    TICKS.fetch_add(32, Ordering::Relaxed) as f64
+    TICKS.fetch_add(4 * cdpr::session::PREVIEW_MS as u64, Ordering::Relaxed) as f64
 }
 
 /// A preview that takes 4 times its budget is made twice as coarse along each axis, and the
@@ -235,7 +235,19 @@ fn a_slow_preview_turns_coarser_and_says_so() {
     assert_eq!(p.coarse, 1.0);
     p.tune(f64::NAN);
     assert_eq!(p.coarse, 1.0);
-    // through a session whose every computation takes 32 ms on its clock (four budgets)
+    // the frame's drawing counts: computed within budget, drawn in three budgets
+    p.drawn(3.0 * cdpr::session::PREVIEW_MS);
+    p.tune(cdpr::session::PREVIEW_MS);
+    assert_eq!(p.coarse, 2.0);
+    p.drawn(f64::NAN); // ignored
+    assert_eq!(p.draw_ms, 3.0 * cdpr::session::PREVIEW_MS);
+    // however slow, never coarser than a cell per 16 pixels
+    (0..10).for_each(|_| p.tune(1e6));
+    assert_eq!(p.coarse, 16.0);
+    p.drawn(0.0);
+    p.tune(0.0625 * cdpr::session::PREVIEW_MS);
+    assert_eq!(p.coarse, 4.0, "a sixteenth of the budget: four times finer");
+    // through a session whose every computation takes four budgets on its clock
     let mut s = Session::with_clock("fig3a", slow_clock).unwrap();
     s.set_field("workspace.nx", "300").unwrap();
     s.set_field("workspace.ny", "300").unwrap();

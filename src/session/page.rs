@@ -144,6 +144,9 @@ impl<S: Surface> Page<S> {
         }
         self.draw_ms = (self.clock)() - t0;
         self.total_ms = self.draw_ms + self.session.primary().compute_ms;
+        if self.session.primary().preview {
+            self.session.preview().drawn(self.draw_ms);
+        }
         // a layout's redraw (every frame drawn anew) says nothing of either path's speed
         if !frames {
             self.session.workers().frame_time(self.total_ms);

@@ -18,9 +18,13 @@
 #[cfg(doc)]
 use super::Session;
 
-/// What a preview may take to compute on this thread, ms: a 60 Hz frame (16.7 ms) less the
-/// drawing (3 to 5 ms for a row of maps) and the browser's own work in the frame.
-pub const PREVIEW_MS: f64 = 8.0;
+/// What a preview frame may take on this thread, computing and drawing, ms: a 60 Hz frame
+/// (16.7 ms) less the browser's own work in it. On a calm machine a preview of a cell a pixel
+/// takes 5 to 9 ms of it; on a busy one both parts stretch, and the cells are made fewer.
+pub const PREVIEW_MS: f64 = 12.0;
+
+/// The coarsest preview: a cell per this many pixels along each axis.
+pub const COARSEST: f64 = 16.0;
 
 /// The state of an interaction in progress.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,6 +35,8 @@ pub struct Preview {
     /// Plot pixels per preview cell along each axis (1: a cell a pixel), from the measured
     /// time of the last preview.
     pub coarse: f64,
+    /// The drawing of the last preview frame, ms (0 until one is drawn).
+    pub draw_ms: f64,
 }
 
 impl Default for Preview {
@@ -38,6 +44,7 @@ impl Default for Preview {
         Preview {
             plot: None,
             coarse: 1.0,
+            draw_ms: 0.0,
         }
     }
 }
@@ -50,17 +57,19 @@ impl Preview {
         Some((c(w), c(h)))
     }
 
-    /// Adapts `coarse` to a preview that took `ms`: the cost goes with the cells, so with the
-    /// square of `coarse`; coarser when it took more than [`PREVIEW_MS`] (by a fifth), finer
-    /// again (down to one cell a pixel) when it took under half.
+    /// Adapts `coarse` to a preview computed in `ms`, drawn in the last preview frame's
+    /// [`Preview::draw_ms`]: the cost goes with the cells, so with the square of `coarse`;
+    /// coarser when the frame took more than [`PREVIEW_MS`] (by a fifth), finer again (down
+    /// to one cell a pixel) when it took under half; never coarser than [`COARSEST`].
     pub fn tune(&mut self, ms: f64) {
         if !(ms.is_finite() && ms > 0.0) {
             return;
         }
+        let ms = ms + self.draw_ms;
         let over = ms > 1.2 * PREVIEW_MS;
         let under = ms < 0.5 * PREVIEW_MS && self.coarse > 1.0;
         if over || under {
-            self.coarse = (self.coarse * (ms / PREVIEW_MS).sqrt()).clamp(1.0, 64.0);
+            self.coarse = (self.coarse * (ms / PREVIEW_MS).sqrt()).clamp(1.0, COARSEST);
         }
     }
 }
@@ -80,6 +89,13 @@ impl Preview {
     /// Ends the interaction (the maps are [`Session::settle`]d).
     pub(super) fn end(&mut self) {
         self.plot = None;
+    }
+
+    /// Records that the last preview frame took `ms` to draw (nonsense is ignored).
+    pub fn drawn(&mut self, ms: f64) {
+        if ms.is_finite() && ms >= 0.0 {
+            self.draw_ms = ms;
+        }
     }
 
     /// The preview's coarseness: plot pixels per cell along each axis (1: a cell a pixel).
