@@ -13,7 +13,7 @@
 //!    [`render`], the one reference to a lower layer left);
 //! 4. front ends: [`presets`], [`link`], `caspr` (an importer), [`report`], [`render`], [`session`], `cli`, `web`.
 //!
-//! - [`caspr`] (native): CASPR model files as a design ([`caspr::import`]).
+//! - [`caspr`]: CASPR model files as a design ([`caspr::import`]).
 //! - [`design`]: the design file ([`Design`]), its validation and caps.
 //! - [`robot`]: a compiled design ([`Robot`]): indices and matrices at one pose.
 //! - [`closure`]: exact wrench-closure tests.
@@ -31,7 +31,6 @@
 //! - [`report`]: the texts shown about a design (summary, hover readout, inspector, CSV).
 #![warn(missing_docs)]
 
-#[cfg(not(target_arch = "wasm32"))]
 pub mod caspr;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;

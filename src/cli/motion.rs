@@ -75,26 +75,9 @@ pub fn run(args: &MotionArgs, io: &mut Io<'_>) -> Outcome {
     write_json(io.stdout, &out, false)
 }
 
-/// One row a sample, numbers in Rust's shortest round-trip form, empty cells where undefined.
+/// One row a sample ([`Path::csv`], the page's export too).
 fn write_csv(out: &mut dyn Write, path: &Path) -> Outcome {
-    let mut w = std::io::BufWriter::new(out);
-    writeln!(w, "{}", path.columns().join(","))?;
-    let mut row = Vec::new();
-    let mut line = String::new();
-    for i in 0..path.len() {
-        path.row(i, &mut row);
-        line.clear();
-        for (c, v) in row.iter().enumerate() {
-            if c > 0 {
-                line.push(',');
-            }
-            if let Some(v) = v {
-                // + 0.0 turns -0 into 0
-                line.push_str(&(v + 0.0).to_string());
-            }
-        }
-        writeln!(w, "{line}")?;
-    }
-    w.flush()?;
+    out.write_all(path.csv().as_bytes())?;
+    out.flush()?;
     Ok(())
 }

@@ -19,6 +19,7 @@
 //!
 //! Pure maths, native and wasm32.
 
+mod csv;
 mod path;
 mod summary;
 mod trajectory;

@@ -265,6 +265,11 @@ impl<S: Surface> RobotPane<S> {
         }
     }
 
+    /// The view's transform, once drawn.
+    pub fn view(&self) -> Option<&RobotView> {
+        self.view.as_ref()
+    }
+
     /// The cable whose base anchor is at device pixel (px, py), see [`RobotView::hit_anchor`].
     pub fn hit(&self, px: f64, py: f64) -> Option<usize> {
         self.view.as_ref()?.hit_anchor(px, py)

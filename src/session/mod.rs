@@ -33,6 +33,7 @@ pub use explore::{
     candidate_index, evaluate_json, options, parse_index,
 };
 pub use forces::ForcesPart;
+pub use motion::{MotionPart, MotionState};
 pub use preview::{PREVIEW_MS, Preview};
 pub use rigid::{OrientationView, RigidGlobal, RigidMaps, RigidPart};
 pub use saved::Opened;
@@ -179,6 +180,8 @@ pub struct Session {
     pool: workers::Pool,
     /// A drag or key-move in progress: the maps computed on the cells the plots show.
     preview: Preview,
+    /// The Motion panel's state ([`Session::motion`]).
+    motion: MotionState,
 }
 
 impl Session {
@@ -210,6 +213,7 @@ impl Session {
             redraw: Redraw::All,
             pool: workers::Pool::default(),
             preview: Preview::default(),
+            motion: MotionState::default(),
         })
     }
 

@@ -98,6 +98,7 @@ impl<S: Surface> Page<S> {
         let ((x, y), phi) = (s.pose(), s.design().workspace.phi);
         let (f, warn) = (s.forces().at_pose(), s.rigid().cable_warnings());
         (self.robot).draw(s.design(), (x, y, phi), s.selected(), f.as_ref(), &warn)?;
+        super::motion::draw::on_robot(&self.robot, s.motion())?;
         match (f, self.forces.as_mut()) {
             (Some(v), Some(c)) => draw_forces_on(c, &v),
             _ => Ok(()),
@@ -139,6 +140,7 @@ impl<S: Surface> Page<S> {
                 if p.shown(s.source()) {
                     let at = (frames, s.generation);
                     c.draw_cells_of(p, s.source(), cells, norm, Some(pose), at)?;
+                    super::motion::draw::on_map(c, row, &s.maps.grid, self.session.motion())?;
                 }
             }
         }
@@ -155,6 +157,11 @@ impl<S: Surface> Page<S> {
     /// The text beside the maps, with the last redraw's times.
     pub fn summary(&self) -> Summary {
         self.session.summary(self.draw_ms, self.total_ms)
+    }
+
+    /// The robot view's pane.
+    pub fn robot_pane(&self) -> &RobotPane<S> {
+        &self.robot
     }
 
     /// The pose under device pixel (px, py) of a map of row `row`, if inside its plot.

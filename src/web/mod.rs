@@ -10,6 +10,7 @@
 //! page marks fields without reading the message.
 
 mod explore;
+mod motion;
 mod view;
 mod workers;
 

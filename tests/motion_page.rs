@@ -1,0 +1,303 @@
+#![cfg(not(target_arch = "wasm32"))]
+//! The page's Motion panel through the session (src/session/motion): waypoint edits change the
+//! path and undo restores it; the scrubbed sample is the core's sample of a design built
+//! apart (and its pose is the session's, what the inspector and forces panel show); a bad
+//! value is a problem at its field and the last valid path stays; the overlay's red runs are
+//! exactly the infeasible intervals (checked against the core's own feasibility test at
+//! each run's middle and at every sample); CASPR files open as a design.
+
+use cdpr::motion::{Motion, Scratchpad};
+use cdpr::presets;
+use cdpr::session::Session;
+use cdpr::session::motion::draw::runs;
+
+/// |a - b| <= 1e-12 componentwise: the path's end is its last segment's polynomial evaluated
+/// at t_end, the waypoint up to rounding (a few ulps of its coefficients' sums, ~1e-15 m).
+fn close(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-12)
+}
+
+fn session() -> Session {
+    Session::new("payload3b-move").expect("preset")
+}
+
+#[test]
+fn editing_a_waypoint_changes_the_path_and_undo_restores_it() {
+    let mut s = session();
+    let before = s.motion().csv().expect("a path");
+    let c0 = s.motion().path().unwrap();
+    assert!(close(&c0.path.pose.last().unwrap()[..2], &[0.85, 0.8]));
+    s.set_path_field("trajectory.points[2].pose[0]", "0.7")
+        .unwrap();
+    s.checkpoint();
+    let c1 = s.motion().path().unwrap();
+    // the path now ends at the waypoint typed (the interpolation passes through it exactly:
+    // the last sample is t_end itself)
+    assert!(close(&c1.path.pose.last().unwrap()[..2], &[0.7, 0.8]));
+    assert_ne!(s.motion().csv().unwrap(), before);
+    assert_eq!(
+        s.design().trajectory.as_ref().unwrap().points[2].pose,
+        [0.7, 0.8]
+    );
+    assert!(s.undo().unwrap());
+    assert_eq!(s.motion().csv().unwrap(), before);
+    assert!(s.redo().unwrap());
+    let end = s.motion().path().unwrap().path.pose.last().unwrap()[0];
+    assert!((end - 0.7).abs() <= 1e-12);
+}
+
+#[test]
+fn the_interpolation_and_time_step_are_edits_too() {
+    let mut s = session();
+    let n0 = s.motion().path().unwrap().path.len();
+    assert_eq!(n0, 201); // 2 s at 10 ms, both ends
+    s.set_path_field("trajectory.time_step", "0.02").unwrap();
+    assert_eq!(s.motion().path().unwrap().path.len(), 101);
+    s.set_path_field("trajectory.interpolation", "linear")
+        .unwrap();
+    let c = s.motion().path().unwrap();
+    // linear: constant velocity on the first segment, (0.7 m / 1.6 s, 0)
+    let v = c.path.velocity[10];
+    assert!(
+        (v[0] - 0.7 / 1.6).abs() < 1e-12 && v[1].abs() < 1e-12,
+        "{v:?}"
+    );
+}
+
+#[test]
+fn the_scrubbed_sample_is_the_cores_sample_of_the_same_design() {
+    let mut s = session();
+    let t = 1.234;
+    s.scrub(t).unwrap();
+    let at = s.motion().at().expect("a sample");
+    assert_eq!(at.t, t);
+    // independent: a Motion built from the preset itself, not from the session
+    let m = Motion::new(&presets::get("payload3b-move").unwrap(), None).unwrap();
+    let mut w = Scratchpad::new();
+    m.sample(t, &mut w);
+    let smp = &w.sample;
+    assert_eq!(at.pose, smp.state.pose);
+    let tau = smp.tensions.map(|t| t[..4].to_vec());
+    assert_eq!(at.tensions, tau);
+    assert_eq!(at.actuator_lengths, smp.actuator_lengths[..4].to_vec());
+    assert_eq!(at.infeasible, smp.infeasible());
+    // the pose of the robot view, the inspector and the forces panel is the sample's
+    assert_eq!(s.pose(), (smp.state.pose[0], smp.state.pose[1]));
+    // a time past the end is the end
+    s.scrub(99.0).unwrap();
+    assert_eq!(s.motion().time(), Some(2.0));
+    assert!(close(&[s.pose().0, s.pose().1], &[0.85, 0.8]));
+}
+
+#[test]
+fn bad_input_is_a_problem_at_its_field_and_keeps_the_last_valid_path() {
+    let mut s = session();
+    let good = s.motion().csv().unwrap();
+    let e = s.set_path_field("trajectory.points[1].t", "soon");
+    assert!(e.is_err());
+    let p = s.problems();
+    assert_eq!(p.len(), 1);
+    assert_eq!(p[0].field_name(), Some("trajectory.points[1].t"));
+    // shown as typed
+    let text = s.motion().text().unwrap();
+    assert_eq!(text.points[1].t, "soon");
+    assert_eq!(s.motion().csv().unwrap(), good);
+    // a number the core refuses (not after the previous point): its own message, its field
+    let e = s.set_path_field("trajectory.points[1].t", "-1");
+    assert!(e.is_err());
+    let p = s.problems();
+    assert_eq!(p[0].field_name(), Some("trajectory.points[1].t"));
+    assert!(p[0].to_string().contains("strictly increasing"), "{}", p[0]);
+    assert_eq!(s.motion().csv().unwrap(), good);
+    assert_eq!(s.design().trajectory.as_ref().unwrap().points[1].t, 1.6);
+    // velocities on a linear path: refused by the core at the velocity
+    s.set_path_field("trajectory.points[1].t", "1.6").unwrap();
+    s.set_path_field("trajectory.interpolation", "linear")
+        .unwrap();
+    assert!(
+        s.set_path_field("trajectory.points[1].velocity[0]", "0.1")
+            .is_err()
+    );
+    assert!(
+        s.problems()[0]
+            .field_name()
+            .unwrap()
+            .starts_with("trajectory.points[1].velocity"),
+        "{:?}",
+        s.problems()
+    );
+    // fixed: valid again
+    s.set_path_field("trajectory.points[1].velocity[0]", "")
+        .unwrap();
+    assert!(s.problems().is_empty());
+}
+
+#[test]
+fn the_overlays_red_runs_are_exactly_the_infeasible_intervals() {
+    let s = session();
+    let c = s.motion().path().unwrap();
+    let p = &c.path;
+    assert!(
+        !p.infeasible.is_empty(),
+        "the preset shows an infeasible part"
+    );
+    let r = runs(&c);
+    let red: Vec<[f64; 2]> = r.iter().filter(|r| r.infeasible).map(|r| r.t).collect();
+    assert_eq!(red, p.infeasible);
+    // the runs tile the path in time
+    assert_eq!(r[0].t[0], p.t[0]);
+    assert_eq!(r.last().unwrap().t[1], *p.t.last().unwrap());
+    for w in r.windows(2) {
+        assert_eq!(w[0].t[1], w[1].t[0]);
+    }
+    // independent of the intervals: the core's feasibility test at each run's middle, and
+    // every infeasible sample inside a red run, every feasible one outside (the boundaries
+    // are bisected to 1e-9 of the 2 s duration, closer than any sample to them)
+    let mut w = Scratchpad::new();
+    for run in &r {
+        let mid = 0.5 * (run.t[0] + run.t[1]);
+        if run.t[1] - run.t[0] > 1e-6 {
+            assert_eq!(
+                c.motion.infeasible_at(mid, &mut w),
+                run.infeasible,
+                "{run:?}"
+            );
+        }
+    }
+    for (i, &t) in p.t.iter().enumerate() {
+        let inside = red.iter().any(|iv| t >= iv[0] && t <= iv[1]);
+        assert_eq!(inside, p.infeasible_samples[i], "sample {i} at {t}");
+    }
+    // each run's first and last points are the path's poses at its ends
+    let at = |t: f64| {
+        let q = c.motion.interpolation().state(t).pose;
+        [q[0], q[1]]
+    };
+    for run in &r {
+        assert_eq!(run.points[0], at(run.t[0]));
+        assert_eq!(*run.points.last().unwrap(), at(run.t[1]));
+    }
+}
+
+#[test]
+fn a_design_without_a_path_gets_one_and_waypoints_come_and_go() {
+    let mut s = Session::new("fig3b").unwrap();
+    assert!(!s.motion().on());
+    assert!(s.motion().path().is_none());
+    s.add_path().unwrap();
+    let tr = s.design().trajectory.clone().expect("a path");
+    assert_eq!(tr.points.len(), 2);
+    assert_eq!(tr.points[0].pose, [s.pose().0, s.pose().1]);
+    assert!(s.motion().path().is_some());
+    s.set_pose(0.4, 0.6).unwrap();
+    s.add_waypoint(None).unwrap();
+    let tr = s.design().trajectory.clone().unwrap();
+    assert_eq!(tr.points.len(), 3);
+    assert_eq!(tr.points[2].pose, [0.4, 0.6]);
+    assert_eq!(tr.points[2].t, tr.points[1].t + 1.0);
+    s.remove_waypoint(0).unwrap();
+    assert_eq!(s.design().trajectory.as_ref().unwrap().points.len(), 2);
+    let e = s.remove_waypoint(0).unwrap_err();
+    assert_eq!(e.field_name(), Some("trajectory.points"));
+    // undo goes back through each step to no path at all
+    for _ in 0..3 {
+        assert!(s.undo().unwrap());
+    }
+    assert!(s.design().trajectory.is_none());
+}
+
+#[test]
+fn dragging_a_waypoint_recomputes_and_is_one_undo_step() {
+    let mut s = session();
+    assert!(s.grab_waypoint(1));
+    for k in 0..5 {
+        s.drag_waypoint(0.8 - 0.01 * f64::from(k), 0.2).unwrap();
+    }
+    assert!(s.release_waypoint());
+    assert_eq!(
+        s.design().trajectory.as_ref().unwrap().points[1].pose,
+        [0.76, 0.2]
+    );
+    let c = s.motion().path().unwrap();
+    let i = c.path.t.iter().position(|&t| t == 1.6).unwrap();
+    assert!(close(&c.path.pose[i][..2], &[0.76, 0.2]));
+    assert!(s.undo().unwrap());
+    assert_eq!(
+        s.design().trajectory.as_ref().unwrap().points[1].pose,
+        [0.85, 0.1]
+    );
+}
+
+#[test]
+fn the_path_travels_in_the_autosave_and_the_share_link() {
+    let mut s = session();
+    s.set_path_field("trajectory.points[1].pose[1]", "0.15")
+        .unwrap();
+    s.checkpoint();
+    let saved = s.save_state();
+    let mut r = Session::new("fig3a").unwrap();
+    r.restore_state(&saved).unwrap();
+    assert_eq!(r.design().trajectory, s.design().trajectory);
+    assert_eq!(r.motion().csv(), s.motion().csv());
+    let link = s.share_link(Default::default());
+    let mut o = Session::new("fig3a").unwrap();
+    o.open_link(&link).unwrap();
+    assert_eq!(o.design().trajectory, s.design().trajectory);
+}
+
+const BODIES: &str = r#"<?xml version="1.0" encoding="utf-8"?>
+<!DOCTYPE bodies_system SYSTEM "bodies.dtd">
+<bodies_system>
+  <links>
+    <link_rigid num="1" name="Point">
+      <joint type="P_XY" q_initial="0 0" q_min="-0.5 -0.5" q_max="0.5 0.5"/>
+      <physical><mass>1</mass><com_location>0 0 0</com_location><end_location>0 0 0</end_location>
+        <inertia ref="com"><Ixx>0</Ixx><Iyy>0</Iyy><Izz>0</Izz><Ixy>0</Ixy><Ixz>0</Ixz><Iyz>0</Iyz></inertia>
+      </physical>
+      <parent><num>0</num><location>0 0 0</location></parent>
+    </link_rigid>
+  </links>
+</bodies_system>"#;
+
+fn caspr_cables() -> String {
+    let one = |n: usize, a: &str| {
+        format!(
+            r#"<cable_ideal name="c{n}" attachment_reference="com">
+      <properties><force_min>1</force_min><force_max>50</force_max></properties>
+      <attachments><attachment><link>0</link><location>{a}</location></attachment>
+        <attachment><link>1</link><location>0 0 0</location></attachment></attachments>
+    </cable_ideal>"#
+        )
+    };
+    format!(
+        "<cables default_cable_set=\"s\"><cable_set id=\"s\">{}{}{}</cable_set></cables>",
+        one(1, "-1 -1 0"),
+        one(2, "1 -1 0"),
+        one(3, "0 1 0")
+    )
+}
+
+const TRAJ: &str = r#"<trajectories><trajectory id="go" time_step="0.1"><points>
+  <point><q>0 0</q></point><point time="1"><q>0.2 0.1</q></point>
+</points></trajectory></trajectories>"#;
+
+#[test]
+fn caspr_files_open_in_any_order_and_bad_sets_change_nothing() {
+    let mut s = session();
+    let files = [TRAJ.to_string(), caspr_cables(), BODIES.to_string()];
+    let warnings = s.import_caspr(&files).unwrap();
+    // the same design the importer gives for the files named in order
+    let direct = cdpr::caspr::import(BODIES, &caspr_cables(), Some(TRAJ), None, None).unwrap();
+    assert_eq!(*s.design(), direct.design);
+    assert_eq!(warnings, direct.warnings);
+    assert_eq!(s.design().cables.len(), 3);
+    assert_eq!(s.motion().path().unwrap().path.len(), 11);
+    let before = s.design().clone();
+    let e = s.import_caspr(&[BODIES.to_string()]).unwrap_err();
+    assert!(e.to_string().contains("cables file"), "{e}");
+    let e = s
+        .import_caspr(&[BODIES.to_string(), "<robot/>".to_string()])
+        .unwrap_err();
+    assert!(e.to_string().contains("<robot>"), "{e}");
+    assert_eq!(*s.design(), before);
+}
