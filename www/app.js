@@ -5,6 +5,7 @@
 
 import init, * as cdpr from "./cdpr.js";
 import { startGridPool, kickGrid } from "./rigid.js";
+import { importCaspr } from "./motion.js";
 
 const $ = (id) => document.getElementById(id);
 const SAVE_KEY = "cdpr.autosave.v1";
@@ -429,6 +430,9 @@ function figureCanvas() {
   return out;
 }
 
+// CASPR's model files (www/motion.js imports them).
+const isXml = (f) => /\.xml$/i.test(f.name) || f.type.includes("xml");
+
 function importText(text) {
   try {
     app.importJson(text);
@@ -683,12 +687,14 @@ function wire() {
   // import: file picker and drag-and-drop
   $("import").addEventListener("click", () => $("import-file").click());
   $("import-file").addEventListener("change", async (ev) => {
-    const f = ev.target.files[0];
+    const files = [...ev.target.files];
+    const f = files[0];
     ev.target.value = "";
     if (!f) return;
     window.cdprBusy = true; // scripts wait for the file read as for a recompute
     try {
-      importText(await f.text());
+      if (files.some(isXml)) importCaspr(await Promise.all(files.map((x) => x.text())), notice);
+      else importText(await f.text());
     } finally {
       window.cdprBusy = app.jobPending;
     }
@@ -712,6 +718,8 @@ function wire() {
       notice("That file is larger than 4 MB: a design file is a few kilobytes. Drop a design JSON file.");
       return;
     }
+    const all = [...ev.dataTransfer.files];
+    if (all.some(isXml)) return void importCaspr(await Promise.all(all.map((x) => x.text())), notice);
     importText(await f.text());
   });
 
