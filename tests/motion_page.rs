@@ -301,3 +301,81 @@ fn caspr_files_open_in_any_order_and_bad_sets_change_nothing() {
     assert!(e.to_string().contains("<robot>"), "{e}");
     assert_eq!(*s.design(), before);
 }
+
+#[test]
+fn random_edits_never_panic_and_the_design_stays_valid() {
+    // a fixed-seed LCG over fields (real ones, out-of-range ones, nonsense) and texts (numbers,
+    // huge, tiny, NaN, inf, empty, words); after every call the last valid design validates
+    // and its path (if any) runs
+    let fields = [
+        "trajectory.time_step",
+        "trajectory.interpolation",
+        "trajectory.points[0].t",
+        "trajectory.points[1].t",
+        "trajectory.points[2].t",
+        "trajectory.points[9].t",
+        "trajectory.points[1].pose[0]",
+        "trajectory.points[2].pose[1]",
+        "trajectory.points[1].pose[2]",
+        "trajectory.points[0].velocity[0]",
+        "trajectory.points[2].acceleration[1]",
+        "trajectory.points[1].velocity[7]",
+        "trajectory.points[x].t",
+        "trajectory.points[1]",
+        "trajectory",
+        "",
+    ];
+    let texts = [
+        "0",
+        "1",
+        "-1",
+        "0.5",
+        "1e-9",
+        "1e-7",
+        "2.0",
+        "3",
+        "1e300",
+        "-1e300",
+        "NaN",
+        "inf",
+        "-inf",
+        "",
+        " ",
+        "abc",
+        "quintic",
+        "linear",
+        "cubic",
+        "40",
+        "0.0000001",
+        "-0",
+    ];
+    let mut s = session();
+    let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut next = |n: usize| {
+        x = x
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        ((x >> 33) as usize) % n
+    };
+    for k in 0..3000 {
+        let f = fields[next(fields.len())];
+        let t = texts[next(texts.len())];
+        let _ = s.set_path_field(f, t);
+        match next(12) {
+            0 => drop(s.add_waypoint(Some((0.1 * next(10) as f64, 0.1 * next(10) as f64)))),
+            1 => drop(s.remove_waypoint(next(4))),
+            2 => drop(s.undo()),
+            3 => drop(s.scrub(next(300) as f64 / 100.0)),
+            4 if k % 97 == 0 => drop(s.remove_path().and_then(|_| s.add_path())),
+            _ => {}
+        }
+        s.checkpoint();
+        s.design().validate().expect("the last valid design");
+        if let Some(out) = s.motion().computed() {
+            // a valid design's path always runs
+            let c = out.expect("a path");
+            assert!(c.path.len() >= 2);
+            let _ = s.motion().view();
+        }
+    }
+}

@@ -124,7 +124,8 @@ const fmt = (v, d = 3) => (v == null || !Number.isFinite(v) ? "—" : Number(v).
 
 function summaryRows(view) {
   const s = view.summary;
-  const head = el("tr", {}, ...["", "min", "max", "mean"].map((t) => el("th", { scope: "col", text: t })));
+  const head = el("tr", {}, el("th", { scope: "col" }, el("span", { className: "sr-only", text: "column" })),
+    ...["min", "max", "mean"].map((t) => el("th", { scope: "col", text: t })));
   const wanted = /^(q\d+|qdot\d+|tau\d+|tension_margin|capacity_margin)$/;
   const rows = s.columns.filter((c) => wanted.test(c.name) && c.defined > 0).map((c) =>
     el("tr", {}, el("th", { scope: "row", text: c.name }), el("td", { text: fmt(c.min) }), el("td", { text: fmt(c.max) }), el("td", { text: fmt(c.mean) })));
@@ -238,11 +239,12 @@ function canvasPoint(canvas, ev) {
   return [(ev.clientX - r.left) * (canvas.width / r.width), (ev.clientY - r.top) * (canvas.height / r.height)];
 }
 
-// Each frame of a waypoint's drag: compute the path, redraw the robot view, the maps and the
-// plots, ms (the last 1,000, for the end-to-end test's figure).
-function logDrag(ms) {
+// Each frame of a waypoint's drag: [the whole frame (compute the path, redraw the robot view,
+// the maps, the plots and the panel's text), the App's call alone (the path and the robot view
+// and maps)], ms; the last 1,000, for the end-to-end test's figure.
+function logDrag(total, call) {
   const log = (window.cdprMotionFrames ||= []);
-  log.push(ms);
+  log.push([total, call]);
   if (log.length > 1000) log.shift();
 }
 
@@ -277,8 +279,12 @@ function wireRobot() {
       const [x, y] = pending;
       pending = null;
       const t0 = performance.now();
-      act(() => app().waypointMove(x, y));
-      logDrag(performance.now() - t0);
+      let call = NaN;
+      act(() => {
+        app().waypointMove(x, y);
+        call = performance.now() - t0;
+      });
+      logDrag(performance.now() - t0, call);
     });
   }, { capture: true });
   const end = (ev) => {

@@ -13,7 +13,10 @@ import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
+import { createRequire } from 'node:module';
 import { CDPR_BIN, SHOTS, canvasStats, fieldError, log, median, open, percentile, settle, start } from './common.mjs';
+
+const AXE = fs.readFileSync(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
 
 let env;
 before(async () => {
@@ -71,6 +74,14 @@ test('the panel shows the path, its plots, the player and the summary', async ()
   log(`after 0.3 s of play at 4x the scrubber is at ${t} s`);
   assert.ok(t > 0.2, `play did not advance: ${t}`);
   await page.click('#motion-play'); // pause (or it has ended)
+  // an outside audit of the panel: every input labelled, buttons named, plots labelled
+  await page.evaluate(AXE);
+  const found = await page.evaluate(async () => {
+    const r = await window.axe.run(document.getElementById('motion-panel'), { resultTypes: ['violations'] });
+    return r.violations.map((v) => `${v.id}: ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`);
+  });
+  log(`axe on the Motion panel: ${found.length} violations${found.length ? ': ' + found.join('; ') : ''}`);
+  assert.deepEqual(found, []);
   assert.deepEqual(errors, []);
   await close();
 });
@@ -158,9 +169,12 @@ test('dragging a waypoint recomputes a 501-sample path a frame; reload and the l
   }
   await page.mouse.up();
   await settle(page);
-  const frames = await page.evaluate(() => window.cdprMotionFrames);
-  log(`waypoint drag, ${frames.length} frames of a 501-sample path (compute + robot view + maps + plots): ` +
-    `median ${median(frames).toFixed(2)} ms, p95 ${percentile(frames, 0.95).toFixed(2)} ms, max ${Math.max(...frames).toFixed(2)} ms (a 60 Hz frame is 16.7 ms)`);
+  const log2 = await page.evaluate(() => window.cdprMotionFrames);
+  const frames = log2.map((f) => f[0]);
+  const calls = log2.map((f) => f[1]);
+  log(`waypoint drag, ${frames.length} frames of a 501-sample path, whole frame (path + robot view + ${await page.$$eval('.map-row[data-row="0"] canvas', (c) => c.filter((e) => e.offsetParent).length)} maps + 4 plots + text): ` +
+    `median ${median(frames).toFixed(2)} ms, p95 ${percentile(frames, 0.95).toFixed(2)} ms, max ${Math.max(...frames).toFixed(2)} ms; ` +
+    `the path with the robot view and maps alone: median ${median(calls).toFixed(2)} ms, p95 ${percentile(calls, 0.95).toFixed(2)} ms (a 60 Hz frame is 16.7 ms)`);
   assert.ok(frames.length > 5, 'the drag drew frames');
   const moved = JSON.parse(await design(page)).trajectory.points[1].pose;
   log(`waypoint 2 moved from [0.85, 0.1] to ${JSON.stringify(moved)}`);

@@ -269,7 +269,7 @@ impl Plot {
     fn title(self) -> &'static str {
         match self {
             Plot::Lengths => "actuator lengths q = C l (m)",
-            Plot::Speeds => "actuator speeds q̇ = C l̇ (m/s)",
+            Plot::Speeds => "actuator speeds dq/dt = C dl/dt (m/s)",
             Plot::Tensions => "tensions τ (N), bounds dashed",
             Plot::Margin => "capacity margin (N)",
         }
