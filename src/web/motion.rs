@@ -2,10 +2,63 @@
 //! motion part ([`crate::session::motion`]) and draw what changed; the plots on the canvases
 //! `#motion-<plot>`.
 
-use super::view::WebCanvas;
+use super::view::{self, area, set_pixels};
 use super::{App, index, to_js};
+use crate::render::chart::Rect;
+use crate::session::canvas::Surface;
 use crate::session::motion::draw::{self, Plot};
+use plotters::coord::Shift;
+use plotters::prelude::DrawingArea;
+use plotters_canvas::CanvasBackend;
+use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
+use web_sys::HtmlCanvasElement as Canvas;
+
+/// A plot's canvas: only sizes and a plotters area (no map cells).
+struct PlotCanvas(Canvas);
+
+impl PlotCanvas {
+    fn connected(&self) -> bool {
+        self.0.is_connected()
+    }
+}
+
+impl Surface for PlotCanvas {
+    type Backend = CanvasBackend;
+    fn client_width(&self) -> f64 {
+        f64::from(self.0.client_width())
+    }
+    fn parent_width(&self) -> Option<f64> {
+        None
+    }
+    fn device_ratio(&self) -> f64 {
+        web_sys::window().map_or(1.0, |w| w.device_pixel_ratio())
+    }
+    fn pixels(&self) -> (u32, u32) {
+        (self.0.width(), self.0.height())
+    }
+    fn resize(&mut self, _css_w: Option<f64>, css_h: f64, device: (u32, u32)) -> bool {
+        let changed = set_pixels(&self.0, device);
+        if changed {
+            let _ = self.0.style().set_property("height", &format!("{css_h}px"));
+        }
+        changed
+    }
+    fn area(&self) -> crate::Result<DrawingArea<CanvasBackend, Shift>> {
+        area(&self.0)
+    }
+    fn put_cells(&mut self, _rgba: &[u8], _cells: (u32, u32)) -> crate::Result<()> {
+        Ok(())
+    }
+    fn show_cells(&mut self, _plot: Rect, _smooth: bool) -> crate::Result<()> {
+        Ok(())
+    }
+}
+
+thread_local! {
+    /// The plots' canvases, by id, found once.
+    static PLOTS: RefCell<Vec<(String, PlotCanvas)>> = const { RefCell::new(Vec::new()) };
+}
 
 #[wasm_bindgen]
 impl App {
@@ -121,12 +174,27 @@ impl App {
         let Some(c) = m.path() else {
             return Ok(());
         };
-        for plot in Plot::ALL {
-            if let Ok(mut canvas) = WebCanvas::by_id(&format!("motion-{}", plot.name())) {
-                draw::draw_plot(&mut canvas, &c, plot, m.time())?;
+        PLOTS.with_borrow_mut(|cached| {
+            for plot in Plot::ALL {
+                let id = format!("motion-{}", plot.name());
+                // the panel rebuilds its canvases at times: look again when this one is not
+                // the page's any more
+                let fresh = (cached.iter()).position(|(i, c)| *i == id && c.connected());
+                let k = match fresh {
+                    Some(k) => k,
+                    None => {
+                        cached.retain(|(i, _)| *i != id);
+                        let Ok(canvas) = view::canvas_by_id(&id) else {
+                            continue;
+                        };
+                        cached.push((id, PlotCanvas(canvas)));
+                        cached.len() - 1
+                    }
+                };
+                draw::draw_plot(&mut cached[k].1, &c, plot, m.time())?;
             }
-        }
-        Ok(())
+            Ok(())
+        })
     }
     /// Opens CASPR model files (bodies, cables and optionally trajectories, in any order) as
     /// the edited design; returns the importer's warnings.

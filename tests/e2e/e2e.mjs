@@ -1120,7 +1120,9 @@ test('cancelling a big explore run leaves the page usable, and the page answers 
   assert.match(status0, new RegExp(`of ${total.toLocaleString('en-US')} candidates`), 'the status does not count the candidates cdpr counts');
 
   // The page answers while the workers run: a hover is read out, a click moves the platform,
-  // and re-ranking the panel's table by WCW sorts what has arrived.
+  // and re-ranking the panel's table by WCW sorts what has arrived. (The explorer's buttons
+  // scrolled the page: the map back into view, or the pointer misses it on a long page.)
+  await page.$eval('#map-dexterity', (c) => c.scrollIntoView({ block: 'center' }));
   const box = await (await page.$('#map-dexterity')).boundingBox();
   const latencies = [];
   for (const [fx, fy] of [[0.4, 0.45], [0.6, 0.55], [0.45, 0.65]]) {
