@@ -38,6 +38,7 @@ pub use preview::{PREVIEW_MS, Preview};
 pub use rigid::{OrientationView, RigidGlobal, RigidMaps, RigidPart};
 pub use saved::Opened;
 pub use slot::{Clock, Slot};
+pub use synthesis::{PageResult, SynthState};
 
 use crate::design::Design;
 use crate::error::{Error, Result};
@@ -125,9 +126,10 @@ pub struct PresetName {
     pub name: String,
 }
 
-/// Every preset's id and name, the paper's first.
+/// Every preset's id and name, the paper's first, then the requirements
+/// ([`presets::requirements`], e.g. `synth3b`).
 pub fn preset_names() -> Vec<PresetName> {
-    let list = presets::all().into_iter();
+    let list = presets::all().into_iter().chain(presets::requirements());
     list.map(|p| PresetName {
         id: p.id,
         name: p.design.name,
@@ -182,6 +184,8 @@ pub struct Session {
     preview: Preview,
     /// The Motion panel's state ([`Session::motion`]).
     motion: MotionState,
+    /// The Synthesis panel's run and result ([`synthesis::SynthState`]).
+    synth: synthesis::SynthState,
 }
 
 impl Session {
@@ -214,6 +218,7 @@ impl Session {
             pool: workers::Pool::default(),
             preview: Preview::default(),
             motion: MotionState::default(),
+            synth: synthesis::SynthState::default(),
         })
     }
 
@@ -425,6 +430,7 @@ impl Session {
     }
 
     fn load_design(&mut self, d: Design) -> Result<()> {
+        self.synth = synthesis::SynthState::default(); // a run's result is of the design before
         self.edit = Edit::of(&d);
         self.preview = Preview::default();
         self.selected = None;

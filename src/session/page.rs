@@ -98,6 +98,7 @@ impl<S: Surface> Page<S> {
         let ((x, y), phi) = (s.pose(), s.design().workspace.phi);
         let (f, warn) = (s.forces().at_pose(), s.rigid().cable_warnings());
         (self.robot).draw(s.design(), (x, y, phi), s.selected(), f.as_ref(), &warn)?;
+        super::synthesis::draw::draw_robot(&self.robot, s)?;
         super::motion::draw::on_robot(&self.robot, s.motion())?;
         match (f, self.forces.as_mut()) {
             (Some(v), Some(c)) => draw_forces_on(c, &v),
@@ -140,6 +141,9 @@ impl<S: Surface> Page<S> {
                 if p.shown(s.source()) {
                     let at = (frames, s.generation);
                     c.draw_cells_of(p, s.source(), cells, norm, Some(pose), at)?;
+                    if row == 0 {
+                        super::synthesis::draw::draw_map(c, &s.maps.grid, &self.session)?;
+                    }
                     super::motion::draw::on_map(c, row, &s.maps.grid, self.session.motion())?;
                 }
             }

@@ -11,6 +11,7 @@
 
 mod explore;
 mod motion;
+mod synthesis;
 mod view;
 mod workers;
 

@@ -211,7 +211,7 @@ impl<'a> MotionPart<'a> {
                 v.time_step =
                     (self.session.primary.design.trajectory.as_ref()).map_or(0.0, |t| t.time_step);
                 v.infeasible = p.infeasible.clone();
-                v.summary = Some(p.summary.clone());
+                v.summary = Some(crate::motion::Summary::of(p));
                 v.at = self.at();
             }
             Some(Err(p)) => v.problem = Some(p.message),
