@@ -265,7 +265,7 @@ impl<S: Surface> RobotPane<S> {
         }
     }
 
-    /// The view last drawn (its transform), if any.
+    /// The view's transform, once drawn.
     pub fn view(&self) -> Option<&RobotView> {
         self.view.as_ref()
     }

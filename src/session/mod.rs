@@ -33,6 +33,7 @@ pub use explore::{
     candidate_index, evaluate_json, options, parse_index,
 };
 pub use forces::ForcesPart;
+pub use motion::{MotionPart, MotionState};
 pub use preview::{PREVIEW_MS, Preview};
 pub use rigid::{OrientationView, RigidGlobal, RigidMaps, RigidPart};
 pub use saved::Opened;
@@ -181,6 +182,8 @@ pub struct Session {
     pool: workers::Pool,
     /// A drag or key-move in progress: the maps computed on the cells the plots show.
     preview: Preview,
+    /// The Motion panel's state ([`Session::motion`]).
+    motion: MotionState,
     /// The Synthesis panel's run and result ([`synthesis::SynthState`]).
     synth: synthesis::SynthState,
 }
@@ -214,6 +217,7 @@ impl Session {
             redraw: Redraw::All,
             pool: workers::Pool::default(),
             preview: Preview::default(),
+            motion: MotionState::default(),
             synth: synthesis::SynthState::default(),
         })
     }
@@ -297,6 +301,39 @@ impl Session {
     /// The forces of the last valid design at the pose (the forces panel).
     pub fn forces(&self) -> ForcesPart<'_> {
         ForcesPart::new(&self.primary, self.pose)
+    }
+
+    /// The interaction in progress, if any: while one is, a new design's maps are computed
+    /// on the cells the plots show ([`Preview`]); [`Session::settle`] ends it.
+    pub fn preview(&mut self) -> &mut Preview {
+        &mut self.preview
+    }
+
+    /// Ends the interaction: the maps shown, if a preview, are computed again on the whole
+    /// grid (on the workers where they are faster), and the global indices with them. Returns
+    /// whether there was a preview to replace.
+    pub fn settle(&mut self) -> Result<bool> {
+        self.preview.end();
+        if !self.primary.preview {
+            return Ok(false);
+        }
+        let d = self.primary.design.clone();
+        self.set_primary(d)?;
+        let pending = self.primary.pending.is_some();
+        self.mark(if pending { Redraw::Robot } else { Redraw::All });
+        Ok(true)
+    }
+
+    /// The page's workers: how many, the routing between them and this thread, and the jobs
+    /// they are on ([`workers::Workers`]).
+    pub fn workers(&mut self) -> workers::Workers<'_> {
+        workers::Workers::new(
+            &mut self.pool,
+            &mut self.primary,
+            &mut self.redraw,
+            &mut self.generations,
+            self.clock,
+        )
     }
 
     /// The rigid-platform and interference views of the last valid design at the pose.
@@ -444,14 +481,14 @@ impl Session {
         let cells = (self.preview.cells()).filter(|&(w, h)| w < nx || h < ny);
         match cells {
             Some(_) => self.primary.deferred = false,
-            None => self.route(d.workspace.nx * d.workspace.ny),
+            None => (self.pool).route(&mut self.primary, d.workspace.nx * d.workspace.ny),
         }
         self.primary
             .set_design_on(d, generation, self.clock, cells)?;
         if self.primary.preview {
             self.preview.tune(self.primary.compute_ms);
         } else {
-            self.routed();
+            self.pool.routed(&self.primary);
         }
         let ws = &self.primary.design.workspace;
         let (x, y) = self.pose;

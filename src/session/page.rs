@@ -99,6 +99,7 @@ impl<S: Surface> Page<S> {
         let (f, warn) = (s.forces().at_pose(), s.rigid().cable_warnings());
         (self.robot).draw(s.design(), (x, y, phi), s.selected(), f.as_ref(), &warn)?;
         super::synthesis::draw::draw_robot(&self.robot, s)?;
+        super::motion::draw::on_robot(&self.robot, s.motion())?;
         match (f, self.forces.as_mut()) {
             (Some(v), Some(c)) => draw_forces_on(c, &v),
             _ => Ok(()),
@@ -143,27 +144,31 @@ impl<S: Surface> Page<S> {
                     if row == 0 {
                         super::synthesis::draw::draw_map(c, &s.maps.grid, &self.session)?;
                     }
+                    super::motion::draw::on_map(c, row, &s.maps.grid, self.session.motion())?;
                 }
             }
         }
         self.draw_ms = (self.clock)() - t0;
         self.total_ms = self.draw_ms + self.session.primary().compute_ms;
+        if self.session.primary().preview {
+            self.session.preview().drawn(self.draw_ms);
+        }
         // a layout's redraw (every frame drawn anew) says nothing of either path's speed
         if !frames {
-            self.session.frame_time(self.total_ms);
+            self.session.workers().frame_time(self.total_ms);
         }
         (self.on_frame)(self.total_ms);
         Ok(())
     }
 
-    /// The robot view's pane (its transform, for the overlays' hit tests).
-    pub fn robot_pane(&self) -> &RobotPane<S> {
-        &self.robot
-    }
-
     /// The text beside the maps, with the last redraw's times.
     pub fn summary(&self) -> Summary {
         self.session.summary(self.draw_ms, self.total_ms)
+    }
+
+    /// The robot view's pane.
+    pub fn robot_pane(&self) -> &RobotPane<S> {
+        &self.robot
     }
 
     /// The pose under device pixel (px, py) of a map of row `row`, if inside its plot.
@@ -254,7 +259,7 @@ impl<S: Surface> Page<S> {
     /// first layout).
     fn begin_preview(&mut self) {
         if let Some(cells) = self.plot_cells() {
-            self.session.begin_preview(cells);
+            self.session.preview().begin(cells);
         }
     }
 

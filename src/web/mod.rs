@@ -10,6 +10,7 @@
 //! page marks fields without reading the message.
 
 mod explore;
+mod motion;
 mod synthesis;
 mod view;
 mod workers;
@@ -182,7 +183,6 @@ forward! {
     redo fn redo() -> bool;
     restoreState fn restore_state(text: &str) -> ();
     setForces fn set_forces(on: bool) -> ();
-    setWorkers fn set_workers(n: usize) -> ();
 }
 
 reads! {
@@ -193,7 +193,6 @@ reads! {
     [js_name = inspect] fn inspect() -> String;
     [js_name = figureSvg] fn figure_svg() -> String;
     [js_name = csv] fn csv() -> String;
-    [getter, js_name = jobPending] fn job_pending() -> bool;
 }
 
 methods! {
@@ -236,10 +235,20 @@ methods! {
     }
     /// The text beside the maps (see `crate::report::Summary`).
     [js_name = summary] fn summary(&self) -> Result<JsValue, JsValue> { to_js(&self.0.summary()) }
+    /// Spreads the maps over this thread and `n` workers (see `Workers::set_count`), then
+    /// draws what it changed.
+    [js_name = setWorkers] fn set_workers(&mut self, n: usize) -> Result<(), JsValue> {
+        let r = self.0.session.workers().set_count(n);
+        Ok(self.0.done(r)?)
+    }
+    /// Whether maps are pending (see `Workers::job_pending`).
+    [getter, js_name = jobPending] fn job_pending(&mut self) -> bool {
+        self.0.session.workers().job_pending()
+    }
     /// The next job `{generation, design, bands: [[start, end], ...]}` for the workers, if one
-    /// is due (see `Session::take_job`).
+    /// is due (see `Workers::take_job`).
     [js_name = takeJob] fn take_job(&mut self) -> Result<JsValue, JsValue> {
-        self.0.session.take_job().map_or(Ok(JsValue::UNDEFINED), |j| to_js(&j))
+        self.0.session.workers().take_job().map_or(Ok(JsValue::UNDEFINED), |j| to_js(&j))
     }
     /// `"wcw"` or `"grid"`: the poses GDI, GSI and GSM average over.
     [js_name = setAverageOver] fn set_average_over(&mut self, over: &str)
@@ -301,7 +310,7 @@ methods! {
     /// whether there was one.
     [js_name = settle] fn settle(&mut self) -> Result<bool, JsValue> { Ok(self.0.settle()?) }
     /// Whether a drag or key-move is in progress (its maps a preview).
-    [getter] fn previewing(&self) -> bool { self.0.session.previewing() }
+    [getter] fn previewing(&mut self) -> bool { self.0.session.preview().active() }
     /// Picks the next (1) or previous (-1) anchor; returns its cable or -1.
     [js_name = selectAnchor] fn select_anchor(&mut self, delta: i32) -> Result<i32, JsValue> {
         Ok(index(self.0.select_anchor(delta)?))
