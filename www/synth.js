@@ -65,7 +65,7 @@ function values(sec) {
     v[`synthesis.anchors[${j}].y[1]`] = b.y[1];
   });
   v["synthesis.actuators"] = Array.isArray(sec.actuators) ? sec.actuators.join("-") : (sec.actuators ?? "");
-  v["synthesis.transmission"] = typeof sec.transmission === "string" ? sec.transmission : "any";
+  v["synthesis.transmission"] = typeof sec.transmission === "string" ? sec.transmission : "list";
   v["synthesis.objective"] = sec.objective ?? "";
   v["synthesis.budget.evaluations"] = sec.budget ? sec.budget.evaluations : 20000;
   v["synthesis.seed"] = sec.seed ?? 0;
@@ -132,7 +132,8 @@ function build(root, sec, rigid) {
       el("tbody", {}, ...rows)));
   const opts = el("div", { className: "syn-opts" },
     field("actuators (or a range 3-5)", "synthesis.actuators", "", "A range gives the Pareto front of actuators used against the objective"),
-    choice("transmission C", "synthesis.transmission", "any", [["any", "any C (searched)"], ["fixed", "the design's C"]]),
+    choice("transmission C", "synthesis.transmission", "any", [["any", "any C (searched)"], ["fixed", "the design's C"],
+      ...(Array.isArray(sec.transmission) ? [["list", `the design file's ${sec.transmission.length} matrices`]] : [])]),
     choice("objective", "synthesis.objective", "", [["", "default (capacity with forces, else wcw)"], ["capacity", "capacity margin (N)"], ["wcw", "wrench-closure margin (rad)"], ["gdi", "mean dexterity (GDI)"]]),
     field("evaluations", "synthesis.budget.evaluations", ""),
     field("seed", "synthesis.seed", ""),
@@ -408,7 +409,7 @@ function wire() {
   root.addEventListener("change", (ev) => {
     const t = ev.target;
     const f = t.dataset?.field;
-    if (!f || !f.startsWith("synthesis.")) return;
+    if (!f || !f.startsWith("synthesis.") || t.value === "list") return;
     act(() => app().setSynthesisField(f, t.value), {});
   });
   wireMaps();
