@@ -184,18 +184,39 @@ function sync() {
   out.textContent = timeText(view);
   out.classList.toggle("bad", !!view.at?.infeasible);
   $("motion-intervals").textContent = intervalsText(view);
+  heavy(view);
+  player.end = view.end;
+  player.start = view.start;
+}
+
+// The summary table and the plots: at most every PLOT_MS while a waypoint is dragged (the
+// path, the robot view and the maps follow every frame; the plots cost about as much again),
+// always at once otherwise.
+const PLOT_MS = 120;
+let heavyAt = 0;
+let heavyTimer = 0;
+let dragging = false;
+function heavy(view) {
+  clearTimeout(heavyTimer);
+  const wait = heavyAt + PLOT_MS - performance.now();
+  if (dragging && wait > 0) {
+    heavyTimer = setTimeout(() => heavy(app().motionView()), wait);
+    return;
+  }
+  heavyAt = performance.now();
+  if (!view.summary) return;
   $("motion-summary").replaceChildren(...summaryRows(view));
   for (const [name, label] of PLOTS) {
     const c = $(`motion-${name}`);
     if (c) c.setAttribute("aria-label", `${label}. ${intervalsText(view)}`);
   }
+  const t0 = performance.now();
   try {
     app().drawMotionPlots();
   } catch (e) {
-    out.textContent = e.message || String(e);
+    $("motion-time").textContent = e.message || String(e);
   }
-  player.end = view.end;
-  player.start = view.start;
+  if (dragging) (window.cdprMotionPlotMs ||= []).push(performance.now() - t0);
 }
 
 // ---------------------------------------------------------------- the player
@@ -250,7 +271,6 @@ function logDrag(total, call) {
 
 function wireRobot() {
   const robot = $("robot");
-  let dragging = false;
   let pending = null;
   // capture: runs before app.js's anchor drag, which it stops when a waypoint is hit or
   // waypoints are added by clicking
@@ -292,7 +312,7 @@ function wireRobot() {
     ev.stopImmediatePropagation();
     dragging = false;
     robot.classList.remove("dragging");
-    act(() => app().waypointUp());
+    act(() => app().waypointUp()); // the plots drawn at once, for the path let go
   };
   robot.addEventListener("pointerup", end, { capture: true });
   robot.addEventListener("pointercancel", end, { capture: true });

@@ -159,7 +159,7 @@ test('dragging a waypoint recomputes a 501-sample path a frame; reload and the l
     const r = c.getBoundingClientRect();
     return { x: r.left, y: r.top };
   });
-  await page.evaluate(() => (window.cdprMotionFrames = []));
+  await page.evaluate(() => { window.cdprMotionFrames = []; window.cdprMotionPlotMs = []; });
   await page.mouse.move(box.x + at[0], box.y + at[1]);
   await page.mouse.down();
   const N = 40;
@@ -170,11 +170,15 @@ test('dragging a waypoint recomputes a 501-sample path a frame; reload and the l
   await page.mouse.up();
   await settle(page);
   const log2 = await page.evaluate(() => window.cdprMotionFrames);
+  const plots = await page.evaluate(() => window.cdprMotionPlotMs || []);
   const frames = log2.map((f) => f[0]);
   const calls = log2.map((f) => f[1]);
-  log(`waypoint drag, ${frames.length} frames of a 501-sample path, whole frame (path + robot view + ${await page.$$eval('.map-row[data-row="0"] canvas', (c) => c.filter((e) => e.offsetParent).length)} maps + 4 plots + text): ` +
-    `median ${median(frames).toFixed(2)} ms, p95 ${percentile(frames, 0.95).toFixed(2)} ms, max ${Math.max(...frames).toFixed(2)} ms; ` +
-    `the path with the robot view and maps alone: median ${median(calls).toFixed(2)} ms, p95 ${percentile(calls, 0.95).toFixed(2)} ms (a 60 Hz frame is 16.7 ms)`);
+  const maps = await page.$$eval('.map-row[data-row="0"] canvas', (c) => c.filter((e) => e.offsetParent).length);
+  log(`waypoint drag, ${frames.length} frames of a 501-sample path: the path computed with the robot view and ${maps} maps redrawn ` +
+    `median ${median(calls).toFixed(2)} ms, p95 ${percentile(calls, 0.95).toFixed(2)} ms; the whole frame (that and the panel's text) ` +
+    `median ${median(frames).toFixed(2)} ms, p95 ${percentile(frames, 0.95).toFixed(2)} ms, max ${Math.max(...frames).toFixed(2)} ms ` +
+    `(a 60 Hz frame is 16.7 ms); the 4 plots and the summary, drawn at most every 120 ms during the drag (${plots.length} times): ` +
+    `median ${plots.length ? median(plots).toFixed(2) : '—'} ms`);
   assert.ok(frames.length > 5, 'the drag drew frames');
   const moved = JSON.parse(await design(page)).trajectory.points[1].pose;
   log(`waypoint 2 moved from [0.85, 0.1] to ${JSON.stringify(moved)}`);

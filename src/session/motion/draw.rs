@@ -378,21 +378,21 @@ fn plot_on<DB: DrawingBackend>(
     }
     axes(root, &f, plot, s)?;
     if let (Plot::Tensions, Some(spec)) = (plot, spec) {
+        // each bound once: grey when every actuator has it, else in its actuator's colour
+        let mut drawn: Vec<f64> = Vec::new();
         for (a, bounds) in spec.tmin.iter().zip(&spec.tmax).enumerate() {
-            let (r, g, b) = actuator_rgb(a);
-            for &v in [bounds.0, bounds.1] {
+            for (&&v, all) in [bounds.0, bounds.1].iter().zip([&spec.tmin, &spec.tmax]) {
+                let shared = all.iter().all(|&o| o == v);
+                if shared && drawn.contains(&v) {
+                    continue;
+                }
+                drawn.push(v);
+                let (r, g, b) = actuator_rgb(a);
+                let colour = if shared { GREY } else { RGBColor(r, g, b) };
                 let (pa, pb) = (f.px(t0, v), f.px(t1, v));
-                let style = stroke(RGBColor(r, g, b), 1.0, s);
-                crate::render::dashed_polyline(
-                    root,
-                    &[
-                        (f64::from(pa.0), f64::from(pa.1)),
-                        (f64::from(pb.0), f64::from(pb.1)),
-                    ],
-                    5.0 * s,
-                    4.0 * s,
-                    style,
-                )?;
+                let line = [pa, pb].map(|p| (f64::from(p.0), f64::from(p.1)));
+                let style = stroke(colour, 1.0, s);
+                crate::render::dashed_polyline(root, &line, 6.0 * s, 4.0 * s, style)?;
             }
         }
     }
