@@ -83,6 +83,9 @@ fn the_scrubbed_sample_is_the_cores_sample_of_the_same_design() {
     assert_eq!(at.infeasible, smp.infeasible());
     // the pose of the robot view, the inspector and the forces panel is the sample's
     assert_eq!(s.pose(), (smp.state.pose[0], smp.state.pose[1]));
+    // the pose set elsewhere (a click on a map): no sample shown any more
+    s.set_pose(0.5, 0.5).unwrap();
+    assert!(s.motion().at().is_none());
     // a time past the end is the end
     s.scrub(99.0).unwrap();
     assert_eq!(s.motion().time(), Some(2.0));

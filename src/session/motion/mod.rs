@@ -43,8 +43,9 @@ type Outcome = std::result::Result<Arc<Computed>, Problem>;
 pub struct MotionState {
     /// The design the path was last computed for, and the path (or why there is none).
     cache: RefCell<Option<(Design, Outcome)>>,
-    /// The time scrubbed to, s.
-    scrub: Option<f64>,
+    /// The time scrubbed to, s, and the pose it gave the session: once the pose is another
+    /// (a click on a map, another design) no sample is shown.
+    scrub: Option<(f64, (f64, f64))>,
     /// The waypoint dragged on the robot view.
     grabbed: Option<usize>,
     /// A field whose text is not a number (kept to show it as typed).
@@ -161,7 +162,10 @@ impl<'a> MotionPart<'a> {
     /// The time scrubbed to, within the path.
     pub fn time(&self) -> Option<f64> {
         let c = self.path()?;
-        let t = self.session.motion.scrub?;
+        let (t, pose) = self.session.motion.scrub?;
+        if pose != self.session.pose {
+            return None;
+        }
         let (a, b) = (c.path.t[0], *c.path.t.last()?);
         Some(t.clamp(a, b))
     }
@@ -545,13 +549,15 @@ impl Session {
         if !t.is_finite() {
             return Err(Error::Usage("scrub: give a time in seconds".into()));
         }
-        self.motion.scrub = Some(t);
         let Some(c) = self.motion().path() else {
             return Ok(());
         };
-        let t = self.motion().time().unwrap_or(t);
+        let (a, b) = (c.path.t[0], c.path.t[c.path.len() - 1]);
+        let t = t.clamp(a, b);
         let p = c.motion.interpolation().state(t).pose;
-        self.set_pose(p[0], p[1])
+        self.set_pose(p[0], p[1])?;
+        self.motion.scrub = Some((t, self.pose));
+        Ok(())
     }
 
     /// Leaves the scrubbed time (the path is drawn without a sample).
