@@ -149,7 +149,7 @@ fn a_drag_previews_the_plots_pixels_and_settles_to_the_full_grids_bits() {
         let mut s = session(id, 150);
         let before = s.summary(0.0, 0.0).global;
         let b0 = s.design().cables[0].base;
-        s.begin_preview(plot);
+        s.preview().begin(plot);
         s.grab(0);
         s.drag_to(b0[0] + 0.031, b0[1] - 0.017).unwrap();
         let p = s.primary();
@@ -180,7 +180,7 @@ fn a_drag_previews_the_plots_pixels_and_settles_to_the_full_grids_bits() {
         );
         s.release();
         assert!(s.settle().unwrap(), "{id}: a preview to replace");
-        assert!(!s.previewing() && !s.primary().preview);
+        assert!(!s.preview().active() && !s.primary().preview);
         assert_eq!(
             bits(&s.primary().maps),
             bits(&t.primary().maps),
@@ -201,7 +201,7 @@ fn a_drag_previews_the_plots_pixels_and_settles_to_the_full_grids_bits() {
 #[test]
 fn a_coarse_grid_is_computed_whole_during_a_drag() {
     let mut s = session("fig3a", 101);
-    s.begin_preview((190, 190));
+    s.preview().begin((190, 190));
     s.grab(0);
     s.drag_to(0.05, 0.97).unwrap();
     assert!(!s.primary().preview);
@@ -212,9 +212,9 @@ fn a_coarse_grid_is_computed_whole_during_a_drag() {
 
 static TICKS: AtomicU64 = AtomicU64::new(0);
 
-/// A clock that moves 32 ms at each reading.
+/// A clock that moves four preview budgets at each reading.
 fn slow_clock() -> f64 {
-    TICKS.fetch_add(32, Ordering::Relaxed) as f64
+    TICKS.fetch_add(4 * cdpr::session::PREVIEW_MS as u64, Ordering::Relaxed) as f64
 }
 
 /// A preview that takes 4 times its budget is made twice as coarse along each axis, and the
@@ -235,15 +235,27 @@ fn a_slow_preview_turns_coarser_and_says_so() {
     assert_eq!(p.coarse, 1.0);
     p.tune(f64::NAN);
     assert_eq!(p.coarse, 1.0);
-    // through a session whose every computation takes 32 ms on its clock (four budgets)
+    // the frame's drawing counts: computed within budget, drawn in three budgets
+    p.drawn(3.0 * cdpr::session::PREVIEW_MS);
+    p.tune(cdpr::session::PREVIEW_MS);
+    assert_eq!(p.coarse, 2.0);
+    p.drawn(f64::NAN); // ignored
+    assert_eq!(p.draw_ms, 3.0 * cdpr::session::PREVIEW_MS);
+    // however slow, never coarser than a cell per 16 pixels
+    (0..10).for_each(|_| p.tune(1e6));
+    assert_eq!(p.coarse, 16.0);
+    p.drawn(0.0);
+    p.tune(0.0625 * cdpr::session::PREVIEW_MS);
+    assert_eq!(p.coarse, 4.0, "a sixteenth of the budget: four times finer");
+    // through a session whose every computation takes four budgets on its clock
     let mut s = Session::with_clock("fig3a", slow_clock).unwrap();
     s.set_field("workspace.nx", "300").unwrap();
     s.set_field("workspace.ny", "300").unwrap();
-    s.begin_preview((200, 200));
+    s.preview().begin((200, 200));
     s.grab(0);
     s.drag_to(0.02, 0.98).unwrap();
     assert_eq!(s.primary().maps.grid.nx, 200);
-    assert_eq!(s.preview_coarseness(), 2.0);
+    assert_eq!(s.preview().coarseness(), 2.0);
     s.drag_to(0.03, 0.98).unwrap();
     assert_eq!(
         s.primary().maps.grid.nx,
@@ -290,7 +302,7 @@ fn a_path_measured_slower_stops_being_chosen() {
 
     // through a session: the workers' frames measured at 40 ms, this thread's at 20 ms
     let mut s = session("fig3a", 160);
-    s.set_workers(1).unwrap();
+    s.workers().set_count(1).unwrap();
     let mut edit = 0;
     // one edit, its maps computed where the router says, that path's frame timed: whether
     // the workers computed it
@@ -298,9 +310,9 @@ fn a_path_measured_slower_stops_being_chosen() {
         edit += 1;
         let x = 0.001 * edit as f64;
         s.set_field("cables[0].base[0]", &x.to_string()).unwrap();
-        let Some(job) = s.take_job() else {
-            s.frame_time(here_ms);
-            s.frame_time(1.0); // the same maps again: not a new outcome
+        let Some(job) = s.workers().take_job() else {
+            s.workers().frame_time(here_ms);
+            s.workers().frame_time(1.0); // the same maps again: not a new outcome
             return false;
         };
         let r = Robot::new(&cdpr::Design::from_json(&job.design).unwrap()).unwrap();
@@ -308,21 +320,23 @@ fn a_path_measured_slower_stops_being_chosen() {
             .bands
             .iter()
             .map(|&[a, e]| workers::evaluate_band(&r, a..e));
-        s.finish_job(job.generation, bands.collect(), 30.0).unwrap();
-        s.frame_time(workers_ms);
-        s.frame_time(1.0);
+        s.workers()
+            .finish_job(job.generation, bands.collect(), 30.0)
+            .unwrap();
+        s.workers().frame_time(workers_ms);
+        s.workers().frame_time(1.0);
         true
     };
     assert!(
         step(&mut s, 20.0, 40.0),
         "unknown speeds: the prior, the workers"
     );
-    assert_eq!(s.outcomes(160 * 160).workers, 40.0);
+    assert_eq!(s.workers().outcomes(160 * 160).workers, 40.0);
     assert!(
         !step(&mut s, 20.0, 40.0),
         "workers slower than a frame, here untimed: here"
     );
-    let o = s.outcomes(160 * 160);
+    let o = s.workers().outcomes(160 * 160);
     assert_eq!((o.here, o.workers), (20.0, 40.0));
     let sent = (0..RETRY_EVERY)
         .filter(|_| step(&mut s, 20.0, 40.0))
@@ -336,5 +350,5 @@ fn a_path_measured_slower_stops_being_chosen() {
         sent >= RETRY_EVERY as usize - 2,
         "{sent} of {RETRY_EVERY} to the workers"
     );
-    assert!(s.outcomes(160 * 160).here > 40.0);
+    assert!(s.workers().outcomes(160 * 160).here > 40.0);
 }

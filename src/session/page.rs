@@ -98,6 +98,7 @@ impl<S: Surface> Page<S> {
         let ((x, y), phi) = (s.pose(), s.design().workspace.phi);
         let (f, warn) = (s.forces().at_pose(), s.rigid().cable_warnings());
         (self.robot).draw(s.design(), (x, y, phi), s.selected(), f.as_ref(), &warn)?;
+        super::synthesis::draw::draw_robot(&self.robot, s)?;
         super::motion::draw::on_robot(&self.robot, s.motion())?;
         match (f, self.forces.as_mut()) {
             (Some(v), Some(c)) => draw_forces_on(c, &v),
@@ -140,15 +141,21 @@ impl<S: Surface> Page<S> {
                 if p.shown(s.source()) {
                     let at = (frames, s.generation);
                     c.draw_cells_of(p, s.source(), cells, norm, Some(pose), at)?;
+                    if row == 0 {
+                        super::synthesis::draw::draw_map(c, &s.maps.grid, &self.session)?;
+                    }
                     super::motion::draw::on_map(c, row, &s.maps.grid, self.session.motion())?;
                 }
             }
         }
         self.draw_ms = (self.clock)() - t0;
         self.total_ms = self.draw_ms + self.session.primary().compute_ms;
+        if self.session.primary().preview {
+            self.session.preview().drawn(self.draw_ms);
+        }
         // a layout's redraw (every frame drawn anew) says nothing of either path's speed
         if !frames {
-            self.session.frame_time(self.total_ms);
+            self.session.workers().frame_time(self.total_ms);
         }
         (self.on_frame)(self.total_ms);
         Ok(())
@@ -252,7 +259,7 @@ impl<S: Surface> Page<S> {
     /// first layout).
     fn begin_preview(&mut self) {
         if let Some(cells) = self.plot_cells() {
-            self.session.begin_preview(cells);
+            self.session.preview().begin(cells);
         }
     }
 
