@@ -107,14 +107,29 @@ function render() {
       el("label", { for: "motion-scrub", className: "sr-only", text: "Time along the path (s)" }),
       el("input", { type: "range", id: "motion-scrub", min: "0", max: "1", step: "0.01", value: "0" }),
       el("output", { id: "motion-time", for: "motion-scrub", "aria-live": "polite" })),
-    el("div", { className: "motion-plots" },
+    el("div", { className: "motion-plots", id: "motion-plots" },
       ...PLOTS.map(([name, label]) => el("figure", { className: `motion-plot${name === "tau" || name === "margin" ? " forces-only" : ""}` },
         el("canvas", { id: `motion-${name}`, role: "img", "aria-label": label })))),
     el("p", { id: "motion-intervals", className: "motion-intervals", "aria-live": "polite" }),
     el("div", { className: "table-wrap" }, el("table", { id: "motion-summary", className: "motion-summary" })),
     el("button", { type: "button", id: "motion-csv", text: "Export the samples (CSV)" }));
   lock(box);
+  // the plots again when their box changes: a window resized, or the tau and margin plots
+  // shown once the design has forces (their canvases had no width while hidden)
+  plotsSeen.disconnect();
+  const plots = $("motion-plots");
+  if (plots) plotsSeen.observe(plots);
 }
+
+let plotsWidth = -1;
+const plotsSeen = new ResizeObserver((entries) => {
+  const box = entries[entries.length - 1].contentRect;
+  const key = box.width * 1e4 + box.height;
+  if (key === plotsWidth || !app()) return;
+  plotsWidth = key;
+  heavyAt = 0;
+  heavy(app().motionView());
+});
 
 function lock(box) {
   if (readOnly()) for (const e of box.querySelectorAll("input, select, button")) e.disabled = true;
