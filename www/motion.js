@@ -107,14 +107,29 @@ function render() {
       el("label", { for: "motion-scrub", className: "sr-only", text: "Time along the path (s)" }),
       el("input", { type: "range", id: "motion-scrub", min: "0", max: "1", step: "0.01", value: "0" }),
       el("output", { id: "motion-time", for: "motion-scrub", "aria-live": "polite" })),
-    el("div", { className: "motion-plots" },
+    el("div", { className: "motion-plots", id: "motion-plots" },
       ...PLOTS.map(([name, label]) => el("figure", { className: `motion-plot${name === "tau" || name === "margin" ? " forces-only" : ""}` },
         el("canvas", { id: `motion-${name}`, role: "img", "aria-label": label })))),
     el("p", { id: "motion-intervals", className: "motion-intervals", "aria-live": "polite" }),
     el("div", { className: "table-wrap" }, el("table", { id: "motion-summary", className: "motion-summary" })),
     el("button", { type: "button", id: "motion-csv", text: "Export the samples (CSV)" }));
   lock(box);
+  // the plots again when their box changes: a window resized, or the tau and margin plots
+  // shown once the design has forces (their canvases had no width while hidden)
+  plotsSeen.disconnect();
+  const plots = $("motion-plots");
+  if (plots) plotsSeen.observe(plots);
 }
+
+let plotsWidth = -1;
+const plotsSeen = new ResizeObserver((entries) => {
+  const box = entries[entries.length - 1].contentRect;
+  const key = box.width * 1e4 + box.height;
+  if (key === plotsWidth || !app()) return;
+  plotsWidth = key;
+  heavyAt = 0;
+  heavy(app().motionView());
+});
 
 function lock(box) {
   if (readOnly()) for (const e of box.querySelectorAll("input, select, button")) e.disabled = true;
@@ -184,18 +199,39 @@ function sync() {
   out.textContent = timeText(view);
   out.classList.toggle("bad", !!view.at?.infeasible);
   $("motion-intervals").textContent = intervalsText(view);
+  heavy(view);
+  player.end = view.end;
+  player.start = view.start;
+}
+
+// The summary table and the plots: at most every PLOT_MS while a waypoint is dragged (the
+// path, the robot view and the maps follow every frame; the plots cost about as much again),
+// always at once otherwise.
+const PLOT_MS = 120;
+let heavyAt = 0;
+let heavyTimer = 0;
+let dragging = false;
+function heavy(view) {
+  clearTimeout(heavyTimer);
+  const wait = heavyAt + PLOT_MS - performance.now();
+  if (dragging && wait > 0) {
+    heavyTimer = setTimeout(() => heavy(app().motionView()), wait);
+    return;
+  }
+  heavyAt = performance.now();
+  if (!view.summary) return;
   $("motion-summary").replaceChildren(...summaryRows(view));
   for (const [name, label] of PLOTS) {
     const c = $(`motion-${name}`);
     if (c) c.setAttribute("aria-label", `${label}. ${intervalsText(view)}`);
   }
+  const t0 = performance.now();
   try {
     app().drawMotionPlots();
   } catch (e) {
-    out.textContent = e.message || String(e);
+    $("motion-time").textContent = e.message || String(e);
   }
-  player.end = view.end;
-  player.start = view.start;
+  if (dragging) (window.cdprMotionPlotMs ||= []).push(performance.now() - t0);
 }
 
 // ---------------------------------------------------------------- the player
@@ -250,7 +286,6 @@ function logDrag(total, call) {
 
 function wireRobot() {
   const robot = $("robot");
-  let dragging = false;
   let pending = null;
   // capture: runs before app.js's anchor drag, which it stops when a waypoint is hit or
   // waypoints are added by clicking
@@ -292,7 +327,7 @@ function wireRobot() {
     ev.stopImmediatePropagation();
     dragging = false;
     robot.classList.remove("dragging");
-    act(() => app().waypointUp());
+    act(() => app().waypointUp()); // the plots drawn at once, for the path let go
   };
   robot.addEventListener("pointerup", end, { capture: true });
   robot.addEventListener("pointercancel", end, { capture: true });
