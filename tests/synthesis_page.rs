@@ -159,6 +159,12 @@ fn the_overlay_red_boxes_are_the_certificates_failed_boxes() {
     assert!(!c.certified && c.boxes_failed > 0, "{c:?}");
     s.synthesis_started();
     assert!(s.synthesis_done(r.clone()));
+    // on the maps of the design edited (synth3b's, not the found one) only the region
+    let o = map_overlay(&s).unwrap();
+    assert!(o.failed.is_empty() && o.undecided.is_empty() && o.certified.is_none());
+    assert_eq!(o.region, [0.02, 0.98, 0.02, 0.98]);
+    // the found design loaded: its certificate on its maps
+    s.load_top_design(0).unwrap();
     let o = map_overlay(&s).unwrap();
     let nf = c.boxes_failed.min(c.failed.len());
     assert_eq!(o.failed.len(), nf);
@@ -235,6 +241,17 @@ fn any_text_in_any_field_is_applied_or_a_problem_at_its_field() {
         // back to the preset's section for the next field
         s.load_preset("synth3b").unwrap();
     }
+    // the interference requirement, a checkbox's "true" and "false"
+    s.set_synthesis_field("synthesis.require.interference_free", "true")
+        .unwrap();
+    assert!(s.synthesis_section().unwrap().require.interference_free);
+    s.set_synthesis_field("synthesis.require.interference_free", "false")
+        .unwrap();
+    assert!(!s.synthesis_section().unwrap().require.interference_free);
+    assert!(
+        s.set_synthesis_field("synthesis.require.interference_free", "yes")
+            .is_err()
+    );
     // unknown fields are the page's fault, not the user's
     assert!(s.set_synthesis_field("synthesis.nope", "1").is_err());
     assert!(

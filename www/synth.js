@@ -48,6 +48,14 @@ function choice(label, path, value, options) {
     el("span", { className: "field-error" }));
 }
 
+function check(label, path, hint = "") {
+  const id = `syn-${++ids}`;
+  return el("div", { className: "field check" },
+    el("label", { for: id, text: label, title: hint }),
+    el("input", { id, type: "checkbox", dataset: { field: path } }),
+    el("span", { className: "field-error" }));
+}
+
 // The section's values by field path (what the inputs show).
 function values(sec) {
   const v = {};
@@ -70,6 +78,7 @@ function values(sec) {
   v["synthesis.budget.evaluations"] = sec.budget ? sec.budget.evaluations : 20000;
   v["synthesis.seed"] = sec.seed ?? 0;
   v["synthesis.require.min_anchor_spacing"] = sec.require?.min_anchor_spacing ?? 0;
+  v["synthesis.require.interference_free"] = !!sec.require?.interference_free;
   return v;
 }
 
@@ -95,6 +104,10 @@ function render() {
   if (sec) {
     for (const [path, v] of Object.entries(values(sec))) {
       const input = root.querySelector(`[data-field="${path}"]`);
+      if (input?.type === "checkbox") {
+        input.checked = v === true;
+        continue;
+      }
       if (input && document.activeElement !== input && !input.classList.contains("invalid") && input.value !== fmt(v)) {
         input.value = fmt(v);
       }
@@ -137,7 +150,9 @@ function build(root, sec, rigid) {
     choice("objective", "synthesis.objective", "", [["", "default (capacity with forces, else wcw)"], ["capacity", "capacity margin (N)"], ["wcw", "wrench-closure margin (rad)"], ["gdi", "mean dexterity (GDI)"]]),
     field("evaluations", "synthesis.budget.evaluations", ""),
     field("seed", "synthesis.seed", ""),
-    field("min anchor spacing (m)", "synthesis.require.min_anchor_spacing", ""));
+    field("min anchor spacing (m)", "synthesis.require.min_anchor_spacing", ""),
+    check("no cable interference", "synthesis.require.interference_free",
+      "Every candidate must be free of cable-cable contacts and platform crossings over the whole region"));
   const run = el("button", { type: "button", id: "syn-run", text: "Run synthesis" });
   const cancel = el("button", { type: "button", id: "syn-cancel", text: "Cancel", disabled: true });
   const remove = el("button", { type: "button", id: "syn-remove", text: "Remove the synthesis section" });
@@ -368,8 +383,8 @@ function showResult(last) {
   if (!box) return;
   const c = last.certificate;
   const cert = c.certified
-    ? `Certified over the whole region: the margin is at least ${c.lower_bound.toFixed(3)} everywhere (${c.boxes_proved.toLocaleString()} boxes proved). The certificate is of design 1 below, outlined green on the maps: load it to see its own maps under it.`
-    : `Not certified: ${c.boxes_failed} boxes failed (red on the maps), ${c.boxes_undecided} undecided (orange); ${c.boxes_proved} proved. The certificate is of design 1 below: load it to see its own maps under the boxes.`;
+    ? `Certified over the whole region: the margin is at least ${c.lower_bound.toFixed(3)} everywhere (${c.boxes_proved.toLocaleString()} boxes proved). The certificate is of design 1 below: load it to see it on its own maps (the proved region outlined green).`
+    : `Not certified: ${c.boxes_failed} boxes failed (red on the maps), ${c.boxes_undecided} undecided (orange); ${c.boxes_proved} proved. The certificate is of design 1 below: load it to see the boxes on its own maps.`;
   const rows = last.top.map((t, i) => {
     const tr = el("tr", { tabIndex: 0, dataset: { top: String(i) } },
       el("td", { text: String(i + 1) }),
@@ -410,7 +425,8 @@ function wire() {
     const t = ev.target;
     const f = t.dataset?.field;
     if (!f || !f.startsWith("synthesis.") || t.value === "list") return;
-    act(() => app().setSynthesisField(f, t.value), {});
+    const text = t.type === "checkbox" ? String(t.checked) : t.value;
+    act(() => app().setSynthesisField(f, text), {});
   });
   wireMaps();
   wireRobot();

@@ -92,11 +92,16 @@ test('synth3b: the requirement in the panel; a small run gives the design cdpr s
   assert.deepEqual(last.certificate.lower_bound, cli.certificate.lower_bound);
   // the run did not touch the design
   assert.deepEqual(await designOf(page), before);
-  // the certificate on the maps: the region outlined green (certified) or red boxes
+  // the certificate on the maps: the region outlined green (certified) or red boxes, on the
+  // found design's own maps only (before it is loaded the maps are the preset's)
   await settle(page);
   const colour = last.certificate.certified ? GREEN : RED;
+  const n0 = await countColour(page, '#map-dexterity', colour);
+  await (await page.$$('#syn-top tbody tr'))[0].click();
+  await settle(page);
   const n = await countColour(page, '#map-dexterity', colour);
-  log(`certificate ${last.certificate.certified ? 'certified' : 'not certified'}: ${n} outline pixels on the dexterity map`);
+  log(`certificate ${last.certificate.certified ? 'certified' : 'not certified'}: ${n0} outline pixels on the preset's dexterity map, ${n} once design 1 is loaded`);
+  assert.ok(n0 < 10, `${n0} pixels of the certificate's colour on another design's maps`);
   assert.ok(n > 50, `only ${n} pixels of the certificate's colour`);
   const found = await audit(page);
   log(`axe with the panel, its results and the certificate shown: ${found.length} kinds of violation`);
@@ -113,7 +118,10 @@ test('synth3b: the requirement in the panel; a small run gives the design cdpr s
     fullPage: true,
     clip: { x: 0, y: top, width: 1400, height: panel.y + panel.height - top },
   });
-  // a top design loads with one click; Undo brings the design back
+  // a top design loads with one click; Undo brings the design back (design 1 first)
+  await page.click('#undo');
+  await settle(page);
+  assert.deepEqual((await designOf(page)).cables, before.cables);
   const rows = await page.$$('#syn-top tbody tr');
   assert.ok(rows.length >= 2, `${rows.length} top designs`);
   await rows[1].click();

@@ -37,7 +37,26 @@ fn rect(b: &[f64]) -> Option<Rect4> {
     (b.len() >= 4).then(|| [b[0], b[1], b[2], b[3]])
 }
 
-/// What the maps of the edited design show of its synthesis; `None` without a section.
+/// Whether the design edited is the design a run found (its anchors, platform points and C;
+/// the editor keeps 12 significant digits, so the points within 1e-9 m): its certificate is
+/// then about the maps shown.
+pub fn is_found(s: &Session, found: &crate::design::Design) -> bool {
+    let d = s.design();
+    let near =
+        |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() <= 1e-9 && (a[1] - b[1]).abs() <= 1e-9;
+    let same_point = |a: Option<[f64; 2]>, b: Option<[f64; 2]>| match (a, b) {
+        (Some(a), Some(b)) => near(a, b),
+        (a, b) => a.is_none() && b.is_none(),
+    };
+    d.transmission == found.transmission
+        && d.cables.len() == found.cables.len()
+        && (d.cables.iter().zip(&found.cables))
+            .all(|(a, b)| near(a.base, b.base) && same_point(a.platform, b.platform))
+}
+
+/// What the maps of the edited design show of its synthesis; `None` without a section. The
+/// certificate (proved outline, failed and undecided boxes) only on the found design's own
+/// maps ([`is_found`]): before it is loaded, the maps are another design's.
 pub fn map_overlay(s: &Session) -> Option<MapOverlay> {
     let sec = s.synthesis_section()?;
     let r = sec.region;
@@ -48,7 +67,7 @@ pub fn map_overlay(s: &Session) -> Option<MapOverlay> {
         failed: Vec::new(),
         undecided: Vec::new(),
     };
-    if let Some(res) = &s.synth().result {
+    if let Some(res) = s.synth().result.as_ref().filter(|r| is_found(s, &r.design)) {
         let c = &res.certificate;
         let nf = c.boxes_failed.min(c.failed.len());
         o.failed = c.failed[..nf].iter().filter_map(|b| rect(b)).collect();

@@ -272,7 +272,13 @@ fn set_in(s: &mut Synthesis, path: &str, text: &str) -> Result<()> {
         "require.min_anchor_spacing" => {
             s.require.min_anchor_spacing = if blank { 0.0 } else { parse_f64(f, text)? }
         }
-        "require.interference_free" => s.require.interference_free = text == "true",
+        "require.interference_free" => {
+            s.require.interference_free = match text {
+                "true" => true,
+                "false" => false,
+                _ => return Err(unknown(f)),
+            }
+        }
         _ => return Err(unknown(f)),
     }
     Ok(())
