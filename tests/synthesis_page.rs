@@ -23,7 +23,7 @@ fn clock() -> f64 {
 fn setting_up_gives_the_frame_edges_of_synth3b_and_undo_removes_it() {
     let mut s = Session::new("payload3b").unwrap();
     assert!(s.design().synthesis.is_none());
-    s.setup_synthesis().unwrap();
+    s.synthesis_edit().setup().unwrap();
     let got = s.design().synthesis.clone().unwrap();
     let want = presets::synth_3b().synthesis.unwrap();
     assert_eq!(got.anchors, want.anchors);
@@ -34,18 +34,23 @@ fn setting_up_gives_the_frame_edges_of_synth3b_and_undo_removes_it() {
     );
     assert!(s.undo().unwrap());
     assert!(s.design().synthesis.is_none());
-    assert!(s.synthesis_section().is_none());
+    assert!(s.synthesis().section().is_none());
 }
 
 #[test]
 fn a_field_edit_changes_the_section_and_undo_restores_it() {
     let mut s = Session::new("synth3b").unwrap();
-    s.set_synthesis_field("synthesis.region.x[0]", "0.25")
+    s.synthesis_edit()
+        .set_field("synthesis.region.x[0]", "0.25")
         .unwrap();
-    s.set_synthesis_field("synthesis.anchors[2].x[1]", "0.8")
+    s.synthesis_edit()
+        .set_field("synthesis.anchors[2].x[1]", "0.8")
         .unwrap();
-    s.set_synthesis_field("synthesis.objective", "wcw").unwrap();
-    s.set_synthesis_field("synthesis.budget.evaluations", "5000")
+    s.synthesis_edit()
+        .set_field("synthesis.objective", "wcw")
+        .unwrap();
+    s.synthesis_edit()
+        .set_field("synthesis.budget.evaluations", "5000")
         .unwrap();
     let sec = s.design().synthesis.clone().unwrap();
     assert_eq!(sec.region.x, [0.25, 0.7]);
@@ -56,7 +61,9 @@ fn a_field_edit_changes_the_section_and_undo_restores_it() {
     }
     assert_eq!(s.design().synthesis, presets::synth_3b().synthesis);
     // a dragged region, corners in any order, to the millimetre
-    s.set_synthesis_region([0.6004, 0.4], [0.55, 0.35]).unwrap();
+    s.synthesis_edit()
+        .set_region([0.6004, 0.4], [0.55, 0.35])
+        .unwrap();
     let r = s.design().synthesis.clone().unwrap().region;
     assert_eq!((r.x, r.y), ([0.4, 0.6], [0.35, 0.55]));
     assert!(s.undo().unwrap());
@@ -68,7 +75,8 @@ fn bad_values_are_problems_at_their_field() {
     let mut s = Session::new("synth3b").unwrap();
     // not a number: nothing changes, the field is named
     assert!(
-        s.set_synthesis_field("synthesis.region.x[0]", "abc")
+        s.synthesis_edit()
+            .set_field("synthesis.region.x[0]", "abc")
             .is_err()
     );
     assert_eq!(s.problems().len(), 1);
@@ -78,22 +86,30 @@ fn bad_values_are_problems_at_their_field() {
     assert_eq!(s.design().synthesis, presets::synth_3b().synthesis);
     // min > max: the core's message at synthesis.region.x; the maps keep the last valid design
     assert!(
-        s.set_synthesis_field("synthesis.region.x[0]", "0.9")
+        s.synthesis_edit()
+            .set_field("synthesis.region.x[0]", "0.9")
             .is_err()
     );
     let p = cdpr::session::Problem::from(&s.problems()[0]);
     assert_eq!(p.field, "synthesis.region.x");
     assert_eq!(s.design().synthesis, presets::synth_3b().synthesis);
-    assert!(s.synthesis_job().is_err());
+    assert!(s.synthesis().job().is_err());
     // more actuators than cables
-    s.set_synthesis_field("synthesis.region.x[0]", "0.3")
+    s.synthesis_edit()
+        .set_field("synthesis.region.x[0]", "0.3")
         .unwrap();
-    assert!(s.set_synthesis_field("synthesis.actuators", "9").is_err());
+    assert!(
+        s.synthesis_edit()
+            .set_field("synthesis.actuators", "9")
+            .is_err()
+    );
     let p = cdpr::session::Problem::from(&s.problems()[0]);
     assert_eq!(p.field, "synthesis.actuators");
-    s.set_synthesis_field("synthesis.actuators", "4").unwrap();
+    s.synthesis_edit()
+        .set_field("synthesis.actuators", "4")
+        .unwrap();
     assert!(s.problems().is_empty());
-    assert!(s.synthesis_job().is_ok());
+    assert!(s.synthesis().job().is_ok());
 }
 
 /// The design's anchors are `want`'s to 1e-9 m: the editor keeps what it shows, 12
@@ -115,13 +131,13 @@ fn loading_a_top_design_is_one_undoable_edit() {
     // the edit state (the design as the editor holds it: a design rebuilt from it has the
     // load's -49.05 N as typed where the preset computes 5 x 9.81)
     let before = s.edit().clone();
-    let d = cdpr::Design::from_json(&s.synthesis_job().unwrap()).unwrap();
+    let d = cdpr::Design::from_json(&s.synthesis().job().unwrap()).unwrap();
     let r = run(&d, Some(3000), Some(2), clock, None).unwrap();
     assert!(r.evaluations <= 3000);
     assert!(r.top.len() >= 2);
-    s.synthesis_started();
-    assert!(s.synthesis_done(r.clone()));
-    s.load_top_design(1).unwrap();
+    s.synthesis_edit().started();
+    assert!(s.synthesis_edit().done(r.clone()));
+    s.synthesis_edit().load_top(1).unwrap();
     let t = &r.top[1];
     close(s.design(), &t.anchors);
     assert_eq!(s.design().transmission, t.transmission);
@@ -131,17 +147,17 @@ fn loading_a_top_design_is_one_undoable_edit() {
     assert!(s.redo().unwrap());
     assert_eq!(s.design().transmission, t.transmission);
     // the best one is the run's design
-    s.load_top_design(0).unwrap();
+    s.synthesis_edit().load_top(0).unwrap();
     close(s.design(), &r.top[0].anchors);
     let a: Vec<[f64; 2]> = r.design.cables.iter().map(|c| c.base).collect();
     close(s.design(), &a);
     assert_eq!(s.design().transmission, r.design.transmission);
-    assert!(s.load_top_design(99).is_err());
+    assert!(s.synthesis_edit().load_top(99).is_err());
     // another design loaded: the result is gone, and a late one from the run is dropped
     s.load_preset("fig3b").unwrap();
-    assert!(s.synth().result.is_none());
-    assert!(!s.synthesis_done(r));
-    assert!(s.load_top_design(0).is_err());
+    assert!(s.synthesis().state().result.is_none());
+    assert!(!s.synthesis_edit().done(r));
+    assert!(s.synthesis_edit().load_top(0).is_err());
 }
 
 /// On a region as large as the frame allows the certificate fails somewhere: the red boxes
@@ -152,19 +168,21 @@ fn loading_a_top_design_is_one_undoable_edit() {
 #[test]
 fn the_overlay_red_boxes_are_the_certificates_failed_boxes() {
     let mut s = Session::new("synth3b").unwrap();
-    s.set_synthesis_region([0.02, 0.98], [0.02, 0.98]).unwrap();
-    let d = cdpr::Design::from_json(&s.synthesis_job().unwrap()).unwrap();
+    s.synthesis_edit()
+        .set_region([0.02, 0.98], [0.02, 0.98])
+        .unwrap();
+    let d = cdpr::Design::from_json(&s.synthesis().job().unwrap()).unwrap();
     let r = run(&d, Some(2000), Some(1), clock, None).unwrap();
     let c = r.certificate.clone();
     assert!(!c.certified && c.boxes_failed > 0, "{c:?}");
-    s.synthesis_started();
-    assert!(s.synthesis_done(r.clone()));
+    s.synthesis_edit().started();
+    assert!(s.synthesis_edit().done(r.clone()));
     // on the maps of the design edited (synth3b's, not the found one) only the region
     let o = map_overlay(&s).unwrap();
     assert!(o.failed.is_empty() && o.undecided.is_empty() && o.certified.is_none());
     assert_eq!(o.region, [0.02, 0.98, 0.02, 0.98]);
     // the found design loaded: its certificate on its maps
-    s.load_top_design(0).unwrap();
+    s.synthesis_edit().load_top(0).unwrap();
     let o = map_overlay(&s).unwrap();
     let nf = c.boxes_failed.min(c.failed.len());
     assert_eq!(o.failed.len(), nf);
@@ -183,7 +201,7 @@ fn the_overlay_red_boxes_are_the_certificates_failed_boxes() {
         assert!(m < 1e-9, "box {b:?}: margin {m} at its centre");
     }
     // without a result only the region
-    s.synthesis_cancel();
+    s.synthesis_edit().cancel();
     let o = map_overlay(&s).unwrap();
     assert!(o.failed.is_empty() && o.certified.is_none());
 }
@@ -227,7 +245,7 @@ fn any_text_in_any_field_is_applied_or_a_problem_at_its_field() {
     let mut s = Session::new("synth3b").unwrap();
     for f in fields {
         for t in texts {
-            match s.set_synthesis_field(f, t) {
+            match s.synthesis_edit().set_field(f, t) {
                 Ok(()) => assert!(s.problems().is_empty(), "{f} = {t:?}"),
                 Err(_) => {
                     let p = cdpr::session::Problem::from(&s.problems()[0]);
@@ -242,23 +260,27 @@ fn any_text_in_any_field_is_applied_or_a_problem_at_its_field() {
         s.load_preset("synth3b").unwrap();
     }
     // the interference requirement, a checkbox's "true" and "false"
-    s.set_synthesis_field("synthesis.require.interference_free", "true")
+    s.synthesis_edit()
+        .set_field("synthesis.require.interference_free", "true")
         .unwrap();
-    assert!(s.synthesis_section().unwrap().require.interference_free);
-    s.set_synthesis_field("synthesis.require.interference_free", "false")
+    assert!(s.synthesis().section().unwrap().require.interference_free);
+    s.synthesis_edit()
+        .set_field("synthesis.require.interference_free", "false")
         .unwrap();
-    assert!(!s.synthesis_section().unwrap().require.interference_free);
+    assert!(!s.synthesis().section().unwrap().require.interference_free);
     assert!(
-        s.set_synthesis_field("synthesis.require.interference_free", "yes")
+        s.synthesis_edit()
+            .set_field("synthesis.require.interference_free", "yes")
             .is_err()
     );
     // unknown fields are the page's fault, not the user's
-    assert!(s.set_synthesis_field("synthesis.nope", "1").is_err());
+    assert!(s.synthesis_edit().set_field("synthesis.nope", "1").is_err());
     assert!(
-        s.set_synthesis_field("synthesis.anchors[8].x[0]", "1")
+        s.synthesis_edit()
+            .set_field("synthesis.anchors[8].x[0]", "1")
             .is_err()
     );
-    assert!(s.set_synthesis_field("region.x[0]", "1").is_err());
+    assert!(s.synthesis_edit().set_field("region.x[0]", "1").is_err());
 }
 
 /// The edited section travels with the design: a share link opened in a fresh session and
@@ -267,10 +289,12 @@ fn any_text_in_any_field_is_applied_or_a_problem_at_its_field() {
 #[test]
 fn the_edited_section_travels_in_the_share_link_and_the_autosave() {
     let mut s = Session::new("synth3b").unwrap();
-    s.set_synthesis_field("synthesis.region.y[1]", "0.66")
+    s.synthesis_edit()
+        .set_field("synthesis.region.y[1]", "0.66")
         .unwrap();
-    s.set_synthesis_field("synthesis.seed", "7").unwrap();
-    s.set_synthesis_field("synthesis.anchors[4].x[0]", "0.125")
+    s.synthesis_edit().set_field("synthesis.seed", "7").unwrap();
+    s.synthesis_edit()
+        .set_field("synthesis.anchors[4].x[0]", "0.125")
         .unwrap();
     let want = s.design().synthesis.clone().unwrap();
     assert_eq!(want.region.y, [0.3, 0.66]);
@@ -286,7 +310,7 @@ fn the_edited_section_travels_in_the_share_link_and_the_autosave() {
     let saved = s.save_state();
     let mut third = Session::new("fig3a").unwrap();
     third.restore_state(&saved).unwrap();
-    assert_eq!(third.synthesis_section(), Some(&want));
+    assert_eq!(third.synthesis().section(), Some(&want));
 }
 
 /// A range of actuators typed as `3-4` (or `[3, 4]`) is the section's range, and the run's
@@ -296,17 +320,33 @@ fn the_edited_section_travels_in_the_share_link_and_the_autosave() {
 fn a_range_of_actuators_gives_the_pareto_front() {
     use cdpr::synthesis::spec::Actuators;
     let mut s = Session::new("synth3b").unwrap();
-    s.set_synthesis_field("synthesis.actuators", "3-4").unwrap();
+    s.synthesis_edit()
+        .set_field("synthesis.actuators", "3-4")
+        .unwrap();
     let sec = s.design().synthesis.clone().unwrap();
     assert_eq!(sec.actuators, Some(Actuators::Range([3, 4])));
-    s.set_synthesis_field("synthesis.actuators", "[3, 4]")
+    s.synthesis_edit()
+        .set_field("synthesis.actuators", "[3, 4]")
         .unwrap();
-    assert!(s.set_synthesis_field("synthesis.actuators", "-3").is_err());
-    assert!(s.set_synthesis_field("synthesis.actuators", "0.5").is_err());
-    assert!(s.set_synthesis_field("synthesis.actuators", "4-3").is_err());
-    s.set_synthesis_field("synthesis.actuators", "3..4")
+    assert!(
+        s.synthesis_edit()
+            .set_field("synthesis.actuators", "-3")
+            .is_err()
+    );
+    assert!(
+        s.synthesis_edit()
+            .set_field("synthesis.actuators", "0.5")
+            .is_err()
+    );
+    assert!(
+        s.synthesis_edit()
+            .set_field("synthesis.actuators", "4-3")
+            .is_err()
+    );
+    s.synthesis_edit()
+        .set_field("synthesis.actuators", "3..4")
         .unwrap();
-    let d = cdpr::Design::from_json(&s.synthesis_job().unwrap()).unwrap();
+    let d = cdpr::Design::from_json(&s.synthesis().job().unwrap()).unwrap();
     let r = run(&d, Some(4000), Some(1), clock, None).unwrap();
     let front = r.pareto.clone().unwrap();
     assert!(!front.is_empty());
@@ -321,16 +361,16 @@ fn a_range_of_actuators_gives_the_pareto_front() {
 fn an_anchor_box_dragged_moves_and_undo_puts_it_back() {
     let mut s = Session::new("synth3b").unwrap();
     // cable 2's box: the left edge x = 0, y in [0, 1]; (0.001, 0.4) is on it, (0.3, 0.4) on none
-    assert_eq!(s.synthesis_box_at(0.001, 0.4, 0.01), Some(1));
-    assert_eq!(s.synthesis_box_at(0.3, 0.4, 0.01), None);
-    s.grab_synthesis_box(1).unwrap();
-    s.move_synthesis_box(0.05, 0.0).unwrap();
-    s.move_synthesis_box(0.1004, -0.2).unwrap(); // from the grab, not from the last move
-    assert!(s.release_synthesis_box());
-    assert!(!s.release_synthesis_box());
+    assert_eq!(s.synthesis().box_at(0.001, 0.4, 0.01), Some(1));
+    assert_eq!(s.synthesis().box_at(0.3, 0.4, 0.01), None);
+    s.synthesis_edit().grab_box(1).unwrap();
+    s.synthesis_edit().move_box(0.05, 0.0).unwrap();
+    s.synthesis_edit().move_box(0.1004, -0.2).unwrap(); // from the grab, not from the last move
+    assert!(s.synthesis_edit().release_box());
+    assert!(!s.synthesis_edit().release_box());
     let b = s.design().synthesis.clone().unwrap().anchors[1];
     assert_eq!((b.x, b.y), ([0.1, 0.1], [-0.2, 0.8]));
     assert!(s.undo().unwrap());
     assert_eq!(s.design().synthesis, presets::synth_3b().synthesis);
-    assert!(s.grab_synthesis_box(8).is_err());
+    assert!(s.synthesis_edit().grab_box(8).is_err());
 }

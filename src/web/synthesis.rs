@@ -60,25 +60,26 @@ impl App {
     pub fn synthesis_section(&self) -> Result<JsValue, JsValue> {
         self.0
             .session
-            .synthesis_section()
+            .synthesis()
+            .section()
             .map_or(Ok(JsValue::UNDEFINED), to_js)
     }
     /// Creates the default requirement from the design (one undoable edit).
     #[wasm_bindgen(js_name = setupSynthesis)]
     pub fn setup_synthesis(&mut self) -> Result<(), JsValue> {
-        let r = self.0.session.setup_synthesis();
+        let r = self.0.session.synthesis_edit().setup();
         Ok(self.0.done(r)?)
     }
     /// Removes the section (one undoable edit).
     #[wasm_bindgen(js_name = removeSynthesis)]
     pub fn remove_synthesis(&mut self) -> Result<(), JsValue> {
-        let r = self.0.session.remove_synthesis();
+        let r = self.0.session.synthesis_edit().remove();
         Ok(self.0.done(r)?)
     }
     /// Sets a field `synthesis.…` to the text typed.
     #[wasm_bindgen(js_name = setSynthesisField)]
     pub fn set_synthesis_field(&mut self, field: &str, text: &str) -> Result<(), JsValue> {
-        let r = self.0.session.set_synthesis_field(field, text);
+        let r = self.0.session.synthesis_edit().set_field(field, text);
         Ok(self.0.done(r)?)
     }
     /// Sets the region's x and y ranges (metres).
@@ -90,7 +91,11 @@ impl App {
         y0: f64,
         y1: f64,
     ) -> Result<(), JsValue> {
-        let r = self.0.session.set_synthesis_region([x0, x1], [y0, y1]);
+        let r = self
+            .0
+            .session
+            .synthesis_edit()
+            .set_region([x0, x1], [y0, y1]);
         Ok(self.0.done(r)?)
     }
     /// The anchor box under device pixel (px, py) of the robot view (within 6 CSS px), or -1.
@@ -101,13 +106,13 @@ impl App {
             return -1;
         };
         let reach = 6.0 * v.scale / v.px_per_m.max(1e-9);
-        let j = self.0.session.synthesis_box_at(x, y, reach);
+        let j = self.0.session.synthesis().box_at(x, y, reach);
         j.map_or(-1, |j| j as i32)
     }
     /// Grabs anchor box `j` for a drag in the robot view.
     #[wasm_bindgen(js_name = grabSynthesisBox)]
     pub fn grab_synthesis_box(&mut self, j: usize) -> Result<(), JsValue> {
-        Ok(self.0.session.grab_synthesis_box(j)?)
+        Ok(self.0.session.synthesis_edit().grab_box(j)?)
     }
     /// Moves the grabbed box by the drag from device pixel (px0, py0), where it was grabbed,
     /// to (px, py) of the robot view.
@@ -123,56 +128,58 @@ impl App {
         let (Some(a), Some(b)) = (pane.to_m(px0, py0), pane.to_m(px, py)) else {
             return Ok(());
         };
-        let r = (self.0.session).move_synthesis_box(b.0 - a.0, b.1 - a.1);
+        let r = (self.0.session)
+            .synthesis_edit()
+            .move_box(b.0 - a.0, b.1 - a.1);
         Ok(self.0.done(r)?)
     }
     /// Ends a box drag (recorded for undo); whether there was one.
     #[wasm_bindgen(js_name = releaseSynthesisBox)]
     pub fn release_synthesis_box(&mut self) -> Result<bool, JsValue> {
-        let r = self.0.session.release_synthesis_box();
+        let r = self.0.session.synthesis_edit().release_box();
         Ok(self.0.done(Ok(r))?)
     }
     /// The design file a run starts from (throws when the design cannot run).
     #[wasm_bindgen(js_name = synthesisJob)]
     pub fn synthesis_job(&self) -> Result<String, JsValue> {
-        Ok(self.0.session.synthesis_job()?)
+        Ok(self.0.session.synthesis().job()?)
     }
     /// A run started.
     #[wasm_bindgen(js_name = synthesisStarted)]
     pub fn synthesis_started(&mut self) -> Result<(), JsValue> {
-        self.0.session.synthesis_started();
+        self.0.session.synthesis_edit().started();
         Ok(self.0.done(Ok(()))?)
     }
     /// The worker's live report.
     #[wasm_bindgen(js_name = synthesisProgress)]
     pub fn synthesis_progress(&mut self, live: JsValue) -> Result<(), JsValue> {
         let l: Live = from_js(live, "the live report")?;
-        self.0.session.synthesis_progress(l);
+        self.0.session.synthesis_edit().progress(l);
         Ok(self.0.done(Ok(()))?)
     }
     /// The worker's result; false when another design was loaded since the run started.
     #[wasm_bindgen(js_name = synthesisDone)]
     pub fn synthesis_done(&mut self, result: JsValue) -> Result<bool, JsValue> {
         let r: PageResult = from_js(result, "the result")?;
-        let kept = self.0.session.synthesis_done(r);
+        let kept = self.0.session.synthesis_edit().done(r);
         Ok(self.0.done(Ok(kept))?)
     }
     /// The run was cancelled.
     #[wasm_bindgen(js_name = synthesisCancel)]
     pub fn synthesis_cancel(&mut self) -> Result<(), JsValue> {
-        self.0.session.synthesis_cancel();
+        self.0.session.synthesis_edit().cancel();
         Ok(self.0.done(Ok(()))?)
     }
     /// The last result's design file, if a run has finished.
     #[wasm_bindgen(js_name = synthesisResultJson)]
     pub fn synthesis_result_json(&self) -> Option<String> {
-        let r = self.0.session.synth().result.as_ref()?;
+        let r = self.0.session.synthesis().state().result.as_ref()?;
         Some(r.design.to_json())
     }
     /// Loads top design `i` of the last result into the editor (one undoable edit).
     #[wasm_bindgen(js_name = loadTopDesign)]
     pub fn load_top_design(&mut self, i: usize) -> Result<(), JsValue> {
-        let r = self.0.session.load_top_design(i);
+        let r = self.0.session.synthesis_edit().load_top(i);
         Ok(self.0.done(r)?)
     }
 }

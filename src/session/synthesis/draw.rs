@@ -58,7 +58,7 @@ pub fn is_found(s: &Session, found: &crate::design::Design) -> bool {
 /// certificate (proved outline, failed and undecided boxes) only on the found design's own
 /// maps ([`is_found`]): before it is loaded, the maps are another design's.
 pub fn map_overlay(s: &Session) -> Option<MapOverlay> {
-    let sec = s.synthesis_section()?;
+    let sec = s.synthesis().section()?;
     let r = sec.region;
     let mut o = MapOverlay {
         region: [r.x[0], r.x[1], r.y[0], r.y[1]],
@@ -67,7 +67,13 @@ pub fn map_overlay(s: &Session) -> Option<MapOverlay> {
         failed: Vec::new(),
         undecided: Vec::new(),
     };
-    if let Some(res) = s.synth().result.as_ref().filter(|r| is_found(s, &r.design)) {
+    if let Some(res) = s
+        .synthesis()
+        .state()
+        .result
+        .as_ref()
+        .filter(|r| is_found(s, &r.design))
+    {
         let c = &res.certificate;
         let nf = c.boxes_failed.min(c.failed.len());
         o.failed = c.failed[..nf].iter().filter_map(|b| rect(b)).collect();
@@ -172,10 +178,15 @@ pub fn draw_map<S: Surface>(pane: &MapPane<S>, grid: &Grid, s: &Session) -> Resu
 /// Draws the anchor boxes of the section (shaded) and, during a run, the best design so far
 /// (its anchors ringed and cables to the pose, orange) with its objective, over the robot view.
 pub fn draw_robot<S: Surface>(pane: &RobotPane<S>, s: &Session) -> Result<()> {
-    let (Some(sec), Some(view)) = (s.synthesis_section(), pane.view()) else {
+    let (Some(sec), Some(view)) = (s.synthesis().section(), pane.view()) else {
         return Ok(());
     };
-    let live = s.synth().live.as_ref().and_then(|l| l.design.as_ref());
+    let live = s
+        .synthesis()
+        .state()
+        .live
+        .as_ref()
+        .and_then(|l| l.design.as_ref());
     let px = |v: &RobotView, x: f64, y: f64| {
         let (a, b) = v.to_px(x, y);
         (a.round() as i32, b.round() as i32)

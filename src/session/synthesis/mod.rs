@@ -285,83 +285,38 @@ fn set_in(s: &mut Synthesis, path: &str, text: &str) -> Result<()> {
 }
 
 impl Session {
+    /// The Synthesis panel's reads (the section as edited, a run's state, the job to run).
+    pub fn synthesis(&self) -> SynthesisPart<'_> {
+        SynthesisPart { s: self }
+    }
+
+    /// The Synthesis panel's edits and a run's reports.
+    pub fn synthesis_edit(&mut self) -> SynthesisEdit<'_> {
+        SynthesisEdit { s: self }
+    }
+}
+
+/// The Synthesis panel's reads (the section as edited, a run's state, the job to run), as
+/// [`Session::synthesis`] lends them.
+pub struct SynthesisPart<'a> {
+    s: &'a Session,
+}
+
+impl<'a> SynthesisPart<'a> {
     /// The Synthesis panel's state (a run's live report and result).
-    pub fn synth(&self) -> &SynthState {
-        &self.synth
+    pub fn state(&self) -> &'a SynthState {
+        &self.s.synth
     }
 
     /// The `synthesis` section as edited (`None` when the design has none).
-    pub fn synthesis_section(&self) -> Option<&Synthesis> {
-        self.edit.kept.synthesis.as_ref()
-    }
-
-    /// "Set up a synthesis": gives the design the [`default_requirement`] of its last valid
-    /// design (one undoable edit); nothing when it has a section already.
-    pub fn setup_synthesis(&mut self) -> Result<()> {
-        if self.edit.kept.synthesis.is_some() {
-            return Ok(());
-        }
-        self.edit.kept.synthesis = Some(default_requirement(&self.primary.design));
-        self.mark(Redraw::All);
-        self.apply_and_checkpoint()
-    }
-
-    /// Removes the `synthesis` section (one undoable edit).
-    pub fn remove_synthesis(&mut self) -> Result<()> {
-        self.edit.kept.synthesis = None;
-        self.mark(Redraw::All);
-        self.apply_and_checkpoint()
-    }
-
-    /// Sets one field of the section (a design-file path such as `synthesis.region.x[0]`,
-    /// `synthesis.anchors[3].y[1]`, `synthesis.objective`) to the text typed, recorded for
-    /// undo. Text that is not a number changes nothing and is the field's problem; a number
-    /// the requirement refuses (min > max, a region outside the workspace, ...) is kept and
-    /// the core's problem is shown at its field, as for any other field.
-    pub fn set_synthesis_field(&mut self, field: &str, text: &str) -> Result<()> {
-        let path = field
-            .strip_prefix("synthesis.")
-            .ok_or_else(|| unknown(field))?;
-        let Some(mut s) = self.edit.kept.synthesis.clone() else {
-            return Err(Error::field(
-                "synthesis",
-                "is missing: set up a synthesis first",
-            ));
-        };
-        if let Err(e) = set_in(&mut s, path, text) {
-            if let Error::Field { .. } = e {
-                self.problems = vec![e.clone()];
-                return Err(Error::Invalid(vec![e]));
-            }
-            return Err(e);
-        }
-        self.edit.kept.synthesis = Some(s);
-        self.mark(Redraw::All);
-        self.apply_and_checkpoint()
-    }
-
-    /// Sets the region's x and y ranges (metres, rounded to the millimetre; the order of the
-    /// corners does not matter), one undoable edit: a rectangle dragged on a map.
-    pub fn set_synthesis_region(&mut self, x: [f64; 2], y: [f64; 2]) -> Result<()> {
-        if !(x.iter().chain(&y)).all(|v| v.is_finite()) {
-            return Err(Error::Usage("region: give x and y in metres".into()));
-        }
-        let Some(s) = self.edit.kept.synthesis.as_mut() else {
-            return Err(Error::field(
-                "synthesis",
-                "is missing: set up a synthesis first",
-            ));
-        };
-        let sorted = |r: [f64; 2]| [mm(r[0].min(r[1])), mm(r[0].max(r[1]))];
-        (s.region.x, s.region.y) = (sorted(x), sorted(y));
-        self.mark(Redraw::All);
-        self.apply_and_checkpoint()
+    pub fn section(&self) -> Option<&'a Synthesis> {
+        self.s.edit.kept.synthesis.as_ref()
     }
 
     /// The anchor box whose drawn rectangle (grown by `reach` metres) holds (x, y) metres,
     /// the smallest such box first (a point box inside a segment's wins).
-    pub fn synthesis_box_at(&self, x: f64, y: f64, reach: f64) -> Option<usize> {
-        let sec = self.synthesis_section()?;
+    pub fn box_at(&self, x: f64, y: f64, reach: f64) -> Option<usize> {
+        let sec = self.s.synthesis().section()?;
         let area = |b: &Box2| (b.x[1] - b.x[0]) + (b.y[1] - b.y[0]);
         (sec.anchors.iter().enumerate())
             .filter(|(_, b)| {
@@ -372,57 +327,16 @@ impl Session {
             .map(|(j, _)| j)
     }
 
-    /// Grabs anchor box `j` for a drag ([`Session::move_synthesis_box`]).
-    pub fn grab_synthesis_box(&mut self, j: usize) -> Result<()> {
-        let Some(b) = self.synthesis_section().and_then(|s| s.anchors.get(j)) else {
-            return Err(Error::internal(format!(
-                "the page grabbed anchor box {}, which is not there",
-                j + 1
-            )));
-        };
-        self.synth.grabbed = Some((j, *b));
-        Ok(())
-    }
-
-    /// Moves the grabbed anchor box to where it was at the grab plus (dx, dy) metres (its
-    /// size kept, the corners rounded to the millimetre); recorded for undo at
-    /// [`Session::release_synthesis_box`].
-    pub fn move_synthesis_box(&mut self, dx: f64, dy: f64) -> Result<()> {
-        let Some((j, b0)) = self.synth.grabbed else {
-            return Ok(());
-        };
-        if !dx.is_finite() || !dy.is_finite() {
-            return Err(Error::Usage("anchor box: give a move in metres".into()));
-        }
-        let Some(b) = (self.edit.kept.synthesis.as_mut()).and_then(|s| s.anchors.get_mut(j)) else {
-            return Ok(());
-        };
-        b.x = b0.x.map(|v| mm(v + dx));
-        b.y = b0.y.map(|v| mm(v + dy));
-        self.mark(Redraw::Robot);
-        self.apply()
-    }
-
-    /// Ends a box drag, recorded for undo; whether there was one.
-    pub fn release_synthesis_box(&mut self) -> bool {
-        if self.synth.grabbed.take().is_none() {
-            return false;
-        }
-        self.checkpoint();
-        self.mark(Redraw::All);
-        true
-    }
-
     /// The design file a run starts from: the last valid design, which must have a
     /// `synthesis` section and no problem pending.
-    pub fn synthesis_job(&self) -> Result<String> {
-        if !self.problems.is_empty() {
+    pub fn job(&self) -> Result<String> {
+        if !self.s.problems.is_empty() {
             return Err(Error::Usage(
                 "synthesis: the design has problems (marked at their fields): fix them first"
                     .into(),
             ));
         }
-        let d = &self.primary.design;
+        let d = &self.s.primary.design;
         if d.synthesis.is_none() {
             return Err(Error::field(
                 "synthesis",
@@ -431,49 +345,161 @@ impl Session {
         }
         Ok(d.to_json())
     }
+}
+
+/// The Synthesis panel's edits and a run's reports, as [`Session::synthesis_edit`] lends them.
+pub struct SynthesisEdit<'a> {
+    s: &'a mut Session,
+}
+
+impl<'a> SynthesisEdit<'a> {
+    /// "Set up a synthesis": gives the design the [`default_requirement`] of its last valid
+    /// design (one undoable edit); nothing when it has a section already.
+    pub fn setup(&mut self) -> Result<()> {
+        if self.s.edit.kept.synthesis.is_some() {
+            return Ok(());
+        }
+        self.s.edit.kept.synthesis = Some(default_requirement(&self.s.primary.design));
+        self.s.mark(Redraw::All);
+        self.s.apply_and_checkpoint()
+    }
+
+    /// Removes the `synthesis` section (one undoable edit).
+    pub fn remove(&mut self) -> Result<()> {
+        self.s.edit.kept.synthesis = None;
+        self.s.mark(Redraw::All);
+        self.s.apply_and_checkpoint()
+    }
+
+    /// Sets one field of the section (a design-file path such as `synthesis.region.x[0]`,
+    /// `synthesis.anchors[3].y[1]`, `synthesis.objective`) to the text typed, recorded for
+    /// undo. Text that is not a number changes nothing and is the field's problem; a number
+    /// the requirement refuses (min > max, a region outside the workspace, ...) is kept and
+    /// the core's problem is shown at its field, as for any other field.
+    pub fn set_field(&mut self, field: &str, text: &str) -> Result<()> {
+        let path = field
+            .strip_prefix("synthesis.")
+            .ok_or_else(|| unknown(field))?;
+        let Some(mut s) = self.s.edit.kept.synthesis.clone() else {
+            return Err(Error::field(
+                "synthesis",
+                "is missing: set up a synthesis first",
+            ));
+        };
+        if let Err(e) = set_in(&mut s, path, text) {
+            if let Error::Field { .. } = e {
+                self.s.problems = vec![e.clone()];
+                return Err(Error::Invalid(vec![e]));
+            }
+            return Err(e);
+        }
+        self.s.edit.kept.synthesis = Some(s);
+        self.s.mark(Redraw::All);
+        self.s.apply_and_checkpoint()
+    }
+
+    /// Sets the region's x and y ranges (metres, rounded to the millimetre; the order of the
+    /// corners does not matter), one undoable edit: a rectangle dragged on a map.
+    pub fn set_region(&mut self, x: [f64; 2], y: [f64; 2]) -> Result<()> {
+        if !(x.iter().chain(&y)).all(|v| v.is_finite()) {
+            return Err(Error::Usage("region: give x and y in metres".into()));
+        }
+        let Some(s) = self.s.edit.kept.synthesis.as_mut() else {
+            return Err(Error::field(
+                "synthesis",
+                "is missing: set up a synthesis first",
+            ));
+        };
+        let sorted = |r: [f64; 2]| [mm(r[0].min(r[1])), mm(r[0].max(r[1]))];
+        (s.region.x, s.region.y) = (sorted(x), sorted(y));
+        self.s.mark(Redraw::All);
+        self.s.apply_and_checkpoint()
+    }
+
+    /// Grabs anchor box `j` for a drag ([`Session::move_synthesis_box`]).
+    pub fn grab_box(&mut self, j: usize) -> Result<()> {
+        let Some(b) = self.s.synthesis().section().and_then(|s| s.anchors.get(j)) else {
+            return Err(Error::internal(format!(
+                "the page grabbed anchor box {}, which is not there",
+                j + 1
+            )));
+        };
+        self.s.synth.grabbed = Some((j, *b));
+        Ok(())
+    }
+
+    /// Moves the grabbed anchor box to where it was at the grab plus (dx, dy) metres (its
+    /// size kept, the corners rounded to the millimetre); recorded for undo at
+    /// [`Session::release_synthesis_box`].
+    pub fn move_box(&mut self, dx: f64, dy: f64) -> Result<()> {
+        let Some((j, b0)) = self.s.synth.grabbed else {
+            return Ok(());
+        };
+        if !dx.is_finite() || !dy.is_finite() {
+            return Err(Error::Usage("anchor box: give a move in metres".into()));
+        }
+        let Some(b) = (self.s.edit.kept.synthesis.as_mut()).and_then(|s| s.anchors.get_mut(j))
+        else {
+            return Ok(());
+        };
+        b.x = b0.x.map(|v| mm(v + dx));
+        b.y = b0.y.map(|v| mm(v + dy));
+        self.s.mark(Redraw::Robot);
+        self.s.apply()
+    }
+
+    /// Ends a box drag, recorded for undo; whether there was one.
+    pub fn release_box(&mut self) -> bool {
+        if self.s.synth.grabbed.take().is_none() {
+            return false;
+        }
+        self.s.checkpoint();
+        self.s.mark(Redraw::All);
+        true
+    }
 
     /// A run started: forgets the last result.
-    pub fn synthesis_started(&mut self) {
-        self.synth = SynthState {
+    pub fn started(&mut self) {
+        self.s.synth = SynthState {
             running: true,
             ..SynthState::default()
         };
-        self.mark(Redraw::All);
+        self.s.mark(Redraw::All);
     }
 
     /// The run's live report (the best design so far is drawn in the robot view; nothing
     /// when no run is in progress).
-    pub fn synthesis_progress(&mut self, live: Live) {
-        if self.synth.running {
-            self.synth.live = Some(live);
-            self.mark(Redraw::Robot);
+    pub fn progress(&mut self, live: Live) {
+        if self.s.synth.running {
+            self.s.synth.live = Some(live);
+            self.s.mark(Redraw::Robot);
         }
     }
 
     /// The run's result (the certificate is drawn on the maps); false, and nothing kept, when
     /// no run is in progress (another design was loaded since it started).
-    pub fn synthesis_done(&mut self, r: PageResult) -> bool {
-        if !self.synth.running {
+    pub fn done(&mut self, r: PageResult) -> bool {
+        if !self.s.synth.running {
             return false;
         }
-        self.synth = SynthState {
+        self.s.synth = SynthState {
             result: Some(r),
             ..SynthState::default()
         };
-        self.mark(Redraw::All);
+        self.s.mark(Redraw::All);
         true
     }
 
     /// The run was cancelled: nothing of it is kept, the design is untouched.
-    pub fn synthesis_cancel(&mut self) {
-        self.synth = SynthState::default();
-        self.mark(Redraw::All);
+    pub fn cancel(&mut self) {
+        self.s.synth = SynthState::default();
+        self.s.mark(Redraw::All);
     }
 
     /// Loads top design `i` of the last result into the editor, one undoable edit (undo
     /// brings back the design before it). The pose is kept when it stays inside.
-    pub fn load_top_design(&mut self, i: usize) -> Result<()> {
-        let Some(r) = self.synth.result.as_ref() else {
+    pub fn load_top(&mut self, i: usize) -> Result<()> {
+        let Some(r) = self.s.synth.result.as_ref() else {
             return Err(Error::Usage("synthesis: no run has finished yet".into()));
         };
         let Some(t) = r.top.get(i) else {
@@ -492,10 +518,10 @@ impl Session {
             }
         }
         d.transmission = t.transmission.clone();
-        self.edit = super::Edit::of(&d);
-        self.selected = None;
-        self.mark(Redraw::All);
-        self.apply_and_checkpoint()
+        self.s.edit = super::Edit::of(&d);
+        self.s.selected = None;
+        self.s.mark(Redraw::All);
+        self.s.apply_and_checkpoint()
     }
 }
 
