@@ -199,8 +199,13 @@ fn matrix(name: &str, m: &nalgebra::DMatrix<f64>) -> String {
 /// A (eq. 8), J (eq. 9), K (eq. 13) and the four local indices; the core's message where the
 /// pose has none.
 pub fn inspect(robot: &Robot, x: f64, y: f64) -> String {
+    inspect_at(robot, x, y, robot.design().workspace.phi)
+}
+
+/// [`inspect`] at the orientation `phi` (a rigid platform's; ignored for a point platform),
+/// e.g. a path's sample's.
+pub fn inspect_at(robot: &Robot, x: f64, y: f64, phi: f64) -> String {
     let d = robot.design();
-    let phi = d.workspace.phi;
     let a = match robot.analyse(x, y, phi) {
         Ok(a) => a,
         Err(e) => return e.to_string(),

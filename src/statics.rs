@@ -37,13 +37,29 @@ pub fn pose_forces(
     analysis: &PoseAnalysis,
     phi: f64,
 ) -> PoseForces {
+    pose_forces_for(robot, spec, analysis, &spec.required(phi))
+}
+
+/// [`pose_forces`] with another required box than the platform's at rest: `required`, e.g.
+/// the one a sample of a path needs with its inertia ([`ForceSpec::required_moving`]).
+pub fn pose_forces_for(
+    robot: &Robot,
+    spec: &ForceSpec,
+    analysis: &PoseAnalysis,
+    required: &crate::forces::Required,
+) -> PoseForces {
     let a = &analysis.wrench_matrix;
     let m = a.ncols();
-    let required = spec.required(phi);
     let (capacity_margin, tensions) = if a.nrows() == 2 {
         let cols: Vec<[f64; 2]> = (0..m).map(|i| [a[(0, i)], a[(1, i)]]).collect();
         (
-            spec.margin_2d(&cols),
+            forces::capacity_margin_2d(
+                &cols,
+                &spec.tmin,
+                &spec.tmax,
+                required.centre2(),
+                required.half2(),
+            ),
             forces::tensions(&cols, &spec.tmin, &spec.tmax, required.centre2()),
         )
     } else {
@@ -52,7 +68,13 @@ pub fn pose_forces(
             .map(|i| [a[(0, i)], a[(1, i)], a[(2, i)] * inv_l])
             .collect();
         (
-            spec.margin_3d(&cols, phi),
+            forces::capacity_margin_3d(
+                &cols,
+                &spec.tmin,
+                &spec.tmax,
+                required.centre,
+                required.half,
+            ),
             forces::tensions(&cols, &spec.tmin, &spec.tmax, required.centre),
         )
     };

@@ -6,6 +6,8 @@
 //! exactly the infeasible intervals (checked against the core's own feasibility test at
 //! each run's middle and at every sample); CASPR files open as a design.
 
+mod common;
+
 use cdpr::motion::{Motion, Scratchpad};
 use cdpr::presets;
 use cdpr::session::Session;
@@ -381,4 +383,192 @@ fn random_edits_never_panic_and_the_design_stays_valid() {
             let _ = s.motion().view();
         }
     }
+}
+
+// a path longer than the page computes (PAGE_SAMPLES)
+
+#[test]
+fn a_path_of_more_samples_than_the_page_computes_is_refused_at_the_time_step_and_kept() {
+    use cdpr::session::motion::PAGE_SAMPLES;
+    assert_eq!(PAGE_SAMPLES, 20_000);
+    let mut s = session();
+    // payload3b-move runs 2 s: at 0.1 ms, t_i = i 0.1 ms for i = 0 .. 19,999 (below 2 s),
+    // then 2 s itself, 20,001 samples: one over the cap
+    s.set_path_field("trajectory.time_step", "0.0001").unwrap();
+    assert!(
+        s.problems().is_empty(),
+        "the design is valid: {:?}",
+        s.problems()
+    );
+    assert!(s.motion().path().is_none(), "not computed");
+    let v = s.motion().view();
+    assert!(v.on);
+    assert_eq!(v.problem_field, "trajectory.time_step");
+    let msg = v.problem.expect("a message");
+    // how many, the cap, what to change: 2 s / 19,999 = 100.005 µs rounded up to three
+    // figures is 101 µs
+    for part in [
+        "20,001 samples",
+        "20,000",
+        "at least 0.000101 s",
+        "cdpr motion",
+    ] {
+        assert!(msg.contains(part), "{part:?} in {msg}");
+    }
+    assert!(v.summary.is_none() && v.at.is_none() && s.motion().csv().is_none());
+    // scrubbing a path not computed changes nothing
+    let pose = s.pose();
+    s.scrub(1.0).unwrap();
+    assert_eq!(s.pose(), pose);
+    // the design keeps the time step: in the design, the autosave and the link
+    let dt = |d: &cdpr::Design| d.trajectory.as_ref().unwrap().time_step;
+    assert_eq!(dt(s.design()), 0.0001);
+    s.checkpoint();
+    let mut r = Session::new("fig3a").unwrap();
+    r.restore_state(&s.save_state()).unwrap();
+    assert_eq!(dt(r.design()), 0.0001);
+    let mut o = Session::new("fig3a").unwrap();
+    o.open_link(&s.share_link(Default::default())).unwrap();
+    assert_eq!(dt(o.design()), 0.0001);
+    // the time step the message names is computed: below 2 s, i = 0 .. 19,801
+    // (19,801 x 0.000101 = 1.9999 s), then 2 s, 19,803 samples
+    s.set_path_field("trajectory.time_step", "0.000101")
+        .unwrap();
+    assert_eq!(s.motion().path().expect("computed").path.len(), 19_803);
+    assert!(s.motion().view().problem.is_none());
+    // and undo gives back the refused one, still refused
+    assert!(s.undo().unwrap());
+    assert_eq!(dt(s.design()), 0.0001);
+    assert!(s.motion().path().is_none());
+}
+
+// the forces panel and the inspector follow the scrubbed sample with its dynamics
+
+/// The tensions and margins `cdpr motion` writes for a design at sample `i`: (t, tensions,
+/// tension margin, capacity margin).
+fn cli_sample(d: &cdpr::Design, i: usize) -> (f64, Vec<f64>, f64, f64, Vec<f64>) {
+    let (code, out, err) = common::cdpr(&["motion", "-"], d.to_json());
+    assert_eq!((code, err.as_str()), (0, ""));
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let s = &v["samples"][i];
+    let f = |k: &str| s[k].as_f64().unwrap();
+    let list = |k: &str| -> Vec<f64> {
+        (s[k].as_array().unwrap().iter())
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    (
+        f("t"),
+        list("tensions"),
+        f("tension_margin"),
+        f("capacity_margin"),
+        list("lengths"),
+    )
+}
+
+/// The QP's tensions and the margins of the same pose and required box, from the page's
+/// analysis (`Robot::analyse`) and from the command's kernel columns: the same numbers to
+/// rounding of the columns (~1e-15 relative); tensions of tens of newtons through a
+/// well-conditioned QP stay within 1e-9 N.
+const FORCE_TOL: f64 = 1e-9;
+
+#[test]
+fn the_forces_panel_shows_the_scrubbed_samples_dynamics() {
+    let mut s = session();
+    let d = presets::get("payload3b-move").unwrap();
+    // sample 37 (t = 0.37 s): accelerating out of the first waypoint, feasible
+    let (t, tau, tm, cm, _) = cli_sample(&d, 37);
+    s.scrub(t).unwrap();
+    let f = s.forces();
+    assert_eq!(f.path().map(|w| w.t), Some(t));
+    let v = f.at_pose().expect("forces");
+    let got = v.forces.tensions.clone().expect("tensions");
+    assert_eq!(got.len(), tau.len());
+    for (a, b) in got.iter().zip(&tau) {
+        assert!((a - b).abs() <= FORCE_TOL, "{got:?} vs cdpr motion {tau:?}");
+    }
+    assert!((v.forces.tension_margin.unwrap() - tm).abs() <= FORCE_TOL);
+    assert!((v.forces.capacity_margin.unwrap() - cm).abs() <= FORCE_TOL);
+    assert!(
+        f.text()
+            .starts_with(&format!("at t = {t:.3} s on the path"))
+    );
+    // the static tensions of that pose differ (the test can fail): the 5 kg accelerating
+    // needs newtons more than its weight alone
+    let spec = cdpr::forces::ForceSpec::new(&d).unwrap().unwrap();
+    let (x, y) = s.pose();
+    let robot = cdpr::Robot::new(&d).unwrap();
+    let at_rest = cdpr::render::forces::ForceView::at(&robot, &spec, x, y, 0.0).unwrap();
+    let rest = at_rest.forces.tensions.unwrap();
+    let most = (rest.iter().zip(&tau)).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(most > 0.1, "static {rest:?} vs moving {tau:?}");
+    // the pose set elsewhere: the static forces again, without the path's heading
+    s.set_pose(x + 0.01, y).unwrap();
+    assert!(s.forces().path().is_none());
+    let here = cdpr::render::forces::ForceView::at(&robot, &spec, x + 0.01, y, 0.0).unwrap();
+    assert_eq!(s.forces().at_pose().unwrap().forces, here.forces);
+    assert!(!s.forces().text().contains("on the path"));
+}
+
+/// rigid8p-load with 5 kg off centre and a cubic path turning to phi = 0.2 rad at t = 1 s
+/// (the fuzz test's rigid path).
+fn moving_rigid() -> cdpr::Design {
+    let mut d = presets::rigid_parallelogram_load();
+    let f = d.forces.as_mut().unwrap();
+    f.mass = Some(cdpr::design::Mass {
+        mass: 5.0,
+        inertia: Some(0.02),
+        com: Some([0.04, 0.0]),
+    });
+    f.gravity = Some([0.0, -9.81]);
+    d.trajectory = Some(
+        serde_json::from_str(
+            r#"{"interpolation": "cubic", "time_step": 0.05, "points": [
+                {"t": 0, "pose": [0.3, 0.3, 0]},
+                {"t": 1, "pose": [0.5, 0.6, 0.2], "velocity": [0.1, 0, -0.2]},
+                {"t": 1.5, "pose": [0.7, 0.4, 0]}]}"#,
+        )
+        .unwrap(),
+    );
+    d
+}
+
+#[test]
+fn a_rigid_paths_sample_is_shown_at_its_phi() {
+    let d = moving_rigid();
+    let mut s = Session::new("fig3a").unwrap();
+    s.import_json(&d.to_json()).unwrap();
+    assert_eq!(s.design().workspace.phi, 0.0);
+    // sample 20 is t = 1 s, the waypoint at phi = 0.2 rad (the cubic passes through it to
+    // rounding, ~1e-16 rad)
+    let (t, tau, _, cm, lengths) = cli_sample(&d, 20);
+    assert_eq!(t, 1.0);
+    s.scrub(t).unwrap();
+    assert!(
+        (s.motion().phi() - 0.2).abs() <= 1e-12,
+        "{}",
+        s.motion().phi()
+    );
+    // the inspector: at phi 0.2 rad = 11.46°, with the command's cable lengths at the sample
+    let text = s.inspect();
+    assert!(text.starts_with("at t = 1.000 s on the path"), "{text}");
+    assert!(text.contains("φ = 11.46°"), "{text}");
+    let row = lengths
+        .iter()
+        .map(|l| format!("{l:.4}"))
+        .collect::<Vec<_>>();
+    assert!(text.contains(&row.join("  ")), "{row:?} in {text}");
+    // the forces panel: the command's tensions and margin at the sample (its phi, its
+    // velocity and acceleration through the waypoint)
+    let v = s.forces().at_pose().expect("forces");
+    assert_eq!(s.forces().path().map(|w| w.phi), Some(s.motion().phi()));
+    let got = v.forces.tensions.clone().expect("tensions");
+    for (a, b) in got.iter().zip(&tau) {
+        assert!((a - b).abs() <= FORCE_TOL, "{got:?} vs cdpr motion {tau:?}");
+    }
+    assert!((v.forces.capacity_margin.unwrap() - cm).abs() <= FORCE_TOL);
+    // unscrubbed: the workspace's phi again
+    s.unscrub();
+    assert_eq!(s.motion().phi(), 0.0);
+    assert!(s.inspect().contains("φ = 0.00°"));
 }

@@ -94,6 +94,9 @@ function render() {
       el("div", { className: "field" }, el("label", { for: "motion-interp", text: "Interpolation" }), interp),
       el("div", { className: "field" }, el("label", { for: "motion-step", text: "Time step (s)" }),
         el("input", { id: "motion-step", value: text.time_step, inputmode: "decimal", dataset: { field: "trajectory.time_step" } })),
+      // a path of more samples than the page computes (PAGE_SAMPLES in src/session/motion): why
+      // there is no path, what to change (kept apart from app.js's field errors, which it clears)
+      el("p", { id: "motion-step-note", className: "motion-cap", role: "alert" }),
       el("button", { type: "button", id: "motion-remove-path", text: "Remove the path" })),
     el("div", { className: "table-wrap" }, table(text)),
     el("span", { className: "field-error", id: "err-trajectory", role: "alert" }),
@@ -185,8 +188,26 @@ function sync() {
   });
   const view = app().motionView();
   const out = $("motion-time");
+  const atStep = view.problem_field === "trajectory.time_step" ? view.problem : "";
+  const note = $("motion-step-note");
+  if (note.textContent !== atStep) note.textContent = atStep;
+  // not app.js's "invalid" class: its marking of the session's problems clears those
+  const stepInput = $("motion-step");
+  stepInput.classList.toggle("over-cap", !!atStep);
+  if (atStep) {
+    stepInput.setAttribute("aria-describedby", "motion-step-note");
+    stepInput.setAttribute("aria-invalid", "true");
+  } else if (stepInput.getAttribute("aria-describedby") === "motion-step-note") {
+    stepInput.removeAttribute("aria-describedby");
+    stepInput.removeAttribute("aria-invalid");
+  }
+  // no path: no stale plots, summary or intervals of the path before
+  $("motion-plots").style.display = view.summary ? "" : "none";
   if (view.problem || !view.summary) {
-    out.textContent = view.problem || "";
+    stop();
+    out.textContent = view.problem ? (atStep ? "No path computed: see the time step." : view.problem) : "";
+    $("motion-intervals").textContent = "";
+    $("motion-summary").replaceChildren();
     return;
   }
   const scrub = $("motion-scrub");

@@ -25,7 +25,7 @@ use crate::design::Design;
 use crate::forces::{self, ForceSpec, Required};
 use crate::grid::Maps;
 use crate::robot::Robot;
-use crate::statics::{PoseForces, pose_forces};
+use crate::statics::{PoseForces, pose_forces_for};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, VPos};
 
@@ -66,11 +66,22 @@ impl ForceView {
     /// The analysis of `robot` at (x, y, phi) with the bounds and load of `spec`; `None` where
     /// the pose has none (a cable of zero length).
     pub fn at(robot: &Robot, spec: &ForceSpec, x: f64, y: f64, phi: f64) -> Option<ForceView> {
+        ForceView::at_for(robot, spec, (x, y, phi), spec.required(phi))
+    }
+
+    /// [`ForceView::at`] at the pose (x, y, phi) with another required box than the platform's
+    /// at rest: `required`, e.g. a path's sample with its inertia
+    /// ([`ForceSpec::required_moving`]).
+    pub fn at_for(
+        robot: &Robot,
+        spec: &ForceSpec,
+        (x, y, phi): (f64, f64, f64),
+        required: Required,
+    ) -> Option<ForceView> {
         let a = robot.analyse(x, y, phi).ok()?;
-        let pf = pose_forces(robot, spec, &a, phi);
+        let pf = pose_forces_for(robot, spec, &a, &required);
         let w = &a.wrench_matrix;
         let m = w.ncols();
-        let required = spec.required(phi);
         let (t0, t1) = (&spec.tmin, &spec.tmax);
         let point = |poly: forces::TensionPolygon, tau: &Option<Vec<f64>>| {
             let z = tau.as_deref().map(|t| poly.coordinates(t));

@@ -300,7 +300,7 @@ impl Session {
 
     /// The forces of the last valid design at the pose (the forces panel).
     pub fn forces(&self) -> ForcesPart<'_> {
-        ForcesPart::new(&self.primary, self.pose)
+        ForcesPart::new(&self.primary, self.pose).on_path(self.motion().wrench())
     }
 
     /// The interaction in progress, if any: while one is, a new design's maps are computed
@@ -811,7 +811,7 @@ impl Session {
 
     /// The inspector's text at the pose.
     pub fn inspect(&self) -> String {
-        report::inspect(&self.primary.robot, self.pose.0, self.pose.1)
+        self.motion().inspect()
     }
 
     /// The edited design's maps as CSV, with `interference_free` and, with a phi range,

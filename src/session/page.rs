@@ -95,7 +95,7 @@ impl<S: Surface> Page<S> {
 
     fn draw_robot(&mut self) -> Result<()> {
         let s = &self.session;
-        let ((x, y), phi) = (s.pose(), s.design().workspace.phi);
+        let ((x, y), phi) = (s.pose(), s.motion().phi());
         let (f, warn) = (s.forces().at_pose(), s.rigid().cable_warnings());
         (self.robot).draw(s.design(), (x, y, phi), s.selected(), f.as_ref(), &warn)?;
         super::synthesis::draw::draw_robot(&self.robot, s)?;

@@ -101,9 +101,88 @@ test('a scrub to a time cdpr motion calls infeasible shows it, and the pose foll
   // polynomial evaluated the same way, to rounding
   assert.ok(Math.abs(pose[0] - bad.pose[0]) < 1e-12 && Math.abs(pose[1] - bad.pose[1]) < 1e-12, `${pose} vs ${bad.pose}`);
   const forces = await page.textContent('#forces-text');
+  // the forces panel shows the sample's dynamics: its tensions are cdpr motion's at that t
+  log(`forces panel at ${bad.t} s: ${forces.split('\n')[0]}`);
+  assert.match(forces, new RegExp(`^at t = ${bad.t.toFixed(3)} s on the path`));
   await scrubTo(page, good.t);
+  const goodForces = await page.textContent('#forces-text');
+  for (const [i, tau] of good.tensions.entries()) assert.ok(goodForces.includes(`τ${i + 1} = ${tau.toFixed(3)} N`), `τ${i + 1} = ${tau} in ${goodForces}`);
   assert.doesNotMatch(await page.textContent('#motion-time'), /infeasible/);
   assert.notEqual(await page.textContent('#forces-text'), forces, 'the forces panel follows the scrubber');
+  assert.deepEqual(errors, []);
+  await close();
+});
+
+test('a path of more samples than the page computes is refused at the time step and kept; its cost timed', async () => {
+  const { page, errors, close } = await movingPage();
+  const step = await page.$('#motion-step');
+  await step.fill('0.0001'); // 2 s: 20,001 samples, one over the cap of 20,000
+  await step.press('Tab');
+  await settle(page);
+  const note = await fieldError(step);
+  log(`time step 0.1 ms: ${note}`);
+  assert.match(note || '', /20,001 samples.*20,000.*0\.000101 s.*cdpr motion/);
+  assert.equal(JSON.parse(await design(page)).trajectory.time_step, 0.0001, 'the design keeps it');
+  assert.equal(await page.$eval('#motion-plots', (e) => getComputedStyle(e).display), 'none');
+  // the cost of a path at the cap on the page: a 19,803- and a 2,001-sample path, each edit
+  // timed in three parts (the edit with the path computed and the robot view and maps
+  // redrawn, the panel's view with the summary, the four plots); never asserted
+  const cost = await page.evaluate(() => {
+    const a = window.cdprApp;
+    document.getElementById('motion-plots').style.display = ''; // hidden while there was no path
+    const once = (dt) => {
+      const t0 = performance.now();
+      a.setPathField('trajectory.time_step', dt);
+      const t1 = performance.now();
+      const n = a.motionView().samples;
+      const t2 = performance.now();
+      a.drawMotionPlots();
+      const t3 = performance.now();
+      return [n, t1 - t0, t2 - t1, t3 - t2];
+    };
+    const runs = { big: [], small: [] };
+    for (let i = 0; i < 3; i++) {
+      runs.big.push(once(i % 2 ? '0.000101' : '0.0001005'));
+      runs.small.push(once(i % 2 ? '0.001' : '0.0009995'));
+    }
+    return runs;
+  });
+  const med = (rs, k) => median(rs.map((r) => r[k]));
+  const total = (rs) => median(rs.map((r) => r[1] + r[2] + r[3]));
+  const [nb, ns] = [cost.big[0][0], cost.small[0][0]];
+  const perSample = (1000 * (total(cost.big) - total(cost.small))) / (nb - ns);
+  log(`plots ${JSON.stringify(await canvasStats(page, '#motion-tau'))}`);
+  log(`a ${nb}-sample path: the edit (path + robot view + maps) ${med(cost.big, 1).toFixed(1)} ms, the view and summary ` +
+    `${med(cost.big, 2).toFixed(1)} ms, the plots ${med(cost.big, 3).toFixed(1)} ms, in all ${total(cost.big).toFixed(1)} ms (median of 3); ` +
+    `${ns} samples: ${total(cost.small).toFixed(1)} ms; so ${perSample.toFixed(2)} µs a sample on this page`);
+  await page.evaluate(() => window.cdprPage.act(() => {}));
+  await settle(page);
+  assert.equal(await fieldError(step), null);
+  assert.deepEqual(errors, []);
+  await close();
+});
+
+test('a rigid path scrubbed: the inspector and the forces panel at the sample\'s phi and dynamics', async () => {
+  const { page, errors, close } = await open(env.browser, env.app.url);
+  await page.selectOption('#preset', 'rigid8p-load');
+  await settle(page);
+  const d = JSON.parse(await design(page));
+  d.forces.mass = { mass: 5.0, inertia: 0.02, com: [0.04, 0.0] };
+  d.forces.gravity = [0.0, -9.81];
+  d.trajectory = { interpolation: 'cubic', time_step: 0.05, points: [
+    { t: 0, pose: [0.3, 0.3, 0] }, { t: 1, pose: [0.5, 0.6, 0.2], velocity: [0.1, 0, -0.2] }, { t: 1.5, pose: [0.7, 0.4, 0] }] };
+  await page.evaluate((t) => window.cdprPage.loadDesignJson(t), JSON.stringify(d));
+  await settle(page);
+  const cli = cliMotion(await design(page));
+  const s = cli.samples[20]; // t = 1 s, the waypoint at phi = 0.2 rad
+  await scrubTo(page, s.t);
+  await page.evaluate(() => { document.getElementById('inspector').open = true; });
+  await settle(page);
+  const inspect = await page.textContent('#inspect');
+  log(`rigid, scrubbed to ${s.t} s: inspector "${inspect.split('\n').slice(0, 2).join(' / ')}"`);
+  assert.match(inspect, /^at t = 1\.000 s on the path:\npose .*φ = 11\.46°/);
+  const forces = await page.textContent('#forces-text');
+  for (const [i, tau] of s.tensions.entries()) assert.ok(forces.includes(`τ${i + 1} = ${tau.toFixed(3)} N`), `τ${i + 1} = ${tau} in ${forces}`);
   assert.deepEqual(errors, []);
   await close();
 });

@@ -14,11 +14,16 @@
 //!   [`Session::release_waypoint`]). A value the core refuses is a problem at its field
 //!   ([`Session::problems`]) and the design keeps the last valid path.
 //! - [`Session::scrub`]: the time shown; the session's pose follows the path's, so the robot
-//!   view, the inspector and the forces panel show that sample.
+//!   view, the inspector and the forces panel show that sample: at its phi
+//!   ([`MotionPart::phi`]) and, in the forces panel, with its required wrench
+//!   ([`MotionPart::wrench`]: inertia and gravity).
+//! - [`PAGE_SAMPLES`]: the most samples the page computes; a longer path is a problem at
+//!   the time step ([`too_many_samples`]), not computed, and kept in the design.
 //! - [`Session::import_caspr`]: CASPR model files as the edited design ([`crate::caspr`]).
 
 pub mod draw;
 
+use super::forces::PathWrench;
 use super::{Problem, Redraw, Session, num};
 use crate::design::{Design, Platform};
 use crate::error::{Error, Result};
@@ -37,6 +42,54 @@ pub struct Computed {
 }
 
 type Outcome = std::result::Result<Arc<Computed>, Problem>;
+
+/// The most samples the page computes a path of, on its one thread, on every edit. On the
+/// page (release wasm in headless Chromium, the shared 2-core machine at a load average of 4.5),
+/// a payload3b-move path of 19,902 samples costs 37 ms for the path (each sample's pose,
+/// lengths, q, q̇, QP tensions, capacity margin and interference test) with the robot view and
+/// maps redrawn, 2.4 ms for the summary and 17 ms for the four plots: 56 ms an edit, about
+/// 2.6 µs a sample (`tests/e2e/motion.test.mjs` prints the figures). 20,000 samples keep an
+/// edit near 60 ms, under 100 ms with room for a busier machine. A longer path is not
+/// computed: the panel says so at the time step ([`too_many_samples`]) and the design keeps it.
+pub const PAGE_SAMPLES: usize = 20_000;
+
+/// `n` with a comma between thousands.
+fn thousands(n: usize) -> String {
+    let s = n.to_string();
+    let mut out = String::new();
+    for (i, c) in s.chars().enumerate() {
+        if i > 0 && (s.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// The problem, at `trajectory.time_step`, of a path of more than [`PAGE_SAMPLES`] samples:
+/// how many it gives, the cap, the smallest time step the page computes (rounded up to three
+/// figures) and `cdpr motion` for the full table.
+pub fn too_many_samples(motion: &Motion) -> Option<Error> {
+    let n = motion.times().len();
+    if n <= PAGE_SAMPLES {
+        return None;
+    }
+    let p = motion.interpolation();
+    let least = (p.end() - p.start()) / (PAGE_SAMPLES - 1) as f64;
+    let unit = 10f64.powf(least.log10().floor() - 2.0);
+    let least = (least / unit).ceil() * unit;
+    Some(Error::field(
+        "trajectory.time_step",
+        format!(
+            "gives {} samples, more than the {} the page computes: make the time step at \
+             least {} s, or run `cdpr motion` on the design for the full table (the path is \
+             kept in the design)",
+            thousands(n),
+            thousands(PAGE_SAMPLES),
+            num(least)
+        ),
+    ))
+}
 
 /// What a [`Session`] holds for its Motion panel.
 #[derive(Debug, Clone, Default)]
@@ -108,8 +161,11 @@ pub struct SampleView {
 pub struct MotionView {
     /// Whether the design has a trajectory.
     pub on: bool,
-    /// Why there is no path (the design's trajectory cannot be run).
+    /// Why there is no path (the design's trajectory cannot be run, or gives more than
+    /// [`PAGE_SAMPLES`] samples).
     pub problem: Option<String>,
+    /// The design-file path of the field the problem is at ("" when none).
+    pub problem_field: String,
     /// Samples.
     pub samples: usize,
     /// First and last sample times, s.
@@ -144,10 +200,13 @@ impl<'a> MotionPart<'a> {
             return Some(out.clone());
         }
         let out = match Motion::new(d, None) {
-            Ok(motion) => {
-                let path = motion.run();
-                Ok(Arc::new(Computed { motion, path }))
-            }
+            Ok(motion) => match too_many_samples(&motion) {
+                Some(e) => Err(Problem::from(&e)),
+                None => {
+                    let path = motion.run();
+                    Ok(Arc::new(Computed { motion, path }))
+                }
+            },
             Err(e) => Err(Problem::from(&e)),
         };
         *cache = Some((d.clone(), out.clone()));
@@ -168,6 +227,50 @@ impl<'a> MotionPart<'a> {
         }
         let (a, b) = (c.path.t[0], *c.path.t.last()?);
         Some(t.clamp(a, b))
+    }
+
+    /// The state (pose, velocity, acceleration) of the path at the time scrubbed to.
+    pub fn state(&self) -> Option<(f64, crate::motion::State)> {
+        let (c, t) = (self.path()?, self.time()?);
+        Some((t, c.motion.interpolation().state(t)))
+    }
+
+    /// The orientation the robot view, the inspector and the forces panel show: the scrubbed
+    /// sample's phi for a rigid platform, else the workspace's.
+    pub fn phi(&self) -> f64 {
+        let d = &self.session.primary.design;
+        match (d.platform, self.state()) {
+            (Platform::Rigid, Some((_, st))) => st.pose[2],
+            _ => d.workspace.phi,
+        }
+    }
+
+    /// The scrubbed sample's required wrench with its inertia and gravity
+    /// ([`crate::forces::ForceSpec::required_moving`], as [`Motion::sample`] computes it),
+    /// for the forces panel; `None` without a sample shown or without forces.
+    pub fn wrench(&self) -> Option<PathWrench> {
+        let c = self.path()?;
+        let (t, st) = self.state()?;
+        let spec = c.motion.forces()?;
+        let [ax, ay, alpha] = st.acceleration;
+        let required = spec.required_moving(st.pose[2], st.velocity[2], [ax, ay], alpha);
+        Some(PathWrench {
+            t,
+            phi: self.phi(),
+            required,
+        })
+    }
+
+    /// The inspector's text at the session's pose and [`MotionPart::phi`], headed by the
+    /// path's time while a sample is shown.
+    pub fn inspect(&self) -> String {
+        let s = self.session;
+        let (x, y) = s.pose;
+        let text = crate::report::inspect_at(&s.primary.robot, x, y, self.phi());
+        match self.state() {
+            Some((t, _)) => format!("at t = {t:.3} s on the path:\n{text}"),
+            None => text,
+        }
     }
 
     /// The waypoint being dragged.
@@ -199,6 +302,7 @@ impl<'a> MotionPart<'a> {
         let mut v = MotionView {
             on: self.on(),
             problem: None,
+            problem_field: String::new(),
             samples: 0,
             start: 0.0,
             end: 0.0,
@@ -218,7 +322,7 @@ impl<'a> MotionPart<'a> {
                 v.summary = Some(crate::motion::Summary::of(p));
                 v.at = self.at();
             }
-            Some(Err(p)) => v.problem = Some(p.message),
+            Some(Err(p)) => (v.problem, v.problem_field) = (Some(p.message), p.field),
             None => {}
         }
         v
