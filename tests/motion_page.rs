@@ -29,7 +29,8 @@ fn editing_a_waypoint_changes_the_path_and_undo_restores_it() {
     let before = s.motion().csv().expect("a path");
     let c0 = s.motion().path().unwrap();
     assert!(close(&c0.path.pose.last().unwrap()[..2], &[0.85, 0.8]));
-    s.set_path_field("trajectory.points[2].pose[0]", "0.7")
+    s.motion_edit()
+        .set_field("trajectory.points[2].pose[0]", "0.7")
         .unwrap();
     s.checkpoint();
     let c1 = s.motion().path().unwrap();
@@ -53,9 +54,12 @@ fn the_interpolation_and_time_step_are_edits_too() {
     let mut s = session();
     let n0 = s.motion().path().unwrap().path.len();
     assert_eq!(n0, 201); // 2 s at 10 ms, both ends
-    s.set_path_field("trajectory.time_step", "0.02").unwrap();
+    s.motion_edit()
+        .set_field("trajectory.time_step", "0.02")
+        .unwrap();
     assert_eq!(s.motion().path().unwrap().path.len(), 101);
-    s.set_path_field("trajectory.interpolation", "linear")
+    s.motion_edit()
+        .set_field("trajectory.interpolation", "linear")
         .unwrap();
     let c = s.motion().path().unwrap();
     // linear: constant velocity on the first segment, (0.7 m / 1.6 s, 0)
@@ -70,7 +74,7 @@ fn the_interpolation_and_time_step_are_edits_too() {
 fn the_scrubbed_sample_is_the_cores_sample_of_the_same_design() {
     let mut s = session();
     let t = 1.234;
-    s.scrub(t).unwrap();
+    s.motion_edit().scrub(t).unwrap();
     let at = s.motion().at().expect("a sample");
     assert_eq!(at.t, t);
     // independent: a Motion built from the preset itself, not from the session
@@ -89,7 +93,7 @@ fn the_scrubbed_sample_is_the_cores_sample_of_the_same_design() {
     s.set_pose(0.5, 0.5).unwrap();
     assert!(s.motion().at().is_none());
     // a time past the end is the end
-    s.scrub(99.0).unwrap();
+    s.motion_edit().scrub(99.0).unwrap();
     assert_eq!(s.motion().time(), Some(2.0));
     assert!(close(&[s.pose().0, s.pose().1], &[0.85, 0.8]));
 }
@@ -98,7 +102,7 @@ fn the_scrubbed_sample_is_the_cores_sample_of_the_same_design() {
 fn bad_input_is_a_problem_at_its_field_and_keeps_the_last_valid_path() {
     let mut s = session();
     let good = s.motion().csv().unwrap();
-    let e = s.set_path_field("trajectory.points[1].t", "soon");
+    let e = s.motion_edit().set_field("trajectory.points[1].t", "soon");
     assert!(e.is_err());
     let p = s.problems();
     assert_eq!(p.len(), 1);
@@ -108,7 +112,7 @@ fn bad_input_is_a_problem_at_its_field_and_keeps_the_last_valid_path() {
     assert_eq!(text.points[1].t, "soon");
     assert_eq!(s.motion().csv().unwrap(), good);
     // a number the core refuses (not after the previous point): its own message, its field
-    let e = s.set_path_field("trajectory.points[1].t", "-1");
+    let e = s.motion_edit().set_field("trajectory.points[1].t", "-1");
     assert!(e.is_err());
     let p = s.problems();
     assert_eq!(p[0].field_name(), Some("trajectory.points[1].t"));
@@ -116,11 +120,15 @@ fn bad_input_is_a_problem_at_its_field_and_keeps_the_last_valid_path() {
     assert_eq!(s.motion().csv().unwrap(), good);
     assert_eq!(s.design().trajectory.as_ref().unwrap().points[1].t, 1.6);
     // velocities on a linear path: refused by the core at the velocity
-    s.set_path_field("trajectory.points[1].t", "1.6").unwrap();
-    s.set_path_field("trajectory.interpolation", "linear")
+    s.motion_edit()
+        .set_field("trajectory.points[1].t", "1.6")
+        .unwrap();
+    s.motion_edit()
+        .set_field("trajectory.interpolation", "linear")
         .unwrap();
     assert!(
-        s.set_path_field("trajectory.points[1].velocity[0]", "0.1")
+        s.motion_edit()
+            .set_field("trajectory.points[1].velocity[0]", "0.1")
             .is_err()
     );
     assert!(
@@ -132,7 +140,8 @@ fn bad_input_is_a_problem_at_its_field_and_keeps_the_last_valid_path() {
         s.problems()
     );
     // fixed: valid again
-    s.set_path_field("trajectory.points[1].velocity[0]", "")
+    s.motion_edit()
+        .set_field("trajectory.points[1].velocity[0]", "")
         .unwrap();
     assert!(s.problems().is_empty());
 }
@@ -189,20 +198,20 @@ fn a_design_without_a_path_gets_one_and_waypoints_come_and_go() {
     let mut s = Session::new("fig3b").unwrap();
     assert!(!s.motion().on());
     assert!(s.motion().path().is_none());
-    s.add_path().unwrap();
+    s.motion_edit().add_path().unwrap();
     let tr = s.design().trajectory.clone().expect("a path");
     assert_eq!(tr.points.len(), 2);
     assert_eq!(tr.points[0].pose, [s.pose().0, s.pose().1]);
     assert!(s.motion().path().is_some());
     s.set_pose(0.4, 0.6).unwrap();
-    s.add_waypoint(None).unwrap();
+    s.motion_edit().add_waypoint(None).unwrap();
     let tr = s.design().trajectory.clone().unwrap();
     assert_eq!(tr.points.len(), 3);
     assert_eq!(tr.points[2].pose, [0.4, 0.6]);
     assert_eq!(tr.points[2].t, tr.points[1].t + 1.0);
-    s.remove_waypoint(0).unwrap();
+    s.motion_edit().remove_waypoint(0).unwrap();
     assert_eq!(s.design().trajectory.as_ref().unwrap().points.len(), 2);
-    let e = s.remove_waypoint(0).unwrap_err();
+    let e = s.motion_edit().remove_waypoint(0).unwrap_err();
     assert_eq!(e.field_name(), Some("trajectory.points"));
     // undo goes back through each step to no path at all
     for _ in 0..3 {
@@ -214,11 +223,13 @@ fn a_design_without_a_path_gets_one_and_waypoints_come_and_go() {
 #[test]
 fn dragging_a_waypoint_recomputes_and_is_one_undo_step() {
     let mut s = session();
-    assert!(s.grab_waypoint(1));
+    assert!(s.motion_edit().grab_waypoint(1));
     for k in 0..5 {
-        s.drag_waypoint(0.8 - 0.01 * f64::from(k), 0.2).unwrap();
+        s.motion_edit()
+            .drag_waypoint(0.8 - 0.01 * f64::from(k), 0.2)
+            .unwrap();
     }
-    assert!(s.release_waypoint());
+    assert!(s.motion_edit().release_waypoint());
     assert_eq!(
         s.design().trajectory.as_ref().unwrap().points[1].pose,
         [0.76, 0.2]
@@ -236,7 +247,8 @@ fn dragging_a_waypoint_recomputes_and_is_one_undo_step() {
 #[test]
 fn the_path_travels_in_the_autosave_and_the_share_link() {
     let mut s = session();
-    s.set_path_field("trajectory.points[1].pose[1]", "0.15")
+    s.motion_edit()
+        .set_field("trajectory.points[1].pose[1]", "0.15")
         .unwrap();
     s.checkpoint();
     let saved = s.save_state();
@@ -290,7 +302,7 @@ const TRAJ: &str = r#"<trajectories><trajectory id="go" time_step="0.1"><points>
 fn caspr_files_open_in_any_order_and_bad_sets_change_nothing() {
     let mut s = session();
     let files = [TRAJ.to_string(), caspr_cables(), BODIES.to_string()];
-    let warnings = s.import_caspr(&files).unwrap();
+    let warnings = s.motion_edit().import_caspr(&files).unwrap();
     // the same design the importer gives for the files named in order
     let direct = cdpr::caspr::import(BODIES, &caspr_cables(), Some(TRAJ), None, None).unwrap();
     assert_eq!(*s.design(), direct.design);
@@ -298,9 +310,13 @@ fn caspr_files_open_in_any_order_and_bad_sets_change_nothing() {
     assert_eq!(s.design().cables.len(), 3);
     assert_eq!(s.motion().path().unwrap().path.len(), 11);
     let before = s.design().clone();
-    let e = s.import_caspr(&[BODIES.to_string()]).unwrap_err();
+    let e = s
+        .motion_edit()
+        .import_caspr(&[BODIES.to_string()])
+        .unwrap_err();
     assert!(e.to_string().contains("cables file"), "{e}");
     let e = s
+        .motion_edit()
         .import_caspr(&[BODIES.to_string(), "<robot/>".to_string()])
         .unwrap_err();
     assert!(e.to_string().contains("<robot>"), "{e}");
@@ -365,13 +381,20 @@ fn random_edits_never_panic_and_the_design_stays_valid() {
     for k in 0..3000 {
         let f = fields[next(fields.len())];
         let t = texts[next(texts.len())];
-        let _ = s.set_path_field(f, t);
+        let _ = s.motion_edit().set_field(f, t);
         match next(12) {
-            0 => drop(s.add_waypoint(Some((0.1 * next(10) as f64, 0.1 * next(10) as f64)))),
-            1 => drop(s.remove_waypoint(next(4))),
+            0 => drop(
+                s.motion_edit()
+                    .add_waypoint(Some((0.1 * next(10) as f64, 0.1 * next(10) as f64))),
+            ),
+            1 => drop(s.motion_edit().remove_waypoint(next(4))),
             2 => drop(s.undo()),
-            3 => drop(s.scrub(next(300) as f64 / 100.0)),
-            4 if k % 97 == 0 => drop(s.remove_path().and_then(|_| s.add_path())),
+            3 => drop(s.motion_edit().scrub(next(300) as f64 / 100.0)),
+            4 if k % 97 == 0 => drop(
+                s.motion_edit()
+                    .remove_path()
+                    .and_then(|_| s.motion_edit().add_path()),
+            ),
             _ => {}
         }
         s.checkpoint();
@@ -394,7 +417,9 @@ fn a_path_of_more_samples_than_the_page_computes_is_refused_at_the_time_step_and
     let mut s = session();
     // payload3b-move runs 2 s: at 0.1 ms, t_i = i 0.1 ms for i = 0 .. 19,999 (below 2 s),
     // then 2 s itself, 20,001 samples: one over the cap
-    s.set_path_field("trajectory.time_step", "0.0001").unwrap();
+    s.motion_edit()
+        .set_field("trajectory.time_step", "0.0001")
+        .unwrap();
     assert!(
         s.problems().is_empty(),
         "the design is valid: {:?}",
@@ -418,7 +443,7 @@ fn a_path_of_more_samples_than_the_page_computes_is_refused_at_the_time_step_and
     assert!(v.summary.is_none() && v.at.is_none() && s.motion().csv().is_none());
     // scrubbing a path not computed changes nothing
     let pose = s.pose();
-    s.scrub(1.0).unwrap();
+    s.motion_edit().scrub(1.0).unwrap();
     assert_eq!(s.pose(), pose);
     // the design keeps the time step: in the design, the autosave and the link
     let dt = |d: &cdpr::Design| d.trajectory.as_ref().unwrap().time_step;
@@ -432,7 +457,8 @@ fn a_path_of_more_samples_than_the_page_computes_is_refused_at_the_time_step_and
     assert_eq!(dt(o.design()), 0.0001);
     // the time step the message names is computed: below 2 s, i = 0 .. 19,801
     // (19,801 x 0.000101 = 1.9999 s), then 2 s, 19,803 samples
-    s.set_path_field("trajectory.time_step", "0.000101")
+    s.motion_edit()
+        .set_field("trajectory.time_step", "0.000101")
         .unwrap();
     assert_eq!(s.motion().path().expect("computed").path.len(), 19_803);
     assert!(s.motion().view().problem.is_none());
@@ -478,7 +504,7 @@ fn the_forces_panel_shows_the_scrubbed_samples_dynamics() {
     let d = presets::get("payload3b-move").unwrap();
     // sample 37 (t = 0.37 s): accelerating out of the first waypoint, feasible
     let (t, tau, tm, cm, _) = cli_sample(&d, 37);
-    s.scrub(t).unwrap();
+    s.motion_edit().scrub(t).unwrap();
     let f = s.forces();
     assert_eq!(f.path().map(|w| w.t), Some(t));
     let v = f.at_pose().expect("forces");
@@ -543,7 +569,7 @@ fn a_rigid_paths_sample_is_shown_at_its_phi() {
     // rounding, ~1e-16 rad)
     let (t, tau, _, cm, lengths) = cli_sample(&d, 20);
     assert_eq!(t, 1.0);
-    s.scrub(t).unwrap();
+    s.motion_edit().scrub(t).unwrap();
     assert!(
         (s.motion().phi() - 0.2).abs() <= 1e-12,
         "{}",
@@ -568,7 +594,7 @@ fn a_rigid_paths_sample_is_shown_at_its_phi() {
     }
     assert!((v.forces.capacity_margin.unwrap() - cm).abs() <= FORCE_TOL);
     // unscrubbed: the workspace's phi again
-    s.unscrub();
+    s.motion_edit().unscrub();
     assert_eq!(s.motion().phi(), 0.0);
     assert!(s.inspect().contains("φ = 0.00°"));
 }

@@ -33,12 +33,12 @@ pub use explore::{
     candidate_index, evaluate_json, options, parse_index,
 };
 pub use forces::ForcesPart;
-pub use motion::{MotionPart, MotionState};
+pub use motion::{MotionEdit, MotionPart, MotionState};
 pub use preview::{PREVIEW_MS, Preview};
 pub use rigid::{OrientationView, RigidGlobal, RigidMaps, RigidPart};
 pub use saved::Opened;
 pub use slot::{Clock, Slot};
-pub use synthesis::{PageResult, SynthState};
+pub use synthesis::{PageResult, SynthState, SynthesisEdit, SynthesisPart};
 
 use crate::design::Design;
 use crate::error::{Error, Result};

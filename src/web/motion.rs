@@ -86,37 +86,37 @@ impl App {
     /// Sets one value of the trajectory from its text.
     #[wasm_bindgen(js_name = setPathField)]
     pub fn set_path_field(&mut self, field: &str, text: &str) -> Result<(), JsValue> {
-        let r = self.0.session.set_path_field(field, text);
+        let r = self.0.session.motion_edit().set_field(field, text);
         Ok(self.0.done(r)?)
     }
     /// Gives the design a two-point path.
     #[wasm_bindgen(js_name = addPath)]
     pub fn add_path(&mut self) -> Result<(), JsValue> {
-        let r = self.0.session.add_path();
+        let r = self.0.session.motion_edit().add_path();
         Ok(self.0.done(r)?)
     }
     /// Removes the design's path.
     #[wasm_bindgen(js_name = removePath)]
     pub fn remove_path(&mut self) -> Result<(), JsValue> {
-        let r = self.0.session.remove_path();
+        let r = self.0.session.motion_edit().remove_path();
         Ok(self.0.done(r)?)
     }
     /// Appends a waypoint at the platform's pose.
     #[wasm_bindgen(js_name = addWaypoint)]
     pub fn add_waypoint(&mut self) -> Result<(), JsValue> {
-        let r = self.0.session.add_waypoint(None);
+        let r = self.0.session.motion_edit().add_waypoint(None);
         Ok(self.0.done(r)?)
     }
     /// Removes waypoint i (from 0).
     #[wasm_bindgen(js_name = removeWaypoint)]
     pub fn remove_waypoint(&mut self, i: usize) -> Result<(), JsValue> {
-        let r = self.0.session.remove_waypoint(i);
+        let r = self.0.session.motion_edit().remove_waypoint(i);
         Ok(self.0.done(r)?)
     }
     /// Scrubs to time t, s: the pose follows the path.
     #[wasm_bindgen(js_name = scrub)]
     pub fn scrub(&mut self, t: f64) -> Result<(), JsValue> {
-        let r = self.0.session.scrub(t);
+        let r = self.0.session.motion_edit().scrub(t);
         Ok(self.0.done(r)?)
     }
     /// The waypoint under pixel (px, py) of the robot view, or -1.
@@ -138,13 +138,13 @@ impl App {
         let s = &self.0.session;
         let hit = draw::hit_waypoint(self.0.robot_pane(), s.motion(), px, py);
         if let Some(i) = hit {
-            self.0.session.grab_waypoint(i);
+            self.0.session.motion_edit().grab_waypoint(i);
             return Ok(self.0.done(Ok(i as i32))?);
         }
         let to = self.0.robot_pane().to_m(px, py);
         match (add, to) {
             (true, Some(at)) => {
-                let r = self.0.session.add_waypoint(Some(at));
+                let r = self.0.session.motion_edit().add_waypoint(Some(at));
                 self.0.done(r)?;
                 Ok(-1)
             }
@@ -157,13 +157,13 @@ impl App {
         let Some((x, y)) = self.0.robot_pane().to_m(px, py) else {
             return Ok(());
         };
-        let r = self.0.session.drag_waypoint(x, y);
+        let r = self.0.session.motion_edit().drag_waypoint(x, y);
         Ok(self.0.done(r)?)
     }
     /// Ends a waypoint's drag (recorded for undo); whether there was one.
     #[wasm_bindgen(js_name = waypointUp)]
     pub fn waypoint_up(&mut self) -> Result<bool, JsValue> {
-        let r = self.0.session.release_waypoint();
+        let r = self.0.session.motion_edit().release_waypoint();
         Ok(self.0.done(Ok(r))?)
     }
     /// Draws the panel's plots on `#motion-q`, `#motion-qdot`, `#motion-tau` and
@@ -200,7 +200,7 @@ impl App {
     /// the edited design; returns the importer's warnings.
     #[wasm_bindgen(js_name = importCaspr)]
     pub fn import_caspr(&mut self, files: Vec<String>) -> Result<Vec<String>, JsValue> {
-        let r = self.0.session.import_caspr(&files);
+        let r = self.0.session.motion_edit().import_caspr(&files);
         Ok(self.0.done(r)?)
     }
 }

@@ -6,20 +6,20 @@
 //!   valid design, the time scrubbed, the waypoint dragged, a value typed that is not a
 //!   number); [`Session::motion`] reads it as a [`MotionPart`].
 //! - Editing, through the session's edit model (so undo, redo, the autosave and the share link
-//!   cover it): [`Session::set_path_field`] (`trajectory.interpolation`,
+//!   cover it): [`MotionEdit::set_field`] (`trajectory.interpolation`,
 //!   `trajectory.time_step`, `trajectory.points[i].t`, `.pose[a]`, `.velocity[a]`,
-//!   `.acceleration[a]`), [`Session::add_path`], [`Session::remove_path`],
-//!   [`Session::add_waypoint`], [`Session::remove_waypoint`], and the drag of a waypoint on
-//!   the robot view ([`Session::grab_waypoint`], [`Session::drag_waypoint`],
-//!   [`Session::release_waypoint`]). A value the core refuses is a problem at its field
+//!   `.acceleration[a]`), [`MotionEdit::add_path`], [`MotionEdit::remove_path`],
+//!   [`MotionEdit::add_waypoint`], [`MotionEdit::remove_waypoint`], and the drag of a waypoint on
+//!   the robot view ([`MotionEdit::grab_waypoint`], [`MotionEdit::drag_waypoint`],
+//!   [`MotionEdit::release_waypoint`]). A value the core refuses is a problem at its field
 //!   ([`Session::problems`]) and the design keeps the last valid path.
-//! - [`Session::scrub`]: the time shown; the session's pose follows the path's, so the robot
+//! - [`MotionEdit::scrub`]: the time shown; the session's pose follows the path's, so the robot
 //!   view, the inspector and the forces panel show that sample: at its phi
 //!   ([`MotionPart::phi`]) and, in the forces panel, with its required wrench
 //!   ([`MotionPart::wrench`]: inertia and gravity).
 //! - [`PAGE_SAMPLES`]: the most samples the page computes; a longer path is a problem at
 //!   the time step ([`too_many_samples`]), not computed, and kept in the design.
-//! - [`Session::import_caspr`]: CASPR model files as the edited design ([`crate::caspr`]).
+//! - [`MotionEdit::import_caspr`]: CASPR model files as the edited design ([`crate::caspr`]).
 
 pub mod draw;
 
@@ -483,64 +483,77 @@ fn set_value(tr: &mut Trajectory, field: &str, text: &str, dof: usize) -> Result
 }
 
 impl Session {
-    /// The Motion panel's view ([`MotionPart`]).
+    /// The Motion panel's reads ([`MotionPart`]).
     pub fn motion(&self) -> MotionPart<'_> {
         MotionPart { session: self }
     }
 
+    /// The Motion panel's edits: the path, its waypoints, the time shown, a CASPR import
+    /// ([`MotionEdit`]).
+    pub fn motion_edit(&mut self) -> MotionEdit<'_> {
+        MotionEdit { s: self }
+    }
+}
+
+/// The Motion panel's edits, as [`Session::motion_edit`] lends them.
+pub struct MotionEdit<'a> {
+    s: &'a mut Session,
+}
+
+impl<'a> MotionEdit<'a> {
     /// Sets one value of the trajectory (a design-file path such as
     /// `trajectory.points[1].pose[0]`, or `trajectory.interpolation` with `linear`, `cubic`
     /// or `quintic`) from its text; when the core refuses it, the problem is at its field
     /// ([`Error::Invalid`]) and the path stays the last valid one.
-    pub fn set_path_field(&mut self, field: &str, text: &str) -> Result<()> {
-        let mut tr = (self.edit.kept.trajectory.clone())
+    pub fn set_field(&mut self, field: &str, text: &str) -> Result<()> {
+        let mut tr = (self.s.edit.kept.trajectory.clone())
             .ok_or_else(|| Error::internal("the page edited a path the design does not have"))?;
-        self.motion.typed = None;
-        if let Err(e) = set_value(&mut tr, field, text, dof(self.edit.platform)) {
+        self.s.motion.typed = None;
+        if let Err(e) = set_value(&mut tr, field, text, dof(self.s.edit.platform)) {
             if let Error::Field { .. } = e {
-                self.motion.typed = Some((field.into(), text.into()));
-                self.problems = vec![e.clone()];
-                self.mark(Redraw::Robot);
+                self.s.motion.typed = Some((field.into(), text.into()));
+                self.s.problems = vec![e.clone()];
+                self.s.mark(Redraw::Robot);
                 return Err(Error::Invalid(vec![e]));
             }
             return Err(e);
         }
-        self.edit.kept.trajectory = Some(tr);
+        self.s.edit.kept.trajectory = Some(tr);
         self.apply_path()
     }
 
     /// Rebuilds the design after an edit of the trajectory alone: the maps are kept (they do
     /// not depend on the path), the path is computed again.
     fn apply_path(&mut self) -> Result<()> {
-        match self.edit.design() {
+        match self.s.edit.design() {
             Ok(d) => {
                 let mut same = d.clone();
-                same.trajectory = self.primary.design.trajectory.clone();
-                if same == self.primary.design {
-                    self.problems.clear();
-                    self.primary.design.trajectory = d.trajectory;
-                    self.mark(Redraw::All);
+                same.trajectory = self.s.primary.design.trajectory.clone();
+                if same == self.s.primary.design {
+                    self.s.problems.clear();
+                    self.s.primary.design.trajectory = d.trajectory;
+                    self.s.mark(Redraw::All);
                     Ok(())
                 } else {
-                    self.apply()
+                    self.s.apply()
                 }
             }
             Err(e) => {
-                self.problems = e.problems().to_vec();
-                self.mark(Redraw::All);
+                self.s.problems = e.problems().to_vec();
+                self.s.mark(Redraw::All);
                 Err(e)
             }
         }
     }
 
     fn edit_path(&mut self, f: impl FnOnce(&mut Trajectory, usize) -> Result<()>) -> Result<()> {
-        let mut tr = (self.edit.kept.trajectory.clone())
+        let mut tr = (self.s.edit.kept.trajectory.clone())
             .ok_or_else(|| Error::internal("the page edited a path the design does not have"))?;
-        f(&mut tr, dof(self.edit.platform))?;
-        self.motion.typed = None;
-        self.edit.kept.trajectory = Some(tr);
+        f(&mut tr, dof(self.s.edit.platform))?;
+        self.s.motion.typed = None;
+        self.s.edit.kept.trajectory = Some(tr);
         let r = self.apply_path();
-        self.checkpoint();
+        self.s.checkpoint();
         r
     }
 
@@ -548,8 +561,8 @@ impl Session {
     fn waypoint_pose(&self, x: f64, y: f64) -> Vec<f64> {
         let r = |v: f64| (v * 1000.0).round() / 1000.0;
         let mut pose = vec![r(x), r(y)];
-        if self.edit.platform == Platform::Rigid {
-            pose.push(self.primary.design.workspace.phi);
+        if self.s.edit.platform == Platform::Rigid {
+            pose.push(self.s.primary.design.workspace.phi);
         }
         pose
     }
@@ -558,11 +571,11 @@ impl Session {
     /// the point a quarter of the workspace's width to its right (or left, near the right
     /// edge), sampled every 10 ms; recorded for undo.
     pub fn add_path(&mut self) -> Result<()> {
-        if self.edit.kept.trajectory.is_some() {
+        if self.s.edit.kept.trajectory.is_some() {
             return Ok(());
         }
-        let ws = &self.primary.design.workspace;
-        let (x, y) = self.pose;
+        let ws = &self.s.primary.design.workspace;
+        let (x, y) = self.s.pose;
         let w = ws.x[1] - ws.x[0];
         let to = if x + 0.25 * w <= ws.x[1] {
             x + 0.25 * w
@@ -575,7 +588,7 @@ impl Session {
             velocity: None,
             acceleration: None,
         };
-        self.edit.kept.trajectory = Some(Trajectory {
+        self.s.edit.kept.trajectory = Some(Trajectory {
             interpolation: Interpolation::Quintic,
             time_step: 0.01,
             points: vec![
@@ -583,24 +596,28 @@ impl Session {
                 point(2.0, self.waypoint_pose(to, y)),
             ],
         });
-        self.motion.scrub = None;
+        self.s.motion.scrub = None;
         let r = self.apply_path();
-        self.checkpoint();
+        self.s.checkpoint();
         r
     }
 
     /// Removes the design's trajectory (recorded for undo).
     pub fn remove_path(&mut self) -> Result<()> {
-        self.edit.kept.trajectory = None;
-        (self.motion.scrub, self.motion.grabbed, self.motion.typed) = (None, None, None);
+        self.s.edit.kept.trajectory = None;
+        (
+            self.s.motion.scrub,
+            self.s.motion.grabbed,
+            self.s.motion.typed,
+        ) = (None, None, None);
         let r = self.apply_path();
-        self.checkpoint();
+        self.s.checkpoint();
         r
     }
 
     /// Appends a waypoint at (x, y) (the platform's pose when `None`), 1 s after the last.
     pub fn add_waypoint(&mut self, at: Option<(f64, f64)>) -> Result<()> {
-        let (x, y) = at.unwrap_or(self.pose);
+        let (x, y) = at.unwrap_or(self.s.pose);
         if !x.is_finite() || !y.is_finite() {
             return Err(Error::Usage("waypoint: give x and y in metres".into()));
         }
@@ -653,61 +670,62 @@ impl Session {
         if !t.is_finite() {
             return Err(Error::Usage("scrub: give a time in seconds".into()));
         }
-        let Some(c) = self.motion().path() else {
+        let Some(c) = self.s.motion().path() else {
             return Ok(());
         };
         let (a, b) = (c.path.t[0], c.path.t[c.path.len() - 1]);
         let t = t.clamp(a, b);
         let p = c.motion.interpolation().state(t).pose;
-        self.set_pose(p[0], p[1])?;
-        self.motion.scrub = Some((t, self.pose));
+        self.s.set_pose(p[0], p[1])?;
+        self.s.motion.scrub = Some((t, self.s.pose));
         Ok(())
     }
 
     /// Leaves the scrubbed time (the path is drawn without a sample).
     pub fn unscrub(&mut self) {
-        self.motion.scrub = None;
-        self.mark(Redraw::All);
+        self.s.motion.scrub = None;
+        self.s.mark(Redraw::All);
     }
 
     /// Grabs waypoint `i` for a drag on the robot view.
     pub fn grab_waypoint(&mut self, i: usize) -> bool {
         let n = self
+            .s
             .edit
             .kept
             .trajectory
             .as_ref()
             .map_or(0, |t| t.points.len());
-        self.motion.grabbed = (i < n).then_some(i);
-        self.motion.grabbed.is_some()
+        self.s.motion.grabbed = (i < n).then_some(i);
+        self.s.motion.grabbed.is_some()
     }
 
     /// Moves the grabbed waypoint to (x, y) metres (to the millimetre); the path is computed
-    /// again. Not recorded for undo until [`Session::release_waypoint`].
+    /// again. Not recorded for undo until [`MotionEdit::release_waypoint`].
     pub fn drag_waypoint(&mut self, x: f64, y: f64) -> Result<()> {
-        let Some(i) = self.motion.grabbed else {
+        let Some(i) = self.s.motion.grabbed else {
             return Ok(());
         };
         if !x.is_finite() || !y.is_finite() {
             return Ok(());
         }
         let r = |v: f64| (v * 1000.0).round() / 1000.0;
-        let mut tr = (self.edit.kept.trajectory.clone())
+        let mut tr = (self.s.edit.kept.trajectory.clone())
             .ok_or_else(|| Error::internal("the page dragged a path the design does not have"))?;
         let Some(p) = tr.points.get_mut(i) else {
             return Ok(());
         };
         (p.pose[0], p.pose[1]) = (r(x), r(y));
-        self.edit.kept.trajectory = Some(tr);
+        self.s.edit.kept.trajectory = Some(tr);
         self.apply_path()
     }
 
     /// Ends a waypoint's drag and records it for undo; whether there was one.
     pub fn release_waypoint(&mut self) -> bool {
-        if self.motion.grabbed.take().is_none() {
+        if self.s.motion.grabbed.take().is_none() {
             return false;
         }
-        self.checkpoint();
+        self.s.checkpoint();
         true
     }
 
@@ -745,9 +763,9 @@ impl Session {
             ));
         };
         let imported = crate::caspr::import(b, c, trajectories, None, None)?;
-        self.preset = String::new();
-        self.load_design(imported.design)?;
-        self.motion = MotionState::default();
+        self.s.preset = String::new();
+        self.s.load_design(imported.design)?;
+        self.s.motion = MotionState::default();
         Ok(imported.warnings)
     }
 }
