@@ -374,3 +374,326 @@ fn an_anchor_box_dragged_moves_and_undo_puts_it_back() {
     assert_eq!(s.design().synthesis, presets::synth_3b().synthesis);
     assert!(s.synthesis_edit().grab_box(8).is_err());
 }
+
+/// The Problem of the session's first problem.
+fn first_problem(s: &Session) -> cdpr::session::Problem {
+    cdpr::session::Problem::from(&s.problems()[0])
+}
+
+/// A rigid design's platform points freed: a box around each point (a tenth of the largest
+/// point's distance either way, to the millimetre), its fields in the panel's text, edited one
+/// field at a time (each an edit undo takes back), bad values at their field; fixed again by
+/// removing the boxes. A point design has no platform boxes to free.
+#[test]
+fn a_rigid_designs_platform_points_are_freed_edited_and_fixed_again() {
+    let mut s = Session::new("rigid8p").unwrap();
+    s.synthesis_edit().setup().unwrap();
+    assert!(s.synthesis().section().unwrap().platform.is_none());
+    assert!(
+        !s.synthesis()
+            .fields()
+            .unwrap()
+            .contains_key("synthesis.platform[0].x[0]")
+    );
+    s.synthesis_edit().free_platform().unwrap();
+    let boxes = s.design().synthesis.clone().unwrap().platform.unwrap();
+    assert_eq!(boxes.len(), 8);
+    // rigid8p's farthest point is (0.15, 0.05): 0.158 m, a tenth of it 0.016 m
+    assert_eq!((boxes[0].x, boxes[0].y), ([0.034, 0.066], [0.034, 0.066]));
+    assert_eq!((boxes[3].x, boxes[3].y), ([-0.166, -0.134], [0.034, 0.066]));
+    for (b, c) in boxes.iter().zip(&s.design().cables) {
+        let p = c.platform_point();
+        assert!(b.x[0] < p[0] && p[0] < b.x[1] && b.y[0] < p[1] && p[1] < b.y[1]);
+    }
+    let f = s.synthesis().fields().unwrap();
+    assert_eq!(f["synthesis.platform[3].x[0]"], "-0.166");
+    assert_eq!(f["synthesis.platform[7].y[1]"], boxes[7].y[1].to_string());
+    // freeing again changes nothing (and is no edit)
+    s.synthesis_edit().free_platform().unwrap();
+    assert_eq!(
+        s.design().synthesis.clone().unwrap().platform.unwrap(),
+        boxes
+    );
+    // one field at a time
+    s.synthesis_edit()
+        .set_field("synthesis.platform[2].x[1]", "0.01")
+        .unwrap();
+    s.synthesis_edit()
+        .set_field("synthesis.platform[2].y[0]", "-0.02")
+        .unwrap();
+    let b = s.design().synthesis.clone().unwrap().platform.unwrap()[2];
+    assert_eq!((b.x, b.y), ([-0.066, 0.01], [-0.02, 0.066]));
+    // bad values at their field, the last valid section kept
+    assert!(
+        s.synthesis_edit()
+            .set_field("synthesis.platform[2].x[0]", "left")
+            .is_err()
+    );
+    assert_eq!(first_problem(&s).field, "synthesis.platform[2].x[0]");
+    assert!(
+        s.synthesis_edit()
+            .set_field("synthesis.platform[2].x[0]", "0.5")
+            .is_err()
+    );
+    let p = first_problem(&s);
+    assert_eq!(p.field, "synthesis.platform[2].x");
+    assert!(p.message.contains("min > max"), "{}", p.message);
+    assert_eq!(
+        s.design().synthesis.clone().unwrap().platform.unwrap()[2],
+        b
+    );
+    assert!(s.undo().unwrap()); // the refused 0.5
+    assert!(s.problems().is_empty());
+    assert!(s.undo().unwrap()); // y[0]
+    assert!(s.undo().unwrap()); // x[1]
+    assert_eq!(
+        s.design().synthesis.clone().unwrap().platform.unwrap(),
+        boxes
+    );
+    // a run on the freed boxes puts each platform point of its designs in its box (the
+    // design's own points among them: the search races the design's own C and points)
+    let d = cdpr::Design::from_json(&s.synthesis().job().unwrap()).unwrap();
+    let r = run(&d, Some(300), Some(1), clock, None).unwrap();
+    let own: Vec<[f64; 2]> = s
+        .design()
+        .cables
+        .iter()
+        .map(|c| c.platform_point())
+        .collect();
+    let mut moved = 0;
+    for t in &r.top {
+        let got = t.platform.clone().unwrap();
+        for (p, b) in got.iter().zip(&boxes) {
+            assert!(b.x[0] <= p[0] && p[0] <= b.x[1] && b.y[0] <= p[1] && p[1] <= b.y[1]);
+        }
+        moved += (got != own) as usize;
+    }
+    assert!(moved > 0, "no top design moved a platform point");
+    // fixed again, and undo frees them again
+    s.synthesis_edit().fix_platform().unwrap();
+    assert!(s.design().synthesis.clone().unwrap().platform.is_none());
+    assert!(
+        s.synthesis_edit()
+            .set_field("synthesis.platform[0].x[0]", "0")
+            .is_err()
+    );
+    assert!(
+        s.problems().is_empty(),
+        "no box to edit is the page's fault"
+    );
+    assert!(s.undo().unwrap());
+    assert_eq!(
+        s.design().synthesis.clone().unwrap().platform.unwrap(),
+        boxes
+    );
+    assert!(s.undo().unwrap());
+    assert!(s.design().synthesis.clone().unwrap().platform.is_none());
+    // a point design: nothing to free
+    let mut s = Session::new("synth3b").unwrap();
+    assert!(s.synthesis_edit().free_platform().is_err());
+    assert!(s.design().synthesis.clone().unwrap().platform.is_none());
+}
+
+/// The transmission as a list of matrices: "list" starts from the design's own C; the text
+/// (one matrix per paragraph, rows on lines or apart by ; or /, entries by spaces or commas
+/// or as a run of digits) is read into the list, and the list's text reads back to it; what
+/// is not 0/1 or an empty row is a problem at the field naming the matrix and row, the
+/// core's checks of each matrix (entries per cable, a 1 in every column, the rows against
+/// the actuators) at `synthesis.transmission[q]...`.
+#[test]
+fn the_transmission_as_a_list_of_matrices_is_read_from_its_text() {
+    use cdpr::session::synthesis::matrices;
+    use cdpr::synthesis::spec::TransmissionChoice;
+    let list = |s: &Session| match &s.synthesis().section().unwrap().transmission {
+        TransmissionChoice::List(l) => l.clone(),
+        other => panic!("{other:?}"),
+    };
+    let f = "synthesis.transmission";
+    let mut s = Session::new("synth3b").unwrap();
+    let own = s.design().transmission.clone();
+    assert_eq!(s.synthesis().fields().unwrap()[f], "any");
+    s.synthesis_edit().set_field(f, "list").unwrap();
+    assert_eq!(list(&s), vec![own.clone()]);
+    assert_eq!(
+        s.design().synthesis.clone().unwrap().transmission,
+        TransmissionChoice::List(vec![own.clone()])
+    );
+    let shown = s.synthesis().fields().unwrap()[f].clone();
+    assert_eq!(shown.lines().count(), own.len());
+    assert_eq!(matrices::parse(f, &shown).unwrap(), vec![own.clone()]);
+    // "list" again keeps the list
+    s.synthesis_edit()
+        .set_field(f, "1 1 0 0 0 0 0 0\n0 0 1 1 0 0 0 0\n0 0 0 0 1 1 0 0\n0 0 0 0 0 0 1 1\n\n11000000; 00110000; 00001100 / 0,0,0,0,0,0,1,1")
+        .unwrap();
+    let pairs: Vec<Vec<u8>> = (0..4)
+        .map(|i| (0..8).map(|j| (j / 2 == i) as u8).collect())
+        .collect();
+    assert_eq!(list(&s), vec![pairs.clone(), pairs.clone()]);
+    assert!(s.problems().is_empty());
+    s.synthesis_edit().set_field(f, "list").unwrap();
+    assert_eq!(list(&s), vec![pairs.clone(), pairs.clone()]);
+    // the text shown reads back to the same list
+    let shown = s.synthesis().fields().unwrap()[f].clone();
+    assert_eq!(shown.split("\n\n").count(), 2);
+    assert_eq!(matrices::parse(f, &shown).unwrap(), list(&s));
+    // a small run searches the list's matrices only
+    let d = cdpr::Design::from_json(&s.synthesis().job().unwrap()).unwrap();
+    let r = run(&d, Some(400), Some(1), clock, None).unwrap();
+    assert!(r.top.iter().all(|t| t.transmission == pairs));
+    // text the list cannot be: nothing changes, the problem names the matrix and the row
+    let before = list(&s);
+    for (text, want) in [
+        (
+            "1 1 0 0 0 0 0 0\n\n1 0 2 0 0 0 0 0",
+            "matrix 2, row 1: \"2\" is not 0 or 1",
+        ),
+        ("1 1 x 0", "matrix 1, row 1: \"x\" is not 0 or 1"),
+        ("11000000;;00110000", "matrix 1, row 2 is empty"),
+        ("11000000;", "matrix 1, row 2 is empty"),
+        ("  \n\n ", "has no matrix"),
+    ] {
+        assert!(s.synthesis_edit().set_field(f, text).is_err(), "{text:?}");
+        let p = first_problem(&s);
+        assert_eq!(p.field, f, "{text:?}");
+        assert!(p.message.starts_with(want), "{text:?}: {}", p.message);
+        assert_eq!(list(&s), before);
+        // kept as typed, to be corrected
+        assert_eq!(s.synthesis().fields().unwrap()[f], text);
+    }
+    // back to any C
+    s.synthesis_edit().set_field(f, "any").unwrap();
+    assert_eq!(s.synthesis().fields().unwrap()[f], "any");
+    // round trip of any list
+    let l = vec![vec![vec![1, 0, 1], vec![0, 1, 0]], vec![vec![1, 1, 1]]];
+    assert_eq!(matrices::parse(f, &matrices::text(&l)).unwrap(), l);
+    assert_eq!(matrices::text(&l), "1 0 1\n0 1 0\n\n1 1 1");
+}
+
+/// A list whose text reads but whose matrices the core refuses (an entry too few, a row or a
+/// column without a 1, rows other than the actuators asked for) is kept in the edit, the core's
+/// problem at the matrix (`synthesis.transmission[q]`, its row `[q][i]`), the last valid
+/// design's list unchanged.
+#[test]
+fn the_cores_checks_of_each_matrix_are_at_the_matrix() {
+    use cdpr::synthesis::spec::TransmissionChoice;
+    let list = |s: &Session| match &s.synthesis().section().unwrap().transmission {
+        TransmissionChoice::List(l) => l.clone(),
+        other => panic!("{other:?}"),
+    };
+    let f = "synthesis.transmission";
+    let mut s = Session::new("synth3b").unwrap();
+    s.synthesis_edit().set_field(f, "list").unwrap();
+    let before = list(&s);
+    // the core's checks of each matrix, at its field: kept in the edit, the last valid
+    // design's list unchanged
+    for (text, field, want) in [
+        (
+            "11110000\n00001111\n\n11000000\n00110000\n00001100\n00000000",
+            "synthesis.transmission[0]",
+            "has 2 rows but synthesis.actuators asks for 4",
+        ),
+        (
+            "11000000\n00110000\n00001100\n00000011\n\n11000000\n00110000\n00001100\n00000010",
+            "synthesis.transmission[1]",
+            "cable 8 is driven by no actuator",
+        ),
+        (
+            "11000000\n0011000\n00001100\n00000011",
+            "synthesis.transmission[0][1]",
+            "has 7 entries but there are 8 cables",
+        ),
+        (
+            "11000000\n00110000\n00001100\n00000000",
+            "synthesis.transmission[0][3]",
+            "actuator 4 drives no cable",
+        ),
+    ] {
+        assert!(s.synthesis_edit().set_field(f, text).is_err(), "{text:?}");
+        let p = first_problem(&s);
+        assert_eq!(
+            (p.field.as_str(), &p.message[..want.len()]),
+            (field, want),
+            "{text:?}"
+        );
+        assert_eq!(
+            s.design().synthesis.clone().unwrap().transmission,
+            TransmissionChoice::List(before.clone())
+        );
+        // the text shown is the list kept, entries apart by a space
+        let spaced = (text.lines())
+            .map(|l| l.chars().map(String::from).collect::<Vec<_>>().join(" "))
+            .collect::<Vec<_>>()
+            .join("\n");
+        assert_eq!(s.synthesis().fields().unwrap()[f], spaced);
+    }
+    // with actuators 2, the two-row matrix is the list
+    // (refused while the list kept has four-row matrices)
+    s.synthesis_edit()
+        .set_field("synthesis.actuators", "2")
+        .unwrap_err();
+    s.synthesis_edit()
+        .set_field(f, "11110000\n00001111")
+        .unwrap();
+    assert!(s.problems().is_empty(), "{:?}", s.problems());
+    assert_eq!(
+        list(&s),
+        vec![vec![
+            vec![1, 1, 1, 1, 0, 0, 0, 0],
+            vec![0, 0, 0, 0, 1, 1, 1, 1]
+        ]]
+    );
+}
+
+/// Text a synthesis field cannot take is kept as typed (the panel's fields show it) while its
+/// problem is pending; a valid edit of it or of another field, undo and redo forget it.
+#[test]
+fn text_a_field_cannot_take_is_kept_as_typed_until_a_valid_edit_or_undo() {
+    let f = "synthesis.region.x[0]";
+    let mut s = Session::new("synth3b").unwrap();
+    let shown = |s: &Session, f: &str| s.synthesis().fields().unwrap()[f].clone();
+    assert_eq!(shown(&s, f), "0.3");
+    assert!(s.synthesis_edit().set_field(f, "0.3x").is_err());
+    assert_eq!(shown(&s, f), "0.3x");
+    assert_eq!(first_problem(&s).field, f);
+    assert_eq!(s.design().synthesis, presets::synth_3b().synthesis);
+    // a run's start and end keep it (a run cannot start while it is pending)
+    assert!(s.synthesis().job().is_err());
+    s.synthesis_edit().cancel();
+    assert_eq!(shown(&s, f), "0.3x");
+    // a valid edit replaces it
+    s.synthesis_edit().set_field(f, "0.35").unwrap();
+    assert_eq!(shown(&s, f), "0.35");
+    // another field's valid edit forgets it (its problem is gone)
+    assert!(s.synthesis_edit().set_field(f, "abc").is_err());
+    assert!(
+        s.synthesis_edit()
+            .set_field("synthesis.seed", "-2")
+            .is_err()
+    );
+    assert_eq!(shown(&s, "synthesis.seed"), "-2");
+    assert_eq!(shown(&s, f), "0.35", "one field's text at a time");
+    s.synthesis_edit().set_field("synthesis.seed", "3").unwrap();
+    assert_eq!(shown(&s, "synthesis.seed"), "3");
+    // undo forgets it
+    assert!(s.synthesis_edit().set_field(f, "abc").is_err());
+    assert_eq!(shown(&s, f), "abc");
+    assert!(s.undo().unwrap()); // the seed
+    assert!(s.problems().is_empty());
+    assert_eq!(shown(&s, f), "0.35");
+    assert_eq!(shown(&s, "synthesis.seed"), "1");
+    // redo too
+    assert!(
+        s.synthesis_edit()
+            .set_field("synthesis.budget.evaluations", "lots")
+            .is_err()
+    );
+    assert_eq!(shown(&s, "synthesis.budget.evaluations"), "lots");
+    assert!(s.redo().unwrap());
+    assert_eq!(shown(&s, "synthesis.budget.evaluations"), "200000");
+    assert_eq!(shown(&s, "synthesis.seed"), "3");
+    // an edit in the design panel forgets it with its problem
+    assert!(s.synthesis_edit().set_field(f, "abc").is_err());
+    s.set_field("cables[0].base[0]", "0.01").unwrap();
+    assert!(s.problems().is_empty());
+    assert_eq!(shown(&s, f), "0.35");
+}

@@ -372,12 +372,33 @@ fn validate_transmission(design: &Design, s: &Synthesis) -> Result<()> {
             d.forces = None;
             d.axial_stiffness = crate::design::AxialStiffness::Uniform(1.0);
             d.synthesis = None;
+            // the matrix's own field: `transmission[2][5]` of the design is
+            // `synthesis.transmission[q][2][5]` of the section
             d.validate().map_err(|e| match e {
                 Error::Field { field, message, .. } => {
-                    bad(format!("synthesis.transmission[{q}].{field}"), message)
+                    let rest = field.strip_prefix("transmission").unwrap_or("");
+                    bad(format!("synthesis.transmission[{q}]{rest}"), message)
                 }
                 other => other,
             })?;
+            if let Some(a) = s.actuators {
+                let [lo, hi] = a.range();
+                if !(lo..=hi).contains(&c.len()) {
+                    let want = if lo == hi {
+                        format!("{lo}")
+                    } else {
+                        format!("{lo} to {hi}")
+                    };
+                    return Err(bad(
+                        format!("synthesis.transmission[{q}]"),
+                        format!(
+                            "has {} rows but synthesis.actuators asks for {want}: give {want} \
+                             rows (one per actuator), or change actuators",
+                            c.len()
+                        ),
+                    ));
+                }
+            }
         }
     }
     let [lo, hi] = s.actuator_range(design);

@@ -722,6 +722,7 @@ impl Session {
     fn restore_edit(&mut self, e: Edit) -> Result<()> {
         self.edit = e;
         self.selected = None;
+        self.synth.typed = None; // the synthesis text typed was of the edit before
         // An undone state may be invalid: keep it (it is what was typed); the problems say why.
         if self.apply().is_err() {
             self.mark(Redraw::All);

@@ -13,6 +13,7 @@
 //! `load_top_design`) are defined here.
 
 pub mod draw;
+pub mod matrices;
 
 use super::edit::short;
 use super::{Redraw, Session, num};
@@ -26,6 +27,7 @@ use crate::synthesis::{
     Certificate, Live, LiveReport, Options, ParetoPoint, TopDesign, synthesize_live,
 };
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// What the page shows of a finished run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -86,6 +88,10 @@ pub struct SynthState {
     pub result: Option<PageResult>,
     /// The anchor box being dragged in the robot view, and where it was at the grab.
     pub grabbed: Option<(usize, Box2)>,
+    /// A field whose text the section could not take (not a number, not 0/1, ...), kept to
+    /// show it as typed while its problem is pending ([`SynthesisPart::fields`]); a valid
+    /// edit, undo and redo forget it.
+    pub typed: Option<(String, String)>,
 }
 
 fn mm(v: f64) -> f64 {
@@ -234,9 +240,14 @@ fn set_in(s: &mut Synthesis, path: &str, text: &str) -> Result<()> {
         }
         return Ok(());
     }
-    if let Some(rest) = path.strip_prefix("anchors") {
+    let boxes = match path.split_at(path.find('[').unwrap_or(0)) {
+        ("anchors", rest) => Some((Some(&mut s.anchors), rest)),
+        ("platform", rest) => Some((s.platform.as_mut(), rest)),
+        _ => None,
+    };
+    if let Some((list, rest)) = boxes {
         let (j, rest) = index_of(rest).ok_or_else(|| unknown(f))?;
-        let bx = s.anchors.get_mut(j).ok_or_else(|| unknown(f))?;
+        let bx = (list.and_then(|l| l.get_mut(j))).ok_or_else(|| unknown(f))?;
         let (name, b) = rest.split_at(rest.find('[').ok_or_else(|| unknown(f))?);
         let b = bound(b).ok_or_else(|| unknown(f))?;
         match name {
@@ -249,11 +260,11 @@ fn set_in(s: &mut Synthesis, path: &str, text: &str) -> Result<()> {
     match path {
         "actuators" => s.actuators = Some(parse_actuators(f, text)?),
         "transmission" => {
-            s.transmission = TransmissionChoice::Kind(match text {
-                "any" => TransmissionKind::Any,
-                "fixed" => TransmissionKind::Fixed,
-                _ => return Err(unknown(f)),
-            })
+            s.transmission = match text {
+                "any" => TransmissionChoice::Kind(TransmissionKind::Any),
+                "fixed" => TransmissionChoice::Kind(TransmissionKind::Fixed),
+                _ => TransmissionChoice::List(matrices::parse(f, text)?),
+            }
         }
         "objective" => {
             s.objective = match text {
@@ -313,6 +324,89 @@ impl<'a> SynthesisPart<'a> {
         self.s.edit.kept.synthesis.as_ref()
     }
 
+    /// The panel's fields as text, by design-file path (`synthesis.region.x[0]`,
+    /// `synthesis.anchors[3].y[1]`, `synthesis.platform[0].x[0]` when the platform points
+    /// are free, `synthesis.transmission`: `any`, `fixed` or the list's text
+    /// ([`matrices::text`]), `synthesis.require.interference_free`: `true` or `false`, ...);
+    /// the text typed that the section could not take in place of its field's value while
+    /// its problem is pending. `None` without a section.
+    pub fn fields(&self) -> Option<BTreeMap<String, String>> {
+        let sec = self.section()?;
+        let mut f = BTreeMap::new();
+        let mut put = |k: String, v: String| {
+            f.insert(format!("synthesis.{k}"), v);
+        };
+        let r = &sec.region;
+        for b in 0..2 {
+            put(format!("region.x[{b}]"), num(r.x[b]));
+            put(format!("region.y[{b}]"), num(r.y[b]));
+            put(
+                format!("region.phi_range[{b}]"),
+                r.phi_range.map_or_else(String::new, |p| num(p[b])),
+            );
+        }
+        let no_boxes = Vec::new();
+        let lists = [
+            ("anchors", &sec.anchors),
+            ("platform", sec.platform.as_ref().unwrap_or(&no_boxes)),
+        ];
+        for (name, boxes) in lists {
+            for (j, bx) in boxes.iter().enumerate() {
+                for b in 0..2 {
+                    put(format!("{name}[{j}].x[{b}]"), num(bx.x[b]));
+                    put(format!("{name}[{j}].y[{b}]"), num(bx.y[b]));
+                }
+            }
+        }
+        put(
+            "actuators".into(),
+            match sec.actuators {
+                None => String::new(),
+                Some(Actuators::Count(m)) => m.to_string(),
+                Some(Actuators::Range([lo, hi])) => format!("{lo}-{hi}"),
+            },
+        );
+        put(
+            "transmission".into(),
+            match &sec.transmission {
+                TransmissionChoice::Kind(TransmissionKind::Any) => "any".into(),
+                TransmissionChoice::Kind(TransmissionKind::Fixed) => "fixed".into(),
+                TransmissionChoice::List(l) => matrices::text(l),
+            },
+        );
+        put(
+            "objective".into(),
+            match sec.objective {
+                None => "",
+                Some(Objective::Capacity) => "capacity",
+                Some(Objective::Wcw) => "wcw",
+                Some(Objective::Gdi) => "gdi",
+            }
+            .into(),
+        );
+        put("budget.evaluations".into(), sec.evaluations().to_string());
+        put("seed".into(), sec.seed.to_string());
+        put(
+            "require.min_anchor_spacing".into(),
+            num(sec.require.min_anchor_spacing),
+        );
+        put(
+            "require.interference_free".into(),
+            sec.require.interference_free.to_string(),
+        );
+        if let Some((field, text)) = &self.s.synth.typed
+            && let Some(v) = f.get_mut(field)
+            && self
+                .s
+                .problems
+                .iter()
+                .any(|p| p.field_name() == Some(field))
+        {
+            *v = text.clone();
+        }
+        Some(f)
+    }
+
     /// The anchor box whose drawn rectangle (grown by `reach` metres) holds (x, y) metres,
     /// the smallest such box first (a point box inside a segment's wins).
     pub fn box_at(&self, x: f64, y: f64, reach: f64) -> Option<usize> {
@@ -360,6 +454,7 @@ impl<'a> SynthesisEdit<'a> {
             return Ok(());
         }
         self.s.edit.kept.synthesis = Some(default_requirement(&self.s.primary.design));
+        self.s.synth.typed = None;
         self.s.mark(Redraw::All);
         self.s.apply_and_checkpoint()
     }
@@ -367,15 +462,23 @@ impl<'a> SynthesisEdit<'a> {
     /// Removes the `synthesis` section (one undoable edit).
     pub fn remove(&mut self) -> Result<()> {
         self.s.edit.kept.synthesis = None;
+        self.s.synth.typed = None;
         self.s.mark(Redraw::All);
         self.s.apply_and_checkpoint()
     }
 
     /// Sets one field of the section (a design-file path such as `synthesis.region.x[0]`,
-    /// `synthesis.anchors[3].y[1]`, `synthesis.objective`) to the text typed, recorded for
-    /// undo. Text that is not a number changes nothing and is the field's problem; a number
-    /// the requirement refuses (min > max, a region outside the workspace, ...) is kept and
-    /// the core's problem is shown at its field, as for any other field.
+    /// `synthesis.anchors[3].y[1]`, `synthesis.platform[0].x[1]`, `synthesis.objective`) to
+    /// the text typed, recorded for undo. Text the section cannot take (not a number, a
+    /// matrix entry other than 0 or 1, ...) changes nothing, is the field's problem and is
+    /// kept as typed ([`SynthesisPart::fields`]) until a valid edit, undo or redo; a value
+    /// the requirement refuses (min > max, a region outside the workspace, a matrix without
+    /// a 1 in a column, ...) is kept and the core's problem is shown at its field, as for any
+    /// other field.
+    ///
+    /// `synthesis.transmission` takes `any`, `fixed`, the text of a list of matrices
+    /// ([`matrices::parse`]) or `list`: the list of the design's own C, when the section's
+    /// transmission is not a list already.
     pub fn set_field(&mut self, field: &str, text: &str) -> Result<()> {
         let path = field
             .strip_prefix("synthesis.")
@@ -386,14 +489,79 @@ impl<'a> SynthesisEdit<'a> {
                 "is missing: set up a synthesis first",
             ));
         };
+        let own;
+        let text = match (path, &s.transmission) {
+            ("transmission", TransmissionChoice::List(l)) if text == "list" => {
+                own = matrices::text(l);
+                own.as_str()
+            }
+            ("transmission", _) if text == "list" => {
+                own = matrices::text(std::slice::from_ref(&self.s.primary.design.transmission));
+                own.as_str()
+            }
+            _ => text,
+        };
+        self.s.synth.typed = None;
         if let Err(e) = set_in(&mut s, path, text) {
             if let Error::Field { .. } = e {
+                self.s.synth.typed = Some((field.into(), text.into()));
                 self.s.problems = vec![e.clone()];
+                self.s.mark(Redraw::Robot);
                 return Err(Error::Invalid(vec![e]));
             }
             return Err(e);
         }
         self.s.edit.kept.synthesis = Some(s);
+        self.s.mark(Redraw::All);
+        self.s.apply_and_checkpoint()
+    }
+
+    /// Frees the platform points of a rigid design (one undoable edit): each a box around
+    /// the design's point, a tenth of the largest platform point's distance from the
+    /// reference point (at least 1 mm) either way, the corners rounded to the millimetre.
+    /// Nothing when the section has platform boxes already; refused for a point platform.
+    pub fn free_platform(&mut self) -> Result<()> {
+        let d = &self.s.primary.design;
+        if d.platform != crate::design::Platform::Rigid {
+            return Err(Error::Usage(
+                "synthesis: a point platform has no platform points to free".into(),
+            ));
+        }
+        let points: Vec<[f64; 2]> = d.cables.iter().map(|c| c.platform_point()).collect();
+        let reach = points.iter().map(|b| b[0].hypot(b[1])).fold(0.0, f64::max);
+        let h = mm(0.1 * reach).max(0.001);
+        let Some(s) = self.s.edit.kept.synthesis.as_mut() else {
+            return Err(Error::field(
+                "synthesis",
+                "is missing: set up a synthesis first",
+            ));
+        };
+        if s.platform.is_some() {
+            return Ok(());
+        }
+        let around = |v: f64| [mm(v - h), mm(v + h)];
+        s.platform = Some(
+            (points.iter())
+                .map(|b| Box2 {
+                    x: around(b[0]),
+                    y: around(b[1]),
+                })
+                .collect(),
+        );
+        self.s.synth.typed = None;
+        self.s.mark(Redraw::All);
+        self.s.apply_and_checkpoint()
+    }
+
+    /// Removes the platform boxes: the platform points fixed again (one undoable edit).
+    pub fn fix_platform(&mut self) -> Result<()> {
+        let Some(s) = self.s.edit.kept.synthesis.as_mut() else {
+            return Ok(());
+        };
+        if s.platform.take().is_none() {
+            return Ok(());
+        }
+        self.s.synth.typed = None;
         self.s.mark(Redraw::All);
         self.s.apply_and_checkpoint()
     }
@@ -412,6 +580,7 @@ impl<'a> SynthesisEdit<'a> {
         };
         let sorted = |r: [f64; 2]| [mm(r[0].min(r[1])), mm(r[0].max(r[1]))];
         (s.region.x, s.region.y) = (sorted(x), sorted(y));
+        self.s.synth.typed = None;
         self.s.mark(Redraw::All);
         self.s.apply_and_checkpoint()
     }
@@ -444,6 +613,7 @@ impl<'a> SynthesisEdit<'a> {
         };
         b.x = b0.x.map(|v| mm(v + dx));
         b.y = b0.y.map(|v| mm(v + dy));
+        self.s.synth.typed = None;
         self.s.mark(Redraw::Robot);
         self.s.apply()
     }
@@ -462,6 +632,7 @@ impl<'a> SynthesisEdit<'a> {
     pub fn started(&mut self) {
         self.s.synth = SynthState {
             running: true,
+            typed: self.s.synth.typed.take(),
             ..SynthState::default()
         };
         self.s.mark(Redraw::All);
@@ -484,6 +655,7 @@ impl<'a> SynthesisEdit<'a> {
         }
         self.s.synth = SynthState {
             result: Some(r),
+            typed: self.s.synth.typed.take(),
             ..SynthState::default()
         };
         self.s.mark(Redraw::All);
@@ -492,7 +664,10 @@ impl<'a> SynthesisEdit<'a> {
 
     /// The run was cancelled: nothing of it is kept, the design is untouched.
     pub fn cancel(&mut self) {
-        self.s.synth = SynthState::default();
+        self.s.synth = SynthState {
+            typed: self.s.synth.typed.take(),
+            ..SynthState::default()
+        };
         self.s.mark(Redraw::All);
     }
 
@@ -519,6 +694,7 @@ impl<'a> SynthesisEdit<'a> {
         }
         d.transmission = t.transmission.clone();
         self.s.edit = super::Edit::of(&d);
+        self.s.synth.typed = None;
         self.s.selected = None;
         self.s.mark(Redraw::All);
         self.s.apply_and_checkpoint()
