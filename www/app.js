@@ -187,7 +187,18 @@ function fieldsFor({ field, cable }) {
   const all = [...document.querySelectorAll("[data-field]")];
   const exact = all.filter((e) => e.dataset.field === field);
   if (exact.length) return exact;
-  return all.filter((e) => e.dataset.field.startsWith(field + "[") || e.dataset.field.startsWith(field + "."));
+  const inside = all.filter((e) => e.dataset.field.startsWith(field + "[") || e.dataset.field.startsWith(field + "."));
+  if (inside.length) return inside;
+  // a part of a synthesis field that has no input of its own (a row of one of the
+  // transmission's matrices, synthesis.transmission[1][2]): the nearest field that has one
+  for (let up = field; up.startsWith("synthesis.");) {
+    const next = up.replace(/(\[\d+\]|\.[^.[\]]+)$/, "");
+    if (next === up) break;
+    up = next;
+    const at = all.filter((e) => e.dataset.field === up);
+    if (at.length) return at;
+  }
+  return [];
 }
 
 function errorSlot(e) {
@@ -237,6 +248,9 @@ function describeField(f) {
   if ((m = /^axial_stiffness\[(\d+)\]$/.exec(f))) return `E S of actuator ${+m[1] + 1}`;
   if ((m = /^transmission\[(\d+)\]$/.exec(f))) return `row ${+m[1] + 1} of C`;
   if ((m = /^cables\[(\d+)\]\.layer$/.exec(f))) return `cable ${+m[1] + 1} layer`;
+  if ((m = /^synthesis\.transmission\[(\d+)\](?:\[(\d+)\])?(?:\[(\d+)\])?$/.exec(f))) {
+    return `matrix ${+m[1] + 1}` + (m[2] ? `, row ${+m[2] + 1}` : "") + (m[3] ? `, entry ${+m[3] + 1}` : "");
+  }
   if (f.startsWith("workspace") || f.startsWith("forces")) return "";
   if (f === "cables" || f === "transmission" || f === "axial_stiffness" || f === "name") return "";
   return f;

@@ -6,6 +6,11 @@
 // and Cancel; at the end, the top designs (click one to load it: one undoable edit) and the
 // certificate drawn on the maps (src/session/synthesis/draw.rs).
 //
+// Platform boxes (rigid designs): "Free the platform points" gives each a box, "Fix the
+// platform points" removes them. The transmission may be a list of matrices typed as text.
+// A field's text comes from the App (app.synthesisFields()): what was typed and could not be
+// taken stays as typed, its problem marked, until a valid edit or Undo.
+//
 // "Draw region": while on, a drag on any map sets the region's x and y; Shift + drag on an
 // anchor box in the robot view moves it.
 // For scripts and tests: window.cdprSynth ({run({evaluations, seed}) -> Promise, cancel(),
@@ -56,30 +61,34 @@ function check(label, path, hint = "") {
     el("span", { className: "field-error" }));
 }
 
-// The section's values by field path (what the inputs show).
-function values(sec) {
-  const v = {};
-  const r = sec.region;
-  v["synthesis.region.x[0]"] = r.x[0];
-  v["synthesis.region.x[1]"] = r.x[1];
-  v["synthesis.region.y[0]"] = r.y[0];
-  v["synthesis.region.y[1]"] = r.y[1];
-  v["synthesis.region.phi_range[0]"] = r.phi_range ? r.phi_range[0] : "";
-  v["synthesis.region.phi_range[1]"] = r.phi_range ? r.phi_range[1] : "";
-  sec.anchors.forEach((b, j) => {
-    v[`synthesis.anchors[${j}].x[0]`] = b.x[0];
-    v[`synthesis.anchors[${j}].x[1]`] = b.x[1];
-    v[`synthesis.anchors[${j}].y[0]`] = b.y[0];
-    v[`synthesis.anchors[${j}].y[1]`] = b.y[1];
-  });
-  v["synthesis.actuators"] = Array.isArray(sec.actuators) ? sec.actuators.join("-") : (sec.actuators ?? "");
-  v["synthesis.transmission"] = typeof sec.transmission === "string" ? sec.transmission : "list";
-  v["synthesis.objective"] = sec.objective ?? "";
-  v["synthesis.budget.evaluations"] = sec.budget ? sec.budget.evaluations : 20000;
-  v["synthesis.seed"] = sec.seed ?? 0;
-  v["synthesis.require.min_anchor_spacing"] = sec.require?.min_anchor_spacing ?? 0;
-  v["synthesis.require.interference_free"] = !!sec.require?.interference_free;
-  return v;
+// A box table (anchors or platform points): one row per cable, min and max of x and y, each
+// input carrying its design-file path (synthesis.<name>[j].x[0], ...).
+function boxTable(name, count, what, caption) {
+  const rows = Array.from({ length: count }, (_, j) => el("tr", {}, el("th", { scope: "row", text: String(j + 1) }),
+    ...["x[0]", "x[1]", "y[0]", "y[1]"].map((c) => el("td", {}, el("input", {
+      inputmode: "decimal", dataset: { field: `synthesis.${name}[${j}].${c}` },
+      "aria-label": `cable ${j + 1} ${what} ${c[0]} ${c[2] === "0" ? "min" : "max"} (m)` })))));
+  return el("table", { className: `syn-${name}` },
+    el("caption", { text: caption }),
+    el("thead", {}, el("tr", {}, ...["cable", "x min", "x max", "y min", "y max"].map((t) => el("th", { scope: "col", text: t })))),
+    el("tbody", {}, ...rows));
+}
+
+// The transmission: any C, the design's, or these matrices (the list's text in a textarea,
+// read by the App: src/session/synthesis/matrices.rs). Select and textarea carry the same
+// design-file path; the App's text for it is "any", "fixed" or the list's text.
+function transmission(isList) {
+  const id = `syn-${++ids}`;
+  const s = el("select", { id, dataset: { field: "synthesis.transmission" } },
+    ...[["any", "any C (searched)"], ["fixed", "the design's C"], ["list", "these matrices"]].map(([v, t]) => el("option", { value: v, text: t })));
+  const f = el("div", { className: "field syn-transmission" }, el("label", { for: id, text: "transmission C" }), s);
+  if (isList) {
+    const tid = `syn-${++ids}`;
+    f.append(el("label", { for: tid, text: "matrices: one per paragraph (a blank line between), a row a line (or apart by ;), entries 0/1" }),
+      el("textarea", { id: tid, rows: 6, cols: 24, spellcheck: false, dataset: { field: "synthesis.transmission" } }));
+  }
+  f.append(el("span", { className: "field-error" }));
+  return f;
 }
 
 const state = { shape: "", drawing: false, worker: null, runId: 0, busy: false, pending: null, module: null, t0: 0 };
@@ -96,21 +105,20 @@ function render() {
     setStatus("");
     if ($("syn-bar")) $("syn-bar").value = 0;
   }
-  const shape = sec ? `${sec.anchors.length}/${rigid}` : "none";
+  const shape = sec ? `${sec.anchors.length}/${rigid}/${!!sec.platform}/${Array.isArray(sec.transmission)}` : "none";
   if (shape !== state.shape) {
     state.shape = shape;
     build(root, sec, rigid);
   }
-  if (sec) {
-    for (const [path, v] of Object.entries(values(sec))) {
-      const input = root.querySelector(`[data-field="${path}"]`);
-      if (input?.type === "checkbox") {
-        input.checked = v === true;
-        continue;
-      }
-      if (input && document.activeElement !== input && !input.classList.contains("invalid") && input.value !== fmt(v)) {
-        input.value = fmt(v);
-      }
+  if (!sec) return;
+  // the App's text of each field: the section's values, or the text typed that the section
+  // could not take while its problem is pending
+  for (const [path, v] of Object.entries(app().synthesisFields())) {
+    for (const input of root.querySelectorAll(`[data-field="${path}"]`)) {
+      if (input.type === "checkbox") input.checked = v === "true";
+      else if (input.tagName === "SELECT" && path === "synthesis.transmission") {
+        input.value = v === "any" || v === "fixed" ? v : "list";
+      } else if (document.activeElement !== input && input.value !== v) input.value = v;
     }
   }
 }
@@ -134,19 +142,27 @@ function build(root, sec, rigid) {
     title: "Then drag a rectangle on any map" });
   draw.addEventListener("click", () => setDrawing(!state.drawing));
   region.append(draw);
-  const rows = sec.anchors.map((_, j) => el("tr", {}, el("th", { scope: "row", text: String(j + 1) }),
-    ...["x[0]", "x[1]", "y[0]", "y[1]"].map((c) => el("td", {}, el("input", {
-      inputmode: "decimal", dataset: { field: `synthesis.anchors[${j}].${c}` },
-      "aria-label": `cable ${j + 1} anchor ${c[0]} ${c[2] === "0" ? "min" : "max"} (m)` })))));
   const table = el("div", { className: "table-wrap", dataset: { group: "synthesis" } },
-    el("table", { className: "syn-anchors" },
-      el("caption", { text: "Anchor boxes (m): where each cable's base may go (min = max: fixed)" }),
-      el("thead", {}, el("tr", {}, ...["cable", "x min", "x max", "y min", "y max"].map((t) => el("th", { scope: "col", text: t })))),
-      el("tbody", {}, ...rows)));
+    boxTable("anchors", sec.anchors.length, "anchor", "Anchor boxes (m): where each cable's base may go (min = max: fixed)"));
+  // the platform points (rigid designs): fixed, or a box each in the platform's frame
+  if (sec.platform) {
+    const fix = el("button", { type: "button", id: "syn-fix-platform", text: "Fix the platform points" });
+    fix.addEventListener("click", () => act(() => app().fixSynthesisPlatform(), { rebuild: true }));
+    if (rigid) {
+      table.append(boxTable("platform", sec.platform.length, "platform point",
+        "Platform boxes (m, platform frame): where each cable's platform point may go (min = max: fixed)"));
+    }
+    table.append(el("div", { className: "syn-buttons" }, fix));
+  } else if (rigid) {
+    const free = el("button", { type: "button", id: "syn-free-platform", text: "Free the platform points",
+      title: "A box around each platform point (a tenth of the farthest point's distance either way) for the search" });
+    free.addEventListener("click", () => act(() => app().freeSynthesisPlatform(), { rebuild: true }));
+    table.append(el("p", { className: "hint", text: "The platform points are fixed (the design's own)." }),
+      el("div", { className: "syn-buttons" }, free));
+  }
   const opts = el("div", { className: "syn-opts" },
     field("actuators (or a range 3-5)", "synthesis.actuators", "", "A range gives the Pareto front of actuators used against the objective"),
-    choice("transmission C", "synthesis.transmission", "any", [["any", "any C (searched)"], ["fixed", "the design's C"],
-      ...(Array.isArray(sec.transmission) ? [["list", `the design file's ${sec.transmission.length} matrices`]] : [])]),
+    transmission(Array.isArray(sec.transmission)),
     choice("objective", "synthesis.objective", "", [["", "default (capacity with forces, else wcw)"], ["capacity", "capacity margin (N)"], ["wcw", "wrench-closure margin (rad)"], ["gdi", "mean dexterity (GDI)"]]),
     field("evaluations", "synthesis.budget.evaluations", ""),
     field("seed", "synthesis.seed", ""),
@@ -424,9 +440,13 @@ function wire() {
   root.addEventListener("change", (ev) => {
     const t = ev.target;
     const f = t.dataset?.field;
-    if (!f || !f.startsWith("synthesis.") || t.value === "list") return;
+    if (!f || !f.startsWith("synthesis.")) return;
     const text = t.type === "checkbox" ? String(t.checked) : t.value;
-    act(() => app().setSynthesisField(f, text), {});
+    // "list" (the select's "these matrices"): the App starts the list from the design's C;
+    // the panel is built again for the list's textarea (or without it)
+    act(() => app().setSynthesisField(f, text), { rebuild: f === "synthesis.transmission" });
+    // every field as the App has it now (one field's text kept as typed at a time)
+    render();
   });
   wireMaps();
   wireRobot();

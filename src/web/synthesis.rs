@@ -64,6 +64,28 @@ impl App {
             .section()
             .map_or(Ok(JsValue::UNDEFINED), to_js)
     }
+    /// The panel's fields as text by design-file path (the text typed that the section
+    /// could not take, while its problem is pending), or `undefined`.
+    #[wasm_bindgen(js_name = synthesisFields)]
+    pub fn synthesis_fields(&self) -> Result<JsValue, JsValue> {
+        self.0
+            .session
+            .synthesis()
+            .fields()
+            .map_or(Ok(JsValue::UNDEFINED), |f| to_js(&f))
+    }
+    /// Frees a rigid design's platform points: a small box around each (one undoable edit).
+    #[wasm_bindgen(js_name = freeSynthesisPlatform)]
+    pub fn free_synthesis_platform(&mut self) -> Result<(), JsValue> {
+        let r = self.0.session.synthesis_edit().free_platform();
+        Ok(self.0.done(r)?)
+    }
+    /// Fixes the platform points again: the platform boxes removed (one undoable edit).
+    #[wasm_bindgen(js_name = fixSynthesisPlatform)]
+    pub fn fix_synthesis_platform(&mut self) -> Result<(), JsValue> {
+        let r = self.0.session.synthesis_edit().fix_platform();
+        Ok(self.0.done(r)?)
+    }
     /// Creates the default requirement from the design (one undoable edit).
     #[wasm_bindgen(js_name = setupSynthesis)]
     pub fn setup_synthesis(&mut self) -> Result<(), JsValue> {

@@ -167,6 +167,36 @@ test('a full run shows its progress and the best design so far; Cancel leaves th
 test('bad input is marked at its field; a dragged rectangle on a map sets the region', async () => {
   const { page, close } = await synth3b();
   const sel = '#synthesis [data-field="synthesis.region.x[0]"]';
+  const seed = '#synthesis [data-field="synthesis.seed"]';
+  const evals = '#synthesis [data-field="synthesis.budget.evaluations"]';
+  const type = async (s, text) => {
+    await page.fill(s, text);
+    await page.press(s, 'Tab');
+    await settle(page);
+  };
+  // text the section cannot take stays as typed, in the App and through a redraw of the panel,
+  // until another edit; Undo forgets it
+  await type(seed, '5');
+  await type(sel, '0.3 m');
+  const kept = await page.evaluate(() => window.cdprApp.synthesisFields()['synthesis.region.x[0]']);
+  await page.evaluate(() => window.dispatchEvent(new Event('cdpr-editors')));
+  await settle(page);
+  log(`"0.3 m" as x min: the App keeps "${kept}", the field shows "${await page.inputValue(sel)}": ${await fieldError(await page.$(sel))}`);
+  assert.equal(kept, '0.3 m');
+  assert.equal(await page.inputValue(sel), '0.3 m');
+  assert.match(await fieldError(await page.$(sel)) || '', /not a number/);
+  await type(evals, 'many');
+  log(`then "many" as evaluations: x min shows "${await page.inputValue(sel)}", evaluations "${await page.inputValue(evals)}"`);
+  assert.equal(await page.inputValue(sel), '0.3');
+  assert.equal(await fieldError(await page.$(sel)), null);
+  assert.equal(await page.inputValue(evals), 'many');
+  assert.match(await fieldError(await page.$(evals)) || '', /not a whole number/);
+  await page.click('#undo');
+  await settle(page);
+  log(`Undo: seed "${await page.inputValue(seed)}", evaluations "${await page.inputValue(evals)}"`);
+  assert.equal(await page.inputValue(seed), '1');
+  assert.equal(await page.inputValue(evals), '200000');
+  assert.equal(await fieldError(await page.$(evals)), null);
   await page.fill(sel, 'abc');
   await page.press(sel, 'Tab');
   await settle(page);
@@ -285,6 +315,104 @@ test('Shift + drag on an anchor box in the robot view moves it; Undo puts it bac
   await page.click('#undo');
   await settle(page);
   assert.deepEqual((await page.evaluate(() => window.cdprApp.synthesisSection())).anchors[1].x, [0, 0]);
+  assert.deepEqual(errors, []);
+  await close();
+});
+
+test('a rigid design frees its platform points into boxes, edits them and fixes them again', async () => {
+  const { page, errors, close } = await open(env.browser, env.app.url);
+  await page.selectOption('#preset', 'rigid8p');
+  await settle(page);
+  await page.click('#syn-setup');
+  await settle(page);
+  assert.equal(await page.$('#synthesis [data-field="synthesis.platform[0].x[0]"]'), null);
+  await page.click('#syn-free-platform');
+  await settle(page);
+  const sec = await page.evaluate(() => window.cdprApp.synthesisSection());
+  log(`freed: ${sec.platform.length} platform boxes, cable 1's x ${sec.platform[0].x}, y ${sec.platform[0].y}`);
+  // rigid8p's farthest point is 0.158 m from the centre: boxes a tenth of it either way
+  assert.equal(sec.platform.length, 8);
+  assert.deepEqual(sec.platform[0], { x: [0.034, 0.066], y: [0.034, 0.066] });
+  const cell = (j, c) => `#synthesis [data-field="synthesis.platform[${j}].${c}"]`;
+  assert.equal(await page.inputValue(cell(3, 'x[0]')), '-0.166');
+  await page.fill(cell(0, 'x[1]'), '0.08');
+  await page.press(cell(0, 'x[1]'), 'Tab');
+  await settle(page);
+  assert.deepEqual((await page.evaluate(() => window.cdprApp.synthesisSection())).platform[0].x, [0.034, 0.08]);
+  await page.fill(cell(0, 'y[0]'), '0.07');
+  await page.press(cell(0, 'y[0]'), 'Tab');
+  await settle(page);
+  const msg = await fieldError(await page.$(cell(0, 'y[0]')));
+  log(`0.07 as cable 1's platform y min: ${msg}`);
+  assert.match(msg || '', /min > max/);
+  await page.click('#undo');
+  await settle(page);
+  assert.equal(await fieldError(await page.$(cell(0, 'y[0]'))), null);
+  assert.equal(await page.inputValue(cell(0, 'y[0]')), '0.034');
+  await page.click('#syn-fix-platform');
+  await settle(page);
+  assert.equal((await page.evaluate(() => window.cdprApp.synthesisSection())).platform, undefined);
+  assert.ok(await page.$('#syn-free-platform'));
+  await page.click('#undo');
+  await settle(page);
+  assert.deepEqual((await page.evaluate(() => window.cdprApp.synthesisSection())).platform[0].x, [0.034, 0.08]);
+  assert.equal(await page.inputValue(cell(0, 'x[1]')), '0.08');
+  // a point design has no platform points to free
+  await page.selectOption('#preset', 'synth3b');
+  await settle(page);
+  assert.equal(await page.$('#syn-free-platform'), null);
+  assert.deepEqual(errors, []);
+  await close();
+});
+
+test('the transmission as these matrices: typed as text, checked at the field, run as cdpr synth runs it', async () => {
+  const { page, errors, close } = await synth3b();
+  const sel = '#synthesis select[data-field="synthesis.transmission"]';
+  const area = '#synthesis textarea[data-field="synthesis.transmission"]';
+  assert.equal(await page.$(area), null);
+  await page.selectOption(sel, 'list');
+  await settle(page);
+  const own = (await designOf(page)).transmission;
+  const shown = await page.inputValue(area);
+  log(`"these matrices" starts from the design's C:\n${shown}`);
+  assert.equal(shown, own.map((r) => r.join(' ')).join('\n'));
+  assert.deepEqual((await page.evaluate(() => window.cdprApp.synthesisSection())).transmission, [own]);
+  const type = async (text) => {
+    await page.fill(area, text);
+    await page.press(area, 'Tab');
+    await settle(page);
+  };
+  // two matrices, the second as the top designs show C
+  await type(`${own.map((r) => r.join(' ')).join('\n')}\n\n11000000 / 00110000 / 00001100 / 00000011`);
+  const pairs = [0, 1, 2, 3].map((i) => [0, 1, 2, 3, 4, 5, 6, 7].map((j) => (Math.floor(j / 2) === i ? 1 : 0)));
+  assert.deepEqual((await page.evaluate(() => window.cdprApp.synthesisSection())).transmission, [own, pairs]);
+  assert.equal(await page.inputValue(area), [own, pairs].map((c) => c.map((r) => r.join(' ')).join('\n')).join('\n\n'));
+  assert.equal(await fieldError(await page.$(area)), null);
+  // not 0/1: kept as typed, the problem names the matrix and the row
+  await type('1 1 0 0 0 0 0 0\n0 0 1 1 0 0 0 0\n0 0 0 0 1 1 0 0\n0 0 0 0 0 0 1 2');
+  const bad = await fieldError(await page.$(area));
+  log(`an entry 2: ${bad}`);
+  assert.match(bad || '', /matrix 1, row 4: "2" is not 0 or 1/);
+  assert.match(await page.inputValue(area), /1 2$/);
+  // a column with no 1: the core's check, at the matrix
+  await type('11000000\n00110000\n00001100\n00000010');
+  const col = await fieldError(await page.$(area));
+  log(`no 1 in column 8: ${col}`);
+  assert.match(col || '', /matrix 1: cable 8 is driven by no actuator/);
+  await type('11000000\n00110000\n00001100\n00000011');
+  assert.equal(await fieldError(await page.$(area)), null);
+  const design = await page.evaluate(() => window.cdprApp.synthesisJob());
+  const last = await page.evaluate(() => window.cdprSynth.run({ evaluations: 600, seed: 1 }));
+  const cli = JSON.parse(execFileSync(CDPR_BIN, ['synth', '-', '--evaluations', '600', '--seed', '1', '--quiet'],
+    { input: design, encoding: 'utf8', maxBuffer: 1 << 26 }));
+  log(`a run on the list: objective ${last.objective.toFixed(3)} (cdpr synth ${cli.objective.toFixed(3)}), C ${JSON.stringify(last.top[0].transmission)}`);
+  assert.ok(last.top.every((t) => JSON.stringify(t.transmission) === JSON.stringify(pairs)));
+  assert.deepEqual(JSON.parse(last.designJson), cli.design);
+  // back to any C: no matrices shown
+  await page.selectOption(sel, 'any');
+  await settle(page);
+  assert.equal(await page.$(area), null);
+  assert.equal((await page.evaluate(() => window.cdprApp.synthesisSection())).transmission, 'any');
   assert.deepEqual(errors, []);
   await close();
 });
