@@ -7,6 +7,9 @@
 //! - [`PageResult`], [`run`]: a run as the page's worker does it and hands back;
 //! - [`draw`]: the overlays on the maps (region, certificate) and on the robot view (anchor
 //!   boxes, the best design so far).
+//! - [`matrices`]: the section's `transmission` as a list of matrices, as text and back;
+//! - [`SynthesisPart::fields`]: every field's text as the panel shows it (the text typed
+//!   that the section could not take kept while its problem is pending).
 //!
 //! The [`Session`] methods (`setup_synthesis`, `set_synthesis_field`, `set_synthesis_region`,
 //! `synthesis_job`, `synthesis_progress`, `synthesis_done`, `synthesis_cancel`,
