@@ -1,13 +1,15 @@
 //! The Synthesis panel's drawings: on the maps, the required region (dashed blue while it is
 //! only required; outlined green once a run has proved it, red when it could not) and the
 //! certificate's boxes (failed: red, undecided: orange, hatched); on the robot view,
-//! the anchor boxes (shaded) and, during a run, the best design so far with its objective.
+//! the anchor boxes (shaded), a rigid platform's point boxes at the pose shown (teal,
+//! [`platform_box_corners`]) and, during a run, the best design so far with its objective.
 //!
 //! [`map_overlay`] says what a map shows (tested natively); [`draw_map`] and [`draw_robot`]
 //! are the single calls of [`crate::session::page::Page`]'s drawing.
 
 use super::super::Session;
 use super::super::canvas::{MapPane, RobotPane, Surface, draw_on};
+use crate::design::synthesis::Box2;
 use crate::error::Result;
 use crate::grid::Grid;
 use crate::render::robot::RobotView;
@@ -175,8 +177,23 @@ pub fn draw_map<S: Surface>(pane: &MapPane<S>, grid: &Grid, s: &Session) -> Resu
     })
 }
 
-/// Draws the anchor boxes of the section (shaded) and, during a run, the best design so far
-/// (its anchors ringed and cables to the pose, orange) with its objective, over the robot view.
+/// The corners, fixed frame, of a platform point's box (platform frame, about the reference
+/// point) with the platform at `(x, y)` turned by `phi`: each corner c goes to p + R(phi) c,
+/// as the platform's points do.
+pub fn platform_box_corners((x, y): (f64, f64), phi: f64, b: &Box2) -> [(f64, f64); 4] {
+    let (sn, cs) = phi.sin_cos();
+    let at = |u: f64, v: f64| (x + cs * u - sn * v, y + sn * u + cs * v);
+    [
+        at(b.x[0], b.y[0]),
+        at(b.x[1], b.y[0]),
+        at(b.x[1], b.y[1]),
+        at(b.x[0], b.y[1]),
+    ]
+}
+
+/// Draws the anchor boxes of the section (shaded), a rigid platform's point boxes at the pose
+/// shown (teal) and, during a run, the best design so far (its anchors ringed and cables to
+/// the pose, orange) with its objective, over the robot view.
 pub fn draw_robot<S: Surface>(pane: &RobotPane<S>, s: &Session) -> Result<()> {
     let (Some(sec), Some(view)) = (s.synthesis().section(), pane.view()) else {
         return Ok(());
@@ -198,6 +215,18 @@ pub fn draw_robot<S: Surface>(pane: &RobotPane<S>, s: &Session) -> Result<()> {
             let (a, c) = ((p.0 - half, p.1 - half), (q.0 + half, q.1 + half));
             root.draw(&Rectangle::new([a, c], BLUE.mix(0.18).filled()))?;
             root.draw(&Rectangle::new([a, c], BLUE.mix(0.5)))?;
+        }
+        let teal = RGBColor(0, 128, 128);
+        for b in sec.platform.iter().flatten() {
+            let corners = platform_box_corners(s.pose(), s.motion().phi(), b);
+            let pts: Vec<(i32, i32)> = corners.iter().map(|&(x, y)| px(view, x, y)).collect();
+            root.draw(&Polygon::new(pts.clone(), teal.mix(0.22).filled()))?;
+            let mut ring = pts.clone();
+            ring.push(pts[0]);
+            root.draw(&PathElement::new(ring, teal.mix(0.7)))?;
+            if b.x[0] == b.x[1] && b.y[0] == b.y[1] {
+                root.draw(&Circle::new(pts[0], half, teal.mix(0.7)))?;
+            }
         }
         if let Some(t) = live {
             let (x, y) = s.pose();
@@ -221,7 +250,28 @@ pub fn draw_robot<S: Surface>(pane: &RobotPane<S>, s: &Session) -> Result<()> {
 
 #[cfg(test)]
 mod tests {
-    use super::hatch;
+    use super::{hatch, platform_box_corners};
+    use crate::design::synthesis::Box2;
+
+    /// A box [0.1, 0.2] x [0, 0.05] about the reference point, the platform at (0.5, 0.4)
+    /// turned a quarter turn: (u, v) goes to (0.5 - v, 0.4 + u), by hand.
+    #[test]
+    fn a_platform_box_turns_and_moves_with_the_platform() {
+        let b = Box2 {
+            x: [0.1, 0.2],
+            y: [0.0, 0.05],
+        };
+        let c = platform_box_corners((0.5, 0.4), std::f64::consts::FRAC_PI_2, &b);
+        let want = [(0.5, 0.5), (0.5, 0.6), (0.45, 0.6), (0.45, 0.5)];
+        for (got, want) in c.iter().zip(want) {
+            assert!(
+                (got.0 - want.0).abs() < 1e-15 && (got.1 - want.1).abs() < 1e-15,
+                "{c:?}"
+            );
+        }
+        let c0 = platform_box_corners((0.5, 0.4), 0.0, &b);
+        assert_eq!(c0, [(0.6, 0.4), (0.7, 0.4), (0.7, 0.45), (0.6, 0.45)]);
+    }
 
     /// Every hatch line lies in the box, at 45 degrees, and the lines are a step apart: a
     /// 40 x 20 box with a step of 6 has a line for each t = x0 - 20 + 6 q below x1 = 50 (the
