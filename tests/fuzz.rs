@@ -20,6 +20,8 @@
 // builds every file in tests/ for the browser
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+
 use base64::Engine as _;
 use base64::engine::general_purpose::URL_SAFE_NO_PAD as B64;
 use cdpr::design::{Forces, Load, PerActuator, TensionBounds, Tolerance};
@@ -217,23 +219,7 @@ fn v2_designs() -> Vec<Design> {
 /// Designs with issue 16's sections beyond payload3b-move's: a rigid platform with an
 /// inertia and an offset centre of mass on a cubic path with velocities and a linear one.
 fn motion_designs() -> Vec<Design> {
-    let mut d = presets::rigid_parallelogram_load();
-    let f = d.forces.as_mut().unwrap();
-    f.mass = Some(cdpr::design::Mass {
-        mass: 5.0,
-        inertia: Some(0.02),
-        com: Some([0.04, 0.0]),
-    });
-    f.gravity = Some([0.0, -9.81]);
-    d.trajectory = Some(
-        serde_json::from_str(
-            r#"{"interpolation": "cubic", "time_step": 0.05, "points": [
-                {"t": 0, "pose": [0.3, 0.3, 0]},
-                {"t": 1, "pose": [0.5, 0.6, 0.2], "velocity": [0.1, 0, -0.2]},
-                {"t": 1.5, "pose": [0.7, 0.4, 0]}]}"#,
-        )
-        .unwrap(),
-    );
+    let d = common::moving_rigid();
     let mut linear = presets::fig3a();
     linear.trajectory = Some(
         serde_json::from_str(

@@ -536,32 +536,9 @@ fn the_forces_panel_shows_the_scrubbed_samples_dynamics() {
     assert!(!s.forces().text().contains("on the path"));
 }
 
-/// rigid8p-load with 5 kg off centre and a cubic path turning to phi = 0.2 rad at t = 1 s
-/// (the fuzz test's rigid path).
-fn moving_rigid() -> cdpr::Design {
-    let mut d = presets::rigid_parallelogram_load();
-    let f = d.forces.as_mut().unwrap();
-    f.mass = Some(cdpr::design::Mass {
-        mass: 5.0,
-        inertia: Some(0.02),
-        com: Some([0.04, 0.0]),
-    });
-    f.gravity = Some([0.0, -9.81]);
-    d.trajectory = Some(
-        serde_json::from_str(
-            r#"{"interpolation": "cubic", "time_step": 0.05, "points": [
-                {"t": 0, "pose": [0.3, 0.3, 0]},
-                {"t": 1, "pose": [0.5, 0.6, 0.2], "velocity": [0.1, 0, -0.2]},
-                {"t": 1.5, "pose": [0.7, 0.4, 0]}]}"#,
-        )
-        .unwrap(),
-    );
-    d
-}
-
 #[test]
 fn a_rigid_paths_sample_is_shown_at_its_phi() {
-    let d = moving_rigid();
+    let d = common::moving_rigid();
     let mut s = Session::new("fig3a").unwrap();
     s.import_json(&d.to_json()).unwrap();
     assert_eq!(s.design().workspace.phi, 0.0);

@@ -33,6 +33,29 @@ impl Rng {
     }
 }
 
+/// rigid8p-load with 5 kg off centre (inertia 0.02 kg m², centre of mass at (0.04, 0)) under
+/// gravity, on a cubic path turning to phi = 0.2 rad at t = 1 s with a velocity there.
+pub fn moving_rigid() -> cdpr::Design {
+    let mut d = cdpr::presets::rigid_parallelogram_load();
+    let f = d.forces.as_mut().unwrap();
+    f.mass = Some(cdpr::design::Mass {
+        mass: 5.0,
+        inertia: Some(0.02),
+        com: Some([0.04, 0.0]),
+    });
+    f.gravity = Some([0.0, -9.81]);
+    d.trajectory = Some(
+        serde_json::from_str(
+            r#"{"interpolation": "cubic", "time_step": 0.05, "points": [
+                {"t": 0, "pose": [0.3, 0.3, 0]},
+                {"t": 1, "pose": [0.5, 0.6, 0.2], "velocity": [0.1, 0, -0.2]},
+                {"t": 1.5, "pose": [0.7, 0.4, 0]}]}"#,
+        )
+        .unwrap(),
+    );
+    d
+}
+
 /// Runs `cdpr ARGS` in-process with `stdin`: (exit status, stdout, stderr).
 pub fn cdpr(args: &[&str], stdin: impl AsRef<[u8]>) -> (i32, String, String) {
     let args: Vec<String> = args.iter().map(|s| s.to_string()).collect();

@@ -53,19 +53,6 @@ type Outcome = std::result::Result<Arc<Computed>, Problem>;
 /// computed: the panel says so at the time step ([`too_many_samples`]) and the design keeps it.
 pub const PAGE_SAMPLES: usize = 20_000;
 
-/// `n` with a comma between thousands.
-fn thousands(n: usize) -> String {
-    let s = n.to_string();
-    let mut out = String::new();
-    for (i, c) in s.chars().enumerate() {
-        if i > 0 && (s.len() - i).is_multiple_of(3) {
-            out.push(',');
-        }
-        out.push(c);
-    }
-    out
-}
-
 /// The problem, at `trajectory.time_step`, of a path of more than [`PAGE_SAMPLES`] samples:
 /// how many it gives, the cap, the smallest time step the page computes (rounded up to three
 /// figures) and `cdpr motion` for the full table.
@@ -84,8 +71,8 @@ pub fn too_many_samples(motion: &Motion) -> Option<Error> {
             "gives {} samples, more than the {} the page computes: make the time step at \
              least {} s, or run `cdpr motion` on the design for the full table (the path is \
              kept in the design)",
-            thousands(n),
-            thousands(PAGE_SAMPLES),
+            crate::report::group_thousands(n),
+            crate::report::group_thousands(PAGE_SAMPLES),
             num(least)
         ),
     ))
