@@ -15,8 +15,16 @@
 //!   platform point, relative to the centre of mass when `attachment_reference="com"`, to the
 //!   joint when `"joint"`); `force_min`/`force_max` as the tension bounds. One actuator per
 //!   cable (C = identity).
-//! - trajectories: the `trajectory` named (or the first), its `time_step` and its points
-//!   (`time`, `q`, `q_dot`, `q_ddot`), interpolated as quintic.
+//! - trajectories: the joint-space trajectory named (or the first), wherever CASPR's files
+//!   put it (the older `<trajectories><trajectory>`, a `<joint_trajectories>` root, or
+//!   `<trajectories><joint_trajectories>`): a `linear_spline_trajectory` (positions), a
+//!   `cubic_spline_trajectory` (and `q_dot`), a `quintic_spline_trajectory` or an older
+//!   `trajectory` (and `q_ddot`) as that interpolation; its `time_step`; `time_definition`
+//!   absolute or relative (each time after the previous point's); the first point at t = 0,
+//!   as CASPR puts it. Other kinds (parabolic blends, average-velocity cubics, operational
+//!   space) are refused by name.
+//! - the joint's `<parent><location>`: the design's frame is the joint's (its poses are
+//!   CASPR's q), so the base anchors are moved by minus the location (said in a warning).
 //!
 //! Anything else (another joint type, a spring or pulley cable, via points, several links) is
 //! refused by name; what is read but has no place in a design (an out-of-plane coordinate)
@@ -106,6 +114,9 @@ fn number(file: &str, what: &str, n: Option<Node>) -> Result<Option<f64>> {
 /// Reads the one link of the bodies file: its plane, mass, inertia, centre of mass, workspace.
 struct Body {
     plane: Plane,
+    /// Where the joint sits in the base frame (`<parent><location>`), in the plane: the
+    /// design's frame is the joint's, so base anchors are given relative to it.
+    origin: [f64; 2],
     name: String,
     mass: Option<f64>,
     inertia: f64,
@@ -206,10 +217,13 @@ fn read_body(text: &str, warnings: &mut Vec<String>) -> Result<Body> {
     };
     let phi = q("q_initial")?
         .filter(|_| plane.rigid)
-        .map_or(0.0, |v| plane.sign * v[2]);
+        // + 0.0: a zero angle is 0, not -0, under PLANAR_XZ's sign
+        .map_or(0.0, |v| plane.sign * v[2] + 0.0);
     let (mass, com, inertia) = read_physical(link, plane, warnings)?;
+    let origin = read_origin(link, plane, warnings)?;
     Ok(Body {
         plane,
+        origin,
         name: link.attribute("name").unwrap_or("link 1").to_string(),
         mass,
         inertia,
@@ -217,6 +231,42 @@ fn read_body(text: &str, warnings: &mut Vec<String>) -> Result<Body> {
         range,
         phi,
     })
+}
+
+/// The joint's place in the base frame, in the plane (`<parent><location>`; the origin
+/// without one). The link's parent must be the base (link 0).
+fn read_origin(link: Node, plane: Plane, warnings: &mut Vec<String>) -> Result<[f64; 2]> {
+    const F: &str = "BODIES.xml";
+    let Some(parent) = child(link, "parent") else {
+        return Ok([0.0; 2]);
+    };
+    let num = number(F, "parent num", child(parent, "num"))?.unwrap_or(0.0);
+    if num != 0.0 {
+        return Err(fail(
+            F,
+            format!("the link's parent is link {num}: the platform must hang from the base (0)"),
+        ));
+    }
+    let Some(loc) = child(parent, "location") else {
+        return Ok([0.0; 2]);
+    };
+    let v = vector(F, "parent location", loc, 3)?;
+    let normal = 3 - plane.axes[0] - plane.axes[1];
+    if v[normal] != 0.0 {
+        warnings.push(format!(
+            "the parent location's out-of-plane coordinate {} is ignored",
+            v[normal]
+        ));
+    }
+    let origin = [v[plane.axes[0]], v[plane.axes[1]]];
+    if origin != [0.0; 2] {
+        warnings.push(format!(
+            "the joint sits at ({}, {}) in the base frame: the design's frame is the joint's \
+             (its poses are CASPR's q), so the base anchors are moved by ({}, {})",
+            origin[0], origin[1], -origin[0], -origin[1]
+        ));
+    }
+    Ok(origin)
 }
 
 /// The mass, the centre of mass in the plane and the inertia about its normal.
@@ -309,7 +359,7 @@ fn read_cable(c: Node, j: usize, body: &Body, warnings: &mut Vec<String>) -> Res
         }
         let p = [v[ax], v[ay]];
         match link as i64 {
-            0 => base = Some(p),
+            0 => base = Some([p[0] - body.origin[0], p[1] - body.origin[1]]),
             1 => plat = Some(p),
             other => {
                 return Err(fail(
@@ -395,24 +445,124 @@ fn read_cables(
     Ok(out)
 }
 
-fn read_trajectory(text: &str, id: Option<&str>, body: &Body) -> Result<Trajectory> {
+/// The joint-space trajectory elements of CASPR's loader, and the interpolation cdpr gives
+/// each (`None`: known to CASPR but not one cdpr interpolates). `trajectory` is the older
+/// format's element: its points carry q, q_dot and q_ddot, read as a quintic spline.
+const TRAJECTORY_KINDS: [(&str, Option<Interpolation>); 6] = [
+    ("trajectory", Some(Interpolation::Quintic)),
+    ("linear_spline_trajectory", Some(Interpolation::Linear)),
+    ("cubic_spline_trajectory", Some(Interpolation::Cubic)),
+    ("quintic_spline_trajectory", Some(Interpolation::Quintic)),
+    ("cubic_spline_average_velocity_trajectory", None),
+    ("parabolic_blend_trajectory", None),
+];
+
+/// The trajectory elements of a trajectories file, wherever CASPR's files put them: under
+/// the root (`<trajectories>` of the older format, or a `<joint_trajectories>` root) or under
+/// the root's `<joint_trajectories>` and `<operational_trajectories>`.
+fn trajectory_elements<'a, 'b>(root: Node<'a, 'b>) -> Vec<Node<'a, 'b>> {
+    let holders = std::iter::once(root).chain(root.children().filter(|c| {
+        c.is_element()
+            && matches!(
+                c.tag_name().name(),
+                "joint_trajectories" | "operational_trajectories"
+            )
+    }));
+    holders
+        .flat_map(|h| h.children())
+        .filter(|c| c.is_element() && c.tag_name().name().ends_with("trajectory"))
+        .collect()
+}
+
+/// The trajectory `id` among `all` (the first without an id; two with the same id: the
+/// first, with a warning).
+fn choose_trajectory<'a, 'b>(
+    all: &[Node<'a, 'b>],
+    id: Option<&str>,
+    warnings: &mut Vec<String>,
+) -> Result<Node<'a, 'b>> {
+    const F: &str = "TRAJECTORIES.xml";
+    let Some(id) = id else {
+        return all
+            .first()
+            .copied()
+            .ok_or_else(|| fail(F, "has no <trajectory>"));
+    };
+    let same: Vec<Node> = all
+        .iter()
+        .filter(|t| t.attribute("id") == Some(id))
+        .copied()
+        .collect();
+    if same.len() > 1 {
+        warnings.push(format!(
+            "{} trajectories have the id '{id}': the first is imported",
+            same.len()
+        ));
+    }
+    same.first().copied().ok_or_else(|| {
+        let ids: Vec<&str> = all.iter().filter_map(|t| t.attribute("id")).collect();
+        fail(
+            F,
+            format!("has no trajectory '{id}': use one of {}", ids.join(", ")),
+        )
+    })
+}
+
+/// The interpolation of trajectory element `tr` and whether its times are relative; a kind
+/// cdpr does not interpolate, an operational-space trajectory and another
+/// `time_definition` refused by name.
+fn trajectory_kind(tr: Node, name: &str) -> Result<(Interpolation, bool)> {
+    const F: &str = "TRAJECTORIES.xml";
+    let tag = tr.tag_name().name();
+    if tr.parent_element().map(|p| p.tag_name().name()) == Some("operational_trajectories") {
+        return Err(fail(
+            F,
+            format!(
+                "trajectory '{name}' is an operational-space <{tag}>: only joint-space \
+                 trajectories (the platform's x, y and angle) can be imported"
+            ),
+        ));
+    }
+    let interpolation = TRAJECTORY_KINDS
+        .iter()
+        .find(|(t, _)| *t == tag)
+        .and_then(|(_, i)| *i)
+        .ok_or_else(|| {
+            fail(
+                F,
+                format!(
+                    "trajectory '{name}' is a <{tag}>: cdpr interpolates \
+                     linear_spline_trajectory, cubic_spline_trajectory and \
+                     quintic_spline_trajectory"
+                ),
+            )
+        })?;
+    let relative = match tr.attribute("time_definition") {
+        None | Some("absolute") => false,
+        Some("relative") => true,
+        Some(other) => {
+            return Err(fail(
+                F,
+                format!("trajectory '{name}': time_definition '{other}': use absolute or relative"),
+            ));
+        }
+    };
+    Ok((interpolation, relative))
+}
+
+fn read_trajectory(
+    text: &str,
+    id: Option<&str>,
+    body: &Body,
+    warnings: &mut Vec<String>,
+) -> Result<Trajectory> {
     const F: &str = "TRAJECTORIES.xml";
     let doc = parse(F, text)?;
-    let all: Vec<Node> = elements(doc.root_element(), "trajectory").collect();
-    let tr = match id {
-        Some(id) => all
-            .iter()
-            .find(|t| t.attribute("id") == Some(id))
-            .copied()
-            .ok_or_else(|| {
-                let ids: Vec<&str> = all.iter().filter_map(|t| t.attribute("id")).collect();
-                fail(
-                    F,
-                    format!("has no trajectory '{id}': use one of {}", ids.join(", ")),
-                )
-            })?,
-        None => *all.first().ok_or_else(|| fail(F, "has no <trajectory>"))?,
-    };
+    let all = trajectory_elements(doc.root_element());
+    let tr = choose_trajectory(&all, id, warnings)?;
+    let name = tr.attribute("id").unwrap_or("(no id)");
+    let tag = tr.tag_name().name();
+    let (interpolation, relative) = trajectory_kind(tr, name)?;
     let time_step = tr
         .attribute("time_step")
         .map(|t| numbers(F, "time_step", t))
@@ -423,35 +573,93 @@ fn read_trajectory(text: &str, id: Option<&str>, body: &Body) -> Result<Trajecto
     let map = |v: Vec<f64>| -> Vec<f64> {
         let mut p = vec![v[0], v[1]];
         if body.plane.rigid {
-            p.push(body.plane.sign * v[2]);
+            p.push(body.plane.sign * v[2] + 0.0);
         }
         p
     };
-    let mut points = Vec::new();
+    // what each interpolation reads of a point (CASPR's loaders read the same)
+    let (reads_velocity, reads_acceleration) = match interpolation {
+        Interpolation::Linear => (false, false),
+        Interpolation::Cubic => (true, false),
+        Interpolation::Quintic => (true, true),
+    };
+    let mut ignored = Vec::new();
+    let mut points: Vec<Waypoint> = Vec::new();
     let pts = child(tr, "points").ok_or_else(|| fail(F, "the trajectory has no <points>"))?;
     for (i, p) in elements(pts, "point").enumerate() {
-        let t = match p.attribute("time") {
-            Some(t) => numbers(F, "point time", t)?.first().copied().unwrap_or(0.0),
-            None if i == 0 => 0.0,
-            None => return Err(fail(F, format!("point {}: has no time", i + 1))),
-        };
+        let t = point_time(p, i, name, relative, points.last(), warnings)?;
         let q = child(p, "q").ok_or_else(|| fail(F, format!("point {}: has no <q>", i + 1)))?;
-        let rate = |tag: &'static str| -> Result<Option<Vec<f64>>> {
-            child(p, tag)
-                .map(|n| vector(F, tag, n, dof).map(map))
-                .transpose()
-        };
+        let rate =
+            |tag: &'static str, reads: bool, ignored: &mut Vec<&'static str>| match child(p, tag) {
+                Some(n) if reads => vector(F, tag, n, dof).map(map).map(Some),
+                Some(_) => {
+                    if !ignored.contains(&tag) {
+                        ignored.push(tag);
+                    }
+                    Ok(None)
+                }
+                None => Ok(None),
+            };
         points.push(Waypoint {
             t,
             pose: map(vector(F, "q", q, dof)?),
-            velocity: rate("q_dot")?,
-            acceleration: rate("q_ddot")?,
+            velocity: rate("q_dot", reads_velocity, &mut ignored)?,
+            acceleration: rate("q_ddot", reads_acceleration, &mut ignored)?,
         });
     }
+    if !ignored.is_empty() {
+        let kind = match interpolation {
+            Interpolation::Linear => "linear",
+            Interpolation::Cubic => "cubic",
+            Interpolation::Quintic => "quintic",
+        };
+        warnings.push(format!(
+            "trajectory '{name}' is a <{tag}>: its points' {} are ignored, as CASPR's {kind} \
+             spline ignores them",
+            ignored.join(" and "),
+        ));
+    }
     Ok(Trajectory {
-        interpolation: Interpolation::Quintic,
+        interpolation,
         time_step,
         points,
+    })
+}
+
+/// The time of point `i` (element `p`) of trajectory `name`: CASPR starts every trajectory
+/// at t = 0, whatever its first point says (a warning when it says otherwise); a relative
+/// time is added to the previous point's.
+fn point_time(
+    p: Node,
+    i: usize,
+    name: &str,
+    relative: bool,
+    previous: Option<&Waypoint>,
+    warnings: &mut Vec<String>,
+) -> Result<f64> {
+    const F: &str = "TRAJECTORIES.xml";
+    let given = p
+        .attribute("time")
+        .map(|t| {
+            numbers(F, "point time", t)?
+                .first()
+                .copied()
+                .ok_or_else(|| fail(F, format!("point {}: an empty time", i + 1)))
+        })
+        .transpose()?;
+    Ok(match (i, given) {
+        (0, g) => {
+            if let Some(g) = g.filter(|&g| g != 0.0) {
+                warnings.push(format!(
+                    "trajectory '{name}': the first point's time {g} is taken as 0, as CASPR \
+                     does"
+                ));
+            }
+            0.0
+        }
+        (_, Some(g)) if relative => previous.map_or(0.0, |q| q.t) + g,
+        (_, Some(g)) => g,
+        (_, None) => return Err(fail(F, format!("point {}: has no time", i + 1))),
     })
 }
 
@@ -553,7 +761,7 @@ pub fn import(
         characteristic_length: None,
         forces,
         trajectory: trajectories
-            .map(|t| read_trajectory(t, trajectory, &body))
+            .map(|t| read_trajectory(t, trajectory, &body, &mut warnings))
             .transpose()?,
         synthesis: None,
     };

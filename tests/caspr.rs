@@ -362,6 +362,13 @@ fn mutated_files_never_panic() {
         cables("xy"),
         TRAJECTORIES.to_string(),
     ];
+    // the same with PoCaBot's layout: a <joint_trajectories> root of quintic splines, and a
+    // joint hung off its plane
+    let pocabot = [
+        POCABOT_BODIES.to_string(),
+        pocabot_cables(),
+        POCABOT_TRAJECTORIES.to_string(),
+    ];
     let tokens = [
         "NaN",
         "1e308",
@@ -375,9 +382,14 @@ fn mutated_files_never_panic() {
         "<point>",
         "\"",
         "<!DOCTYPE x [<!ENTITY a \"b\">]>",
+        "time_definition=\"relative\"",
+        "<linear_spline_trajectory id=\"x\">",
+        "</cubic_spline_trajectory>",
+        "<location>0.2 0.1 0</location>",
     ];
     let (mut accepted, mut refused) = (0, 0);
-    for _ in 0..3000 {
+    for case in 0..3000 {
+        let files = if case % 2 == 0 { &files } else { &pocabot };
         let which = rng.below(3);
         let mut t = files[which].clone().into_bytes();
         for _ in 0..1 + rng.below(3) {
@@ -418,4 +430,339 @@ fn mutated_files_never_panic() {
         }
     }
     assert!(accepted > 100 && refused > 100, "{accepted} {refused}");
+}
+
+/// PoCaBot_planar's bodies: one PLANAR_XZ link of 0.02 kg, Iyy = 1, hung from the base at
+/// (0, 0.207, 0) (off its plane).
+const POCABOT_BODIES: &str = r#"<?xml version="1.0" encoding="utf-8"?>
+<bodies_system>
+  <links display_range="-0.5 0.5 -0.3 0.3 -0.035 0.9" view_angle="-32 21">
+    <link_rigid num="1" name="PoCaBot_planar">
+      <joint type="PLANAR_XZ" q_initial="0.0 0.0 0.0"/>
+      <physical>
+        <mass>0.02</mass>
+        <com_location>0.0 0.0 0.0</com_location>
+        <end_location>0.0 0.0 0.0</end_location>
+        <inertia ref="com"><Ixx>1.0</Ixx><Iyy>1.0</Iyy><Izz>1.0</Izz><Ixy>0</Ixy><Ixz>0</Ixz><Iyz>0</Iyz></inertia>
+      </physical>
+      <parent><num>0</num><location>0 0.207 0.0</location></parent>
+    </link_rigid>
+  </links>
+</bodies_system>"#;
+
+/// PoCaBot_planar's anchors (x, z) and platform points (x, z), joint-referenced, 0..720 N.
+const POCABOT_GEOMETRY: [((f64, f64), (f64, f64)); 4] = [
+    ((-0.28, -0.388), (-0.050, -0.015)),
+    ((-0.28, 0.388), (-0.050, 0.015)),
+    ((0.28, 0.388), (0.050, 0.015)),
+    ((0.28, -0.388), (0.050, -0.015)),
+];
+
+fn pocabot_cables() -> String {
+    let list: Vec<String> = POCABOT_GEOMETRY
+        .iter()
+        .enumerate()
+        .map(|(i, ((ax, az), (bx, bz)))| {
+            format!(
+                r#"    <cable_ideal name="cable {i}" attachment_reference="joint">
+      <properties><force_min>0.0</force_min><force_max>720</force_max></properties>
+      <attachments>
+        <attachment><link>0</link><location>{ax} 0.0 {az}</location></attachment>
+        <attachment><link>1</link><location>{bx} 0.0 {bz}</location></attachment>
+      </attachments>
+    </cable_ideal>"#
+            )
+        })
+        .collect();
+    format!(
+        r#"<?xml version="1.0" encoding="utf-8"?>
+<!DOCTYPE cables SYSTEM "../../../../templates/cables.dtd">
+<cables default_cable_set="original">
+  <cable_set id="original">
+{}
+  </cable_set>
+</cables>"#,
+        list.join("\n")
+    )
+}
+
+/// PoCaBot_planar's trajectories file: a `<joint_trajectories>` root holding two
+/// `quintic_spline_trajectory` elements that share the id `trajectory_1`, absolute times, the
+/// first point without one.
+const POCABOT_TRAJECTORIES: &str = r#"<?xml version="1.0" encoding="utf-8"?>
+<!DOCTYPE joint_trajectories [
+  <!ATTLIST linear_spline_trajectory id ID #REQUIRED>
+  <!ATTLIST cubic_spline_trajectory id ID #REQUIRED>
+  <!ATTLIST quintic_spline_trajectory id ID #REQUIRED>
+]>
+<joint_trajectories>
+  <quintic_spline_trajectory id="trajectory_1" time_definition="absolute" time_step="0.05">
+    <points>
+      <point><q>0.0 0.0 0.0 </q><q_dot>0.0 0.0 0.0</q_dot><q_ddot>0.0 0.0 0.0</q_ddot></point>
+      <point time="3.0"><q>0.0 0.13 0.0</q><q_dot>0.0 0.0 0.0</q_dot><q_ddot>0.0 0.0 0.0</q_ddot></point>
+      <point time="6.0"><q>0.10 0.13 0.0</q><q_dot>0.0 0.0 0.0</q_dot><q_ddot>0.0 0.0 0.0</q_ddot></point>
+      <point time="7.0"><q>0.10 0.13 -0.5</q><q_dot>0.0 0.0 0.0</q_dot><q_ddot>0.0 0.0 0.0</q_ddot></point>
+      <point time="15.0"><q>-0.10 -0.13 -0.5</q><q_dot>0.0 0.0 0.0</q_dot><q_ddot>0.0 0.0 0.0</q_ddot></point>
+      <point time="16.0"><q>-0.10 -0.13 0.0</q><q_dot>0.0 0.0 0.0</q_dot><q_ddot>0.0 0.0 0.0</q_ddot></point>
+      <point time="18.0"><q>0.0 -0.13 0.0</q><q_dot>0.0 0.0 0.0</q_dot><q_ddot>0.0 0.0 0.0</q_ddot></point>
+      <point time="22.0"><q>0.0 0.0 0.0</q><q_dot>0.0 0.0 0.0</q_dot><q_ddot>0.0 0.0 0.0</q_ddot></point>
+      <point time="23.0"><q>0.0 0.0 0.0</q><q_dot>0.0 0.0 0.0</q_dot><q_ddot>0.0 0.0 0.0</q_ddot></point>
+    </points>
+  </quintic_spline_trajectory>
+  <quintic_spline_trajectory id="trajectory_1" time_definition="absolute" time_step="0.05">
+    <points>
+      <point><q>0.0 0.0 0.0</q><q_dot>0.0 0.0 0.0</q_dot><q_ddot>0.0 0.0 0.0</q_ddot></point>
+      <point time="5.0"><q>0.0 -0.15 0.0</q><q_dot>0.0 0.0 0.0</q_dot><q_ddot>0.0 0.0 0.0</q_ddot></point>
+    </points>
+  </quintic_spline_trajectory>
+</joint_trajectories>"#;
+
+/// The 3-D length of PoCaBot's cable `j` at CASPR's q = (x, z, theta) of a PLANAR_XZ joint:
+/// the platform point R_y(theta) b added to (x, z); the joint's out-of-plane offset changes
+/// no length (every attachment has y = 0 and the link moves in its plane).
+fn pocabot_length(j: usize, (x, z, theta): (f64, f64, f64)) -> f64 {
+    let ((ax, az), (bx, bz)) = POCABOT_GEOMETRY[j];
+    let px = x + theta.cos() * bx + theta.sin() * bz;
+    let pz = z - theta.sin() * bx + theta.cos() * bz;
+    (ax - px).hypot(az - pz)
+}
+
+/// CASPR's PoCaBot_planar model as its files are laid out: the trajectory file's root is
+/// `<joint_trajectories>` with `quintic_spline_trajectory` elements; the joint's parent
+/// location is off the plane (a warning); two trajectories share an id (a warning, the first
+/// imported). Every sample of the imported path has the 3-D lengths of CASPR's geometry at
+/// q = (x, z, -phi), to 1e-12 m.
+#[test]
+fn pocabot_planar_imports_from_its_joint_trajectories_file() {
+    let im = import(
+        POCABOT_BODIES,
+        &pocabot_cables(),
+        Some(POCABOT_TRAJECTORIES),
+        None,
+        Some("trajectory_1"),
+    )
+    .unwrap();
+    let w = im.warnings.join("\n");
+    assert!(
+        w.contains("out-of-plane coordinate 0.207 is ignored"),
+        "{w}"
+    );
+    assert!(
+        w.contains("2 trajectories have the id 'trajectory_1'"),
+        "{w}"
+    );
+    let d = &im.design;
+    assert_eq!(d.platform, Platform::Rigid);
+    assert_eq!(d.workspace.phi.to_bits(), 0.0f64.to_bits(), "0, not -0");
+    for (c, ((ax, az), (bx, bz))) in d.cables.iter().zip(POCABOT_GEOMETRY) {
+        assert_eq!((c.base, c.platform), ([ax, az], Some([bx, bz])));
+    }
+    let f = d.forces.as_ref().unwrap();
+    let m = f.mass.as_ref().unwrap();
+    assert_eq!(
+        (m.mass, m.inertia, f.gravity),
+        (0.02, Some(1.0), Some([0.0, -9.81]))
+    );
+    let t = d.trajectory.as_ref().unwrap();
+    assert_eq!(t.interpolation, cdpr::motion::Interpolation::Quintic);
+    let times: Vec<f64> = t.points.iter().map(|p| p.t).collect();
+    assert_eq!(times, [0.0, 3.0, 6.0, 7.0, 15.0, 16.0, 18.0, 22.0, 23.0]);
+    // theta = -0.5 about y is phi = +0.5 in the design's (x, z) plane
+    assert_eq!(t.points[3].pose, vec![0.1, 0.13, 0.5]);
+    let path = Motion::new(d, None).unwrap().run();
+    assert_eq!(path.len(), 461); // 23 s at 50 ms
+    let robot = cdpr::Robot::new(d).unwrap();
+    for p in &path.pose {
+        let a = robot.analyse(p[0], p[1], p[2]).unwrap();
+        for j in 0..4 {
+            let l = pocabot_length(j, (p[0], p[1], -p[2]));
+            assert!(
+                (a.lengths[j] - l).abs() < 1e-12,
+                "{p:?} {j}: {} {l}",
+                a.lengths[j]
+            );
+        }
+    }
+    assert!(path.infeasible.is_empty(), "{:?}", path.infeasible);
+    // without an id: the first, and no warning about ids
+    let first = import(
+        POCABOT_BODIES,
+        &pocabot_cables(),
+        Some(POCABOT_TRAJECTORIES),
+        None,
+        None,
+    )
+    .unwrap();
+    assert_eq!(first.design.trajectory.unwrap().points.len(), 9);
+    assert!(!first.warnings.join("\n").contains("have the id"));
+}
+
+/// CASPR's newer trajectories file, `<trajectories><joint_trajectories>`: a linear spline with
+/// relative times (each after the previous point: 0, 2, 2 + 3) whose q_dot is ignored, as
+/// CASPR's linear loader ignores it (a warning); a cubic spline reads q_dot but not q_ddot;
+/// the kinds cdpr does not interpolate and operational-space trajectories are refused by
+/// name.
+/// A newer-layout trajectories file with `body` among its joint-space trajectories.
+fn newer_file(body: &str) -> String {
+    format!(
+        r#"<?xml version="1.0" encoding="utf-8"?>
+<trajectories>
+  <joint_trajectories>
+<linear_spline_trajectory id="lin" time_definition="relative" time_step="0.1">
+  <points>
+    <point><q>0.3 0.5 0.0</q><q_dot>1 1 1</q_dot></point>
+    <point time="2.0"><q>0.7 0.5 0.1</q><q_dot>1 1 1</q_dot></point>
+    <point time="3.0"><q>0.5 0.2 0.0</q></point>
+  </points>
+</linear_spline_trajectory>
+<cubic_spline_trajectory id="cub" time_definition="absolute" time_step="0.05">
+  <points>
+    <point><q>0.3 0.5 0.0</q><q_dot>0 0 0</q_dot><q_ddot>0 0 0</q_ddot></point>
+    <point time="2.0"><q>0.7 0.5 0.1</q><q_dot>0.1 0 0.2</q_dot><q_ddot>5 5 5</q_ddot></point>
+    <point time="4.0"><q>0.5 0.2 0.0</q><q_dot>0 0 0</q_dot><q_ddot>0 0 0</q_ddot></point>
+  </points>
+</cubic_spline_trajectory>
+<parabolic_blend_trajectory id="blend" time_definition="absolute" time_step="0.05">
+  <points><point><q>0 0 0</q></point><point time="1"><q>0.1 0 0</q></point></points>
+</parabolic_blend_trajectory>
+{body}
+  </joint_trajectories>
+  <operational_trajectories>
+<linear_spline_trajectory id="op" time_definition="absolute" time_step="0.05">
+  <points><point><y>0 0</y></point><point time="1"><y>0.1 0</y></point></points>
+</linear_spline_trajectory>
+  </operational_trajectories>
+</trajectories>"#
+    )
+}
+
+/// The KNTU-like XY model with trajectory `id` of the trajectories file `text`.
+fn import_trajectory(text: &str, id: &str) -> cdpr::Result<cdpr::caspr::Imported> {
+    import(
+        &bodies(XY_JOINT, "0 0 0"),
+        &cables("xy"),
+        Some(text),
+        None,
+        Some(id),
+    )
+}
+
+#[test]
+fn the_newer_trajectories_file_and_its_spline_kinds() {
+    let text = newer_file("");
+    let lin = import_trajectory(&text, "lin").unwrap();
+    let t = lin.design.trajectory.as_ref().unwrap();
+    assert_eq!(t.interpolation, cdpr::motion::Interpolation::Linear);
+    let times: Vec<f64> = t.points.iter().map(|p| p.t).collect();
+    assert_eq!((times, t.time_step), (vec![0.0, 2.0, 5.0], 0.1));
+    assert!(
+        t.points
+            .iter()
+            .all(|p| p.velocity.is_none() && p.acceleration.is_none())
+    );
+    let w = lin.warnings.join("\n");
+    assert!(
+        w.contains("'lin' is a <linear_spline_trajectory>: its points' q_dot are ignored"),
+        "{w}"
+    );
+    // the path runs: linear from (0.3, 0.5) to (0.7, 0.5) over 2 s, at 0.2 m/s
+    let path = Motion::new(&lin.design, None).unwrap().run();
+    assert_eq!(path.len(), 51);
+    assert!(
+        (path.velocity[5][0] - 0.2).abs() < 1e-12,
+        "{:?}",
+        path.velocity[5]
+    );
+    let cub = import_trajectory(&text, "cub").unwrap();
+    let t = cub.design.trajectory.as_ref().unwrap();
+    assert_eq!(t.interpolation, cdpr::motion::Interpolation::Cubic);
+    assert_eq!(t.points[1].velocity, Some(vec![0.1, 0.0, 0.2]));
+    assert!(t.points.iter().all(|p| p.acceleration.is_none()));
+    assert!(cub.warnings.join("\n").contains("q_ddot are ignored"));
+    for (id, want) in [
+        (
+            "blend",
+            "trajectory 'blend' is a <parabolic_blend_trajectory>: cdpr interpolates",
+        ),
+        (
+            "op",
+            "trajectory 'op' is an operational-space <linear_spline_trajectory>",
+        ),
+    ] {
+        let e = import_trajectory(&text, id).unwrap_err().to_string();
+        assert!(e.contains(want), "{id}: {e}");
+    }
+}
+
+/// Another time_definition is refused by name; CASPR starts a trajectory at 0 whatever its
+/// first point's time says (a warning).
+#[test]
+fn other_times_are_refused_or_start_at_zero() {
+    let bad = newer_file(
+        r#"<linear_spline_trajectory id="odd" time_definition="sometimes" time_step="0.1">
+      <points><point><q>0 0 0</q></point><point time="1"><q>0.1 0 0</q></point></points>
+    </linear_spline_trajectory>"#,
+    );
+    let e = import_trajectory(&bad, "odd").unwrap_err().to_string();
+    assert!(
+        e.contains("time_definition 'sometimes': use absolute or relative"),
+        "{e}"
+    );
+    // CASPR starts a trajectory at 0 whatever its first point's time says
+    let late = newer_file(
+        r#"<linear_spline_trajectory id="late" time_definition="absolute" time_step="0.1">
+      <points><point time="1"><q>0 0 0</q></point><point time="3"><q>0.1 0 0</q></point></points>
+    </linear_spline_trajectory>"#,
+    );
+    let im = import_trajectory(&late, "late").unwrap();
+    let times: Vec<f64> = (im.design.trajectory.unwrap().points.iter())
+        .map(|p| p.t)
+        .collect();
+    assert_eq!(times, [0.0, 3.0]);
+    assert!(
+        im.warnings
+            .join("\n")
+            .contains("the first point's time 1 is taken as 0")
+    );
+}
+
+/// A joint hung from the base at (0.2, -0.1) in its plane: the design's frame is the joint's,
+/// so its poses are CASPR's q and its anchors are CASPR's minus (0.2, -0.1); the lengths at q
+/// equal CASPR's |a - (location + q + R(theta) b)| by hand, to 1e-12 m; a warning says so.
+/// A parent other than the base is refused.
+#[test]
+fn a_joints_parent_location_moves_the_frame_to_the_joint() {
+    let hung = bodies(XY_JOINT, "0 0 0").replace(
+        "<location>0 0 0</location></parent>",
+        "<location>0.2 -0.1 0</location></parent>",
+    );
+    let im = import(&hung, &cables("xy"), None, None, None).unwrap();
+    assert!(
+        im.warnings
+            .join("\n")
+            .contains("the joint sits at (0.2, -0.1) in the base frame"),
+        "{:?}",
+        im.warnings
+    );
+    let robot = cdpr::Robot::new(&im.design).unwrap();
+    let anchors = [(-1.12, -1.05), (-1.12, 1.05), (1.12, -1.05), (1.12, 1.05)];
+    let points = [-0.15, -0.15, 0.15, 0.15];
+    for (x, y, th) in [(0.0, 0.0, 0.0), (0.3, -0.2, 0.4), (-0.5, 0.6, -1.0)] {
+        let a = robot.analyse(x, y, th).unwrap();
+        for j in 0..4 {
+            let px = 0.2 + x + th.cos() * points[j];
+            let py = -0.1 + y + th.sin() * points[j];
+            let l = (anchors[j].0 - px).hypot(anchors[j].1 - py);
+            assert!(
+                (a.lengths[j] - l).abs() < 1e-12,
+                "{j}: {} {l}",
+                a.lengths[j]
+            );
+        }
+    }
+    let child = bodies(XY_JOINT, "0 0 0").replace("<num>0</num>", "<num>2</num>");
+    let e = import(&child, &cables("xy"), None, None, None)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("the link's parent is link 2"), "{e}");
 }

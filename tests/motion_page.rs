@@ -321,6 +321,16 @@ fn caspr_files_open_in_any_order_and_bad_sets_change_nothing() {
         .unwrap_err();
     assert!(e.to_string().contains("<robot>"), "{e}");
     assert_eq!(*s.design(), before);
+    // a <joint_trajectories> root (PoCaBot_planar's layout) is a trajectories file too
+    let joint = r#"<joint_trajectories><cubic_spline_trajectory id="c" time_definition="relative"
+      time_step="0.1"><points><point><q>0 0</q><q_dot>0 0</q_dot></point>
+      <point time="2"><q>0.2 0.1</q><q_dot>0 0</q_dot></point></points>
+      </cubic_spline_trajectory></joint_trajectories>"#;
+    let files = [BODIES.to_string(), caspr_cables(), joint.to_string()];
+    s.motion_edit().import_caspr(&files).unwrap();
+    let tr = s.design().trajectory.clone().unwrap();
+    assert_eq!(tr.interpolation, cdpr::motion::Interpolation::Cubic);
+    assert_eq!(s.motion().path().unwrap().path.len(), 21);
 }
 
 #[test]

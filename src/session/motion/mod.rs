@@ -726,11 +726,11 @@ impl<'a> MotionEdit<'a> {
             let slot = match root.as_str() {
                 "bodies_system" | "bodies" => &mut bodies,
                 "cables" => &mut cables,
-                "trajectories" => &mut trajectories,
+                "trajectories" | "joint_trajectories" => &mut trajectories,
                 _ => {
                     return Err(Error::parse(format!(
                         "CASPR import: a file's root element is <{}>, not <bodies_system>, <cables> \
-                         or <trajectories>: pick CASPR's bodies.xml, cables.xml and (optionally) \
+                         or <trajectories> (<joint_trajectories>): pick CASPR's bodies.xml, cables.xml and (optionally) \
                          trajectories.xml",
                         super::edit::short(&root)
                     )));
