@@ -663,6 +663,48 @@ fn point_time(
     })
 }
 
+/// The workspace: the joint's q_min/q_max along each axis where they span one, else the
+/// anchors' extent there (a flat extent, anchors on one line, gets the other axis's), each
+/// fallback said in a warning.
+fn workspace_of(
+    body: &Body,
+    rows: &[CableRow],
+    warnings: &mut Vec<String>,
+) -> ([f64; 2], [f64; 2]) {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for (b, ..) in rows {
+        for a in 0..2 {
+            lo[a] = lo[a].min(b[a]);
+            hi[a] = hi[a].max(b[a]);
+        }
+    }
+    let span = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-3);
+    for a in 0..2 {
+        if hi[a] - lo[a] < 1e-9 * span {
+            (lo[a], hi[a]) = (lo[a] - 0.5 * span, hi[a] + 0.5 * span);
+        }
+    }
+    let Some((x, y)) = body.range else {
+        warnings.push(
+            "the joint has no q_min/q_max: the workspace is the anchors' bounding box".into(),
+        );
+        return ([lo[0], hi[0]], [lo[1], hi[1]]);
+    };
+    let mut out = [x, y];
+    for (a, name) in [(0, "x"), (1, "y")] {
+        let [q0, q1] = out[a];
+        if q1 <= q0 {
+            warnings.push(format!(
+                "the joint's q_min/q_max span nothing along {name} ({q0} to {q1}): the \
+                 workspace takes the anchors' extent there ({} to {})",
+                lo[a], hi[a]
+            ));
+            out[a] = [lo[a], hi[a]];
+        }
+    }
+    (out[0], out[1])
+}
+
 /// The design of a CASPR model (see the [module docs](self)); `cable_set` and `trajectory`
 /// choose among the files' sets and trajectories by id.
 pub fn import(
@@ -676,28 +718,7 @@ pub fn import(
     let body = read_body(bodies, &mut warnings)?;
     let rows = read_cables(cables, cable_set, &body, &mut warnings)?;
     let k = rows.len();
-    let (xr, yr) = body.range.unwrap_or_else(|| {
-        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-        for (b, ..) in &rows {
-            for a in 0..2 {
-                lo[a] = lo[a].min(b[a]);
-                hi[a] = hi[a].max(b[a]);
-            }
-        }
-        // a flat box (anchors on one line) gets the other side's extent
-        let span = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-3);
-        for a in 0..2 {
-            if hi[a] - lo[a] < 1e-9 * span {
-                (lo[a], hi[a]) = (lo[a] - 0.5 * span, hi[a] + 0.5 * span);
-            }
-        }
-        ([lo[0], hi[0]], [lo[1], hi[1]])
-    });
-    if body.range.is_none() {
-        warnings.push(
-            "the joint has no q_min/q_max: the workspace is the anchors' bounding box".into(),
-        );
-    }
+    let (xr, yr) = workspace_of(&body, &rows, &mut warnings);
     let bounds: Option<(Vec<f64>, Vec<f64>)> = rows
         .iter()
         .map(|r| Some((r.2?, r.3?)))

@@ -766,3 +766,38 @@ fn a_joints_parent_location_moves_the_frame_to_the_joint() {
         .to_string();
     assert!(e.contains("the link's parent is link 2"), "{e}");
 }
+
+/// 2_DoF_VSD's point mass (P_XY, q_min (0, 0), q_max (0, 0.8)) and its four anchors at the
+/// corners of 0.47 x 0.75: its own cables (cable_vsd_torsion_spring) are refused by name; with
+/// ideal cables at the same anchors the workspace is q's along y and, as q spans nothing
+/// along x, the anchors' extent there (a warning).
+#[test]
+fn a_joint_range_that_spans_nothing_falls_back_to_the_anchors() {
+    let joint = r#"<joint type="P_XY" q_initial="0.235 0.375" q_min="0.0 0.0" q_max="0.0 0.8"/>"#;
+    let body = bodies(joint, "0 0 0");
+    let corners = ["0.0 0.0 0.0", "0.47 0.0 0.0", "0.47 0.75 0.0", "0 0.75 0.0"];
+    let set = |kind: &str| {
+        let list: Vec<String> = corners
+            .iter()
+            .enumerate()
+            .map(|(i, a)| cable(&format!("cable {}", i + 1), a, "0 0 0", kind))
+            .collect();
+        format!(
+            "<cables default_cable_set=\"basic\"><cable_set id=\"basic\">{}</cable_set></cables>",
+            list.join("\n")
+        )
+    };
+    let e = import(&body, &set("cable_vsd_torsion_spring"), None, None, None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("is a cable_vsd_torsion_spring: only cable_ideal"),
+        "{e}"
+    );
+    let im = import(&body, &set("cable_ideal"), None, None, None).unwrap();
+    let ws = &im.design.workspace;
+    assert_eq!((ws.x, ws.y), ([0.0, 0.47], [0.0, 0.8]));
+    let w = im.warnings.join("\n");
+    assert!(w.contains("span nothing along x (0 to 0)"), "{w}");
+    assert!(!w.contains("along y"), "{w}");
+}
