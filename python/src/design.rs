@@ -76,6 +76,51 @@ fn from_path(py: Python<'_>, path: &str) -> PyResult<cdpr::Design> {
     })
 }
 
+/// A CASPR file for argument `arg`: its XML text (a str starting with "<") or a path (a str
+/// or os.PathLike), read as `cdpr import caspr` reads it (the same size cap and messages).
+fn xml_of(py: Python<'_>, arg: &str, file: &Bound<'_, PyAny>) -> PyResult<String> {
+    let path: String = if file.cast::<PyString>().is_ok() {
+        let s: String = file.extract()?;
+        if s.trim_start().starts_with('<') {
+            return Ok(s);
+        }
+        if s == "-" {
+            return Err(arg_error(
+                py,
+                arg,
+                "'-' (standard input) is not read here: give a path or the XML text",
+            ));
+        }
+        s
+    } else if file.hasattr("__fspath__")? {
+        py.import("os")?
+            .call_method1("fspath", (file,))?
+            .extract()?
+    } else {
+        return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            "{arg}: give the path of a CASPR file or its XML text, not {}",
+            file.get_type().name()?
+        )));
+    };
+    let source = cdpr::cli::Source {
+        name: arg,
+        cap: cdpr::cli::MAX_INPUT,
+        remedy: "give the path of a CASPR model file or its XML text",
+    };
+    let (bytes, what) =
+        cdpr::cli::read_capped(&path, &mut std::io::empty(), &source).map_err(|f| match f {
+            cdpr::cli::Failure::Input(e) => design_error(py, &e),
+            cdpr::cli::Failure::Output(e) => pyo3::exceptions::PyOSError::new_err(e.to_string()),
+        })?;
+    String::from_utf8(bytes).map_err(|_| {
+        arg_error(
+            py,
+            arg,
+            &format!("{what} is not UTF-8 text: save it as UTF-8 XML"),
+        )
+    })
+}
+
 /// "point" or "rigid", as in the design file.
 pub(crate) fn platform_name(p: Platform) -> &'static str {
     match p {
@@ -101,6 +146,47 @@ impl Design {
         let state = link::decode(link).map_err(|e| design_error(py, &e))?;
         Ok(Design {
             inner: state.design,
+        })
+    }
+
+    /// Design.from_caspr(bodies, cables, trajectories=None, cable_set=None, trajectory=None)
+    /// -> Design: a CASPR model as `cdpr import caspr` reads it (one rigid link or a point
+    /// mass, ideal cables, C = identity, its trajectory); each file a path or its XML text.
+    /// What the design cannot hold is said in a UserWarning each ("CASPR import: ...");
+    /// what cannot be imported raises DesignError.
+    #[staticmethod]
+    #[pyo3(signature = (bodies, cables, trajectories = None, cable_set = None, trajectory = None))]
+    fn from_caspr(
+        py: Python<'_>,
+        bodies: &Bound<'_, PyAny>,
+        cables: &Bound<'_, PyAny>,
+        trajectories: Option<&Bound<'_, PyAny>>,
+        cable_set: Option<&str>,
+        trajectory: Option<&str>,
+    ) -> PyResult<Design> {
+        if trajectory.is_some() && trajectories.is_none() {
+            return Err(arg_error(
+                py,
+                "trajectory",
+                "chooses among the trajectories of a trajectories file: give trajectories too",
+            ));
+        }
+        let b = xml_of(py, "bodies", bodies)?;
+        let c = xml_of(py, "cables", cables)?;
+        let t = trajectories
+            .map(|t| xml_of(py, "trajectories", t))
+            .transpose()?;
+        let imported = py
+            .detach(|| cdpr::caspr::import(&b, &c, t.as_deref(), cable_set, trajectory))
+            .map_err(|e| design_error(py, &e))?;
+        let warnings = py.import("warnings")?;
+        let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+        for w in &imported.warnings {
+            // stacklevel 2: the warning points at the caller's line
+            warnings.call_method1("warn", (format!("CASPR import: {w}"), &category, 2))?;
+        }
+        Ok(Design {
+            inner: imported.design,
         })
     }
 
