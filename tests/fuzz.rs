@@ -7,7 +7,9 @@
 //! base64 and the compression. The corpus holds v1 links (the presets) and v2 links (designs
 //! with a forces section, layers and an orientation range), and design files with them and
 //! with issue 16's sections (payload3b-move: `forces.mass`, `forces.gravity`, `trajectory`;
-//! a rigid design with an inertia and a centre of mass on a cubic path).
+//! a rigid design with an inertia and a centre of mass on a cubic path) and issue 17's
+//! synthesis sections (synth3b's; a rigid requirement with a phi range, platform boxes and a
+//! list of matrices), as design files and as v3 links.
 //!
 //! Checked on every input: no panic; an accepted input gives a design that passes
 //! `validate`, that compiles into a `Robot` and an `Interference` and evaluates at a pose
@@ -29,6 +31,7 @@ use cdpr::interference::{Interference, Report};
 use cdpr::link::{self, Compare, Embed, LinkState, View};
 use cdpr::motion::{Motion, Scratchpad};
 use cdpr::{Design, MapKind, Robot, presets};
+use serde_json::json;
 use std::time::Instant;
 
 fn cases() -> u64 {
@@ -231,10 +234,51 @@ fn motion_designs() -> Vec<Design> {
     vec![d, linear]
 }
 
+/// Designs with a synthesis section: synth3b's requirement, and rigid8p's with every part
+/// the page edits (a phi range, anchor and platform boxes, a list of two matrices, the wcw
+/// objective, interference required).
+fn synthesis_designs() -> Vec<Design> {
+    let mut v: serde_json::Value =
+        serde_json::from_str(&presets::rigid_parallelogram().to_json()).unwrap();
+    let anchors: Vec<serde_json::Value> = (0..8)
+        .map(|j| {
+            let (x, y) = (
+                if j % 4 < 2 { 0.0 } else { 1.0 },
+                if j < 4 { 1.0 } else { 0.0 },
+            );
+            json!({"x": [x, x], "y": [y * 0.8, y * 0.8 + 0.2]})
+        })
+        .collect();
+    let platform: Vec<serde_json::Value> = (0..8)
+        .map(|j| json!({"x": [-0.02 - 0.01 * j as f64, 0.02], "y": [-0.05, 0.05]}))
+        .collect();
+    v["synthesis"] = json!({
+        "region": {"x": [0.4, 0.6], "y": [0.4, 0.6], "phi_range": [-0.1, 0.1]},
+        "anchors": anchors,
+        "platform": platform,
+        "actuators": 4,
+        "transmission": [v["transmission"].clone(),
+            [[1, 0, 0, 0, 0, 0, 0, 1], [0, 1, 1, 0, 0, 0, 0, 0],
+             [0, 0, 0, 1, 1, 0, 0, 0], [0, 0, 0, 0, 0, 1, 1, 0]]],
+        "objective": "wcw",
+        "require": {"interference_free": true, "min_anchor_spacing": 0.01},
+        "budget": {"evaluations": 2000},
+        "seed": 7
+    });
+    let rigid = Design::from_json(&v.to_string()).expect("the rigid requirement is valid");
+    let mut out: Vec<Design> = presets::requirements()
+        .into_iter()
+        .map(|p| p.design)
+        .collect();
+    out.push(rigid);
+    out
+}
+
 fn link_corpus() -> Vec<LinkState> {
     let mut out = Vec::new();
     let designs = presets::all().into_iter().map(|p| p.design);
-    for (i, design) in designs.chain(v2_designs()).enumerate() {
+    let more = v2_designs().into_iter().chain(synthesis_designs());
+    for (i, design) in designs.chain(more).enumerate() {
         // compare with a preset, or with a design of v2
         let compare = if i % 2 == 0 {
             presets::fig4a()
@@ -504,11 +548,7 @@ fn fuzz_design_parser() {
         .map(|p| p.design.to_json().into_bytes())
         .chain(v2_designs().iter().map(|d| d.to_json().into_bytes()))
         .chain(motion_designs().iter().map(|d| d.to_json().into_bytes()))
-        .chain(
-            presets::requirements()
-                .iter()
-                .map(|p| p.design.to_json().into_bytes()),
-        )
+        .chain(synthesis_designs().iter().map(|d| d.to_json().into_bytes()))
         .collect();
     assert!(
         corpus
