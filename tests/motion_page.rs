@@ -73,6 +73,8 @@ fn the_interpolation_and_time_step_are_edits_too() {
 #[test]
 fn the_scrubbed_sample_is_the_cores_sample_of_the_same_design() {
     let mut s = session();
+    // a time that is not a number is the page's fault, never the user's
+    assert!(s.motion_edit().scrub(f64::NAN).unwrap_err().is_internal());
     let t = 1.234;
     s.motion_edit().scrub(t).unwrap();
     let at = s.motion().at().expect("a sample");

@@ -131,6 +131,8 @@ fn loading_a_top_design_is_one_undoable_edit() {
     // the edit state (the design as the editor holds it: a design rebuilt from it has the
     // load's -49.05 N as typed where the preset computes 5 x 9.81)
     let before = s.edit().clone();
+    // before a run has finished there is no top design: the page's fault, not the user's
+    assert!(s.synthesis_edit().load_top(0).unwrap_err().is_internal());
     let d = cdpr::Design::from_json(&s.synthesis().job().unwrap()).unwrap();
     let r = run(&d, Some(3000), Some(2), clock, None).unwrap();
     assert!(r.evaluations <= 3000);

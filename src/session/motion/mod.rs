@@ -606,7 +606,9 @@ impl<'a> MotionEdit<'a> {
     pub fn add_waypoint(&mut self, at: Option<(f64, f64)>) -> Result<()> {
         let (x, y) = at.unwrap_or(self.s.pose);
         if !x.is_finite() || !y.is_finite() {
-            return Err(Error::Usage("waypoint: give x and y in metres".into()));
+            return Err(Error::internal(
+                "the page added a waypoint at a pose that is not a number",
+            ));
         }
         let pose = self.waypoint_pose(x, y);
         self.edit_path(|tr, _| {
@@ -655,7 +657,9 @@ impl<'a> MotionEdit<'a> {
     /// and the forces panel becomes the path's at `t`.
     pub fn scrub(&mut self, t: f64) -> Result<()> {
         if !t.is_finite() {
-            return Err(Error::Usage("scrub: give a time in seconds".into()));
+            return Err(Error::internal(
+                "the page scrubbed to a time that is not a number",
+            ));
         }
         let Some(c) = self.s.motion().path() else {
             return Ok(());

@@ -526,8 +526,8 @@ impl<'a> SynthesisEdit<'a> {
     pub fn free_platform(&mut self) -> Result<()> {
         let d = &self.s.primary.design;
         if d.platform != crate::design::Platform::Rigid {
-            return Err(Error::Usage(
-                "synthesis: a point platform has no platform points to free".into(),
+            return Err(Error::internal(
+                "the page freed the platform points of a point platform, which has none",
             ));
         }
         let points: Vec<[f64; 2]> = d.cables.iter().map(|c| c.platform_point()).collect();
@@ -573,7 +573,9 @@ impl<'a> SynthesisEdit<'a> {
     /// corners does not matter), one undoable edit: a rectangle dragged on a map.
     pub fn set_region(&mut self, x: [f64; 2], y: [f64; 2]) -> Result<()> {
         if !(x.iter().chain(&y)).all(|v| v.is_finite()) {
-            return Err(Error::Usage("region: give x and y in metres".into()));
+            return Err(Error::internal(
+                "the page drew a region whose corners are not numbers",
+            ));
         }
         let Some(s) = self.s.edit.kept.synthesis.as_mut() else {
             return Err(Error::field(
@@ -608,7 +610,9 @@ impl<'a> SynthesisEdit<'a> {
             return Ok(());
         };
         if !dx.is_finite() || !dy.is_finite() {
-            return Err(Error::Usage("anchor box: give a move in metres".into()));
+            return Err(Error::internal(
+                "the page moved an anchor box by a distance that is not a number",
+            ));
         }
         let Some(b) = (self.s.edit.kept.synthesis.as_mut()).and_then(|s| s.anchors.get_mut(j))
         else {
@@ -678,11 +682,13 @@ impl<'a> SynthesisEdit<'a> {
     /// brings back the design before it). The pose is kept when it stays inside.
     pub fn load_top(&mut self, i: usize) -> Result<()> {
         let Some(r) = self.s.synth.result.as_ref() else {
-            return Err(Error::Usage("synthesis: no run has finished yet".into()));
+            return Err(Error::internal(
+                "the page loaded a top design before a run finished",
+            ));
         };
         let Some(t) = r.top.get(i) else {
-            return Err(Error::Usage(format!(
-                "synthesis: there is no top design {}",
+            return Err(Error::internal(format!(
+                "the page loaded top design {}, which the run does not have",
                 i + 1
             )));
         };
