@@ -557,10 +557,13 @@ function wire() {
   // While an anchor moves (pointer or keys) the App computes the cells the plots show; when
   // the moves pause for PAUSE_MS (or the pointer is released) it computes the whole grid.
   const PAUSE_MS = 150;
+  // A key's release ends a key-move as the pointer's release ends a drag: the whole grid
+  // follows KEY_UP_MS later, unless another key comes first (a hand tapping the arrows).
+  const KEY_UP_MS = 40;
   let pauseTimer = 0;
-  const settleLater = () => {
+  const settleLater = (ms = PAUSE_MS) => {
     clearTimeout(pauseTimer);
-    pauseTimer = setTimeout(() => act(() => app.settle()), PAUSE_MS);
+    pauseTimer = setTimeout(() => act(() => app.settle()), ms);
   };
   robot.addEventListener("pointerdown", (ev) => {
     if (readOnly) return;
@@ -612,6 +615,12 @@ function wire() {
   };
   robot.addEventListener("pointerup", end);
   robot.addEventListener("pointercancel", end);
+  const ARROWS = new Set(["ArrowLeft", "ArrowRight", "ArrowUp", "ArrowDown"]);
+  robot.addEventListener("keyup", (ev) => {
+    if (readOnly || !ARROWS.has(ev.key)) return;
+    window.cdprStopAt = ev.timeStamp; // the key-move's end (the tests time what follows)
+    settleLater(KEY_UP_MS);
+  });
   robot.addEventListener("keydown", (ev) => {
     if (readOnly) return;
     const step = ev.shiftKey ? 0.1 : 0.01;

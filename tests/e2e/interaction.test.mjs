@@ -127,13 +127,14 @@ test('a drag shows a preview on the plots\' cells, the table updating; the relea
   const cli = JSON.parse(execFileSync(CDPR_BIN, ['eval', '-'], { input: design, encoding: 'utf8' })).global;
   const shown = await page.evaluate(() => ['gdi', 'gsi', 'gsm', 'wcw'].map((k) => document.getElementById('g-' + k).textContent));
   assert.deepEqual(shown, [cli.gdi, cli.gsi, cli.gsm, cli.wcw].map((v) => v.toFixed(4)), 'the page\'s globals are not the CLI\'s');
-  // a key-move previews too, and its pause brings the whole grid
+  // a key held down previews too, and its release brings the whole grid
   await page.focus('#robot');
-  await page.keyboard.press('ArrowRight');
+  await page.keyboard.down('ArrowRight');
   await settle(page);
   const key = await status(page);
+  await page.keyboard.up('ArrowRight');
   await settled(page);
-  log(`after a key: ${key}; 150 ms later: ${await status(page)}`);
+  log(`a key held: ${key}; after its release: ${await status(page)}`);
   assert.match(key, /^preview: /);
   assert.match(await status(page), /^490,000 poses/);
   assert.deepEqual(errors, []);
@@ -169,7 +170,7 @@ for (const id of PRESETS) {
       log(`PERF ${id} ${grid} mouse: frame ${stats(m.frames)}; input to frame ${stats(m.input)}; ` +
         `${m.previews}/${m.frames.length} previews; whole grid ${mouseSettle.toFixed(0)} ms after the release (${mouseStatus.replace(/ in .*/, '')})`);
       log(`PERF ${id} ${grid} keys:  frame ${stats(k.frames)}; input to frame ${stats(k.input)}; ` +
-        `${k.previews}/${k.frames.length} previews; whole grid ${keySettle.toFixed(0)} ms after the last key (150 ms of it the pause)`);
+        `${k.previews}/${k.frames.length} previews; whole grid ${keySettle.toFixed(0)} ms after the last key's release (40 ms of it the wait for another)`);
     }
     await close();
   });
